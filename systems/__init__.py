@@ -1,0 +1,1 @@
+"""LeafSystems and Diagrams of drake-wmr (imported as ``drake_wmr.systems``)."""
