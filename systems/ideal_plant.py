@@ -1,0 +1,180 @@
+"""The paper's reduced model, eq. (8)-(9), as a continuous LeafSystem.
+
+Rolling without slip is enforced by construction (the state is [x, y, θ, v, w]
+and eq. 9 is the kinematics), and any torque is available: this is the plant
+the paper simulates. Its true parameters may differ from the nominal model the
+controllers use, which makes it the paper's "uncertain" plant.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+from drake_wmr.systems.disturbances import DisturbanceConfig, disturbance_force
+from drake_wmr.validation import (
+    require_finite,
+    require_nonnegative,
+    require_positive,
+    require_vector,
+)
+
+
+@dataclass
+class IdealPlantParameters:
+    """True parameters of the reduced model (defaults: the URDF robot).
+
+    With the centre of mass a distance d ahead of the axle (Fierro & Lewis),
+    eq. (8) reads
+
+        m̄ v̇ − m d w² + b_v v + F_d = F
+        Ī ẇ + m d v w + b_w w + M_d = M
+
+    with m̄ = s_m (m + 2 I_w/r²), Ī = s_I (I + 2 I_w R²/r²) (I about the axle
+    midpoint, wheels included), F = (τ_R + τ_L)/r, M = R (τ_R − τ_L)/r.
+    The defaults equal the URDF robot's nominal model, so with no scaling,
+    offset, friction or disturbance the plant is exactly the nominal model.
+    """
+
+    # Total mass m [kg].
+    mass: float = 10.0
+    # Yaw inertia about the axle midpoint, wheels included, I [kg m²].
+    yaw_inertia: float = 5.0
+    # Half the wheel separation R [m].
+    half_axle: float = 0.25
+    # Wheel radius r [m].
+    wheel_radius: float = 0.05
+    # Spin inertia of one wheel about its axle I_w [kg m²].
+    wheel_spin_inertia: float = 6.25e-4
+    # Model error: true m̄ = mass_scale × nominal m̄ [-].
+    mass_scale: float = 1.0
+    # Model error: true Ī = inertia_scale × nominal Ī [-].
+    inertia_scale: float = 1.0
+    # Centre of mass ahead of the axle, d [m] (gives the C̄ terms).
+    com_offset: float = 0.0
+    # Viscous friction [b_v in N s/m, b_w in N m s/rad].
+    viscous_friction: list[float] = field(default_factory=lambda: [0.0, 0.0])
+    # External disturbance τ̄_d(t).
+    disturbance: DisturbanceConfig = field(default_factory=DisturbanceConfig)
+
+    def __post_init__(self):
+        self.validate()
+
+    def validate(self):
+        require_positive("mass", self.mass)
+        require_positive("yaw_inertia", self.yaw_inertia)
+        require_positive("half_axle", self.half_axle)
+        require_positive("wheel_radius", self.wheel_radius)
+        require_nonnegative("wheel_spin_inertia", self.wheel_spin_inertia)
+        require_positive("mass_scale", self.mass_scale)
+        require_positive("inertia_scale", self.inertia_scale)
+        require_finite("com_offset", self.com_offset)
+        require_vector("viscous_friction", self.viscous_friction, 2)
+        for value in self.viscous_friction:
+            require_nonnegative("viscous_friction", value)
+
+    def inertia(self) -> tuple[float, float]:
+        """True (m̄, Ī) of eq. (8) [kg, kg m²]."""
+        r2 = self.wheel_radius**2
+        m_bar = self.mass + 2.0 * self.wheel_spin_inertia / r2
+        I_bar = (
+            self.yaw_inertia + 2.0 * self.wheel_spin_inertia * self.half_axle**2 / r2
+        )
+        return self.mass_scale * m_bar, self.inertia_scale * I_bar
+
+
+class IdealWmrPlant(LeafSystem):
+    """Eq. (8)-(9) with rolling enforced: the paper's simulation model.
+
+    Input ports:
+        wheel_torque (2): [τ_R, τ_L] [N m].
+
+    Output ports:
+        q (3): [x, y, θ] [m, m, rad], θ continuous.
+        V (2): [v, w] [m/s, rad/s].
+        wheel_slip (2): always zero (rolling is enforced); present so that
+            both robots expose the same ports.
+        disturbance (2): the τ̄_d(t) acting now [N, N m].
+
+    Continuous state: [x, y, θ, v, w].
+    """
+
+    def __init__(self, parameters: IdealPlantParameters | None = None):
+        super().__init__()
+        self.parameters = parameters or IdealPlantParameters()
+        self.parameters.validate()
+        p = self.parameters
+        self._m, self._I = p.inertia()
+        self._md = p.mass * p.com_offset
+        self._bv, self._bw = (float(b) for b in p.viscous_friction)
+        self._r = p.wheel_radius
+        self._R = p.half_axle
+        self._disturbance = p.disturbance
+
+        self.wheel_torque_input = self.DeclareVectorInputPort("wheel_torque", 2)
+        self.DeclareContinuousState(5)
+        self.q_output = self.DeclareVectorOutputPort(
+            "q", 3, self._calc_q, prerequisites_of_calc={self.xc_ticket()}
+        )
+        self.V_output = self.DeclareVectorOutputPort(
+            "V", 2, self._calc_V, prerequisites_of_calc={self.xc_ticket()}
+        )
+        self.wheel_slip_output = self.DeclareVectorOutputPort(
+            "wheel_slip",
+            2,
+            lambda context, output: output.SetZero(),
+            prerequisites_of_calc={self.nothing_ticket()},
+        )
+        self.disturbance_output = self.DeclareVectorOutputPort(
+            "disturbance",
+            2,
+            self._calc_disturbance,
+            prerequisites_of_calc={self.time_ticket()},
+        )
+
+    def get_wheel_torque_input_port(self):
+        return self.wheel_torque_input
+
+    def get_q_output_port(self):
+        return self.q_output
+
+    def get_V_output_port(self):
+        return self.V_output
+
+    def get_wheel_slip_output_port(self):
+        return self.wheel_slip_output
+
+    def get_disturbance_output_port(self):
+        return self.disturbance_output
+
+    def set_initial_state(self, context, q0, V0) -> None:
+        """Start at pose ``q0`` = [x, y, θ] with velocity ``V0`` = [v, w]."""
+        state = np.concatenate([np.asarray(q0, float), np.asarray(V0, float)])
+        context.SetContinuousState(state)
+
+    def DoCalcTimeDerivatives(self, context, derivatives):
+        x = context.get_continuous_state_vector().CopyToVector()
+        tau = self.wheel_torque_input.Eval(context)
+        theta, v, w = x[2], x[3], x[4]
+        F = (tau[0] + tau[1]) / self._r
+        M = self._R * (tau[0] - tau[1]) / self._r
+        F_d, M_d = disturbance_force(context.get_time(), self._disturbance)
+        v_dot = (F + self._md * w * w - self._bv * v - F_d) / self._m
+        w_dot = (M - self._md * v * w - self._bw * w - M_d) / self._I
+        derivatives.get_mutable_vector().SetFromVector(
+            np.array([v * math.cos(theta), v * math.sin(theta), w, v_dot, w_dot])
+        )
+
+    def _calc_q(self, context, output: BasicVector):
+        output.SetFromVector(context.get_continuous_state_vector().CopyToVector()[:3])
+
+    def _calc_V(self, context, output: BasicVector):
+        output.SetFromVector(context.get_continuous_state_vector().CopyToVector()[3:])
+
+    def _calc_disturbance(self, context, output: BasicVector):
+        output.SetFromVector(
+            np.array(disturbance_force(context.get_time(), self._disturbance))
+        )

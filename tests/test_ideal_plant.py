@@ -1,0 +1,95 @@
+"""IdealWmrPlant against eq. (8)-(9) evaluated by hand."""
+
+import math
+
+import numpy as np
+import pytest
+
+from drake_wmr.systems.disturbances import DisturbanceConfig, disturbance_force
+from drake_wmr.systems.ideal_plant import IdealPlantParameters, IdealWmrPlant
+from drake_wmr.validation import ConfigError
+
+R, r = 0.25, 0.05
+M_BAR = 10.0 + 2 * 6.25e-4 / r**2  # 10.5 kg
+I_BAR = 5.0 + 2 * 6.25e-4 * R**2 / r**2  # 5.03125 kg m²
+
+
+def derivatives(parameters, state, torque, t=0.0):
+    plant = IdealWmrPlant(parameters)
+    context = plant.CreateDefaultContext()
+    context.SetTime(t)
+    context.SetContinuousState(state)
+    plant.get_wheel_torque_input_port().FixValue(context, torque)
+    return plant.EvalTimeDerivatives(context).CopyToVector()
+
+
+def test_nominal_dynamics():
+    state = [1.0, 2.0, 0.3, 0.8, -0.5]
+    tau_R, tau_L = 0.6, 0.2
+    F, M = (tau_R + tau_L) / r, R * (tau_R - tau_L) / r  # 16 N, 2 N m
+    expected = [0.8 * math.cos(0.3), 0.8 * math.sin(0.3), -0.5, F / M_BAR, M / I_BAR]
+    np.testing.assert_allclose(
+        derivatives(IdealPlantParameters(), state, [tau_R, tau_L]), expected
+    )
+
+
+def test_model_error_terms():
+    d, m = 0.05, 10.0
+    p = IdealPlantParameters(
+        mass_scale=1.2,
+        inertia_scale=0.9,
+        com_offset=d,
+        viscous_friction=[0.5, 0.1],
+        disturbance=DisturbanceConfig(kind="constant", magnitude=[2.0, -1.0]),
+    )
+    v, w = 0.8, -0.5
+    xdot = derivatives(p, [0, 0, 0, v, w], [0.0, 0.0])
+    v_dot = (m * d * w * w - 0.5 * v - 2.0) / (1.2 * M_BAR)
+    w_dot = (-m * d * v * w - 0.1 * w + 1.0) / (0.9 * I_BAR)
+    np.testing.assert_allclose(xdot[3:], [v_dot, w_dot])
+
+
+def test_outputs_and_initial_state():
+    plant = IdealWmrPlant()
+    context = plant.CreateDefaultContext()
+    plant.set_initial_state(context, [1.0, 1.0, math.pi / 6], [0.5, 0.5])
+    np.testing.assert_allclose(
+        plant.get_q_output_port().Eval(context), [1, 1, math.pi / 6]
+    )
+    np.testing.assert_allclose(plant.get_V_output_port().Eval(context), [0.5, 0.5])
+    np.testing.assert_array_equal(plant.get_wheel_slip_output_port().Eval(context), 0)
+
+
+@pytest.mark.parametrize(
+    "config, t, expected",
+    [
+        (DisturbanceConfig(), 1.0, (0.0, 0.0)),
+        (DisturbanceConfig(kind="step", magnitude=[1, 2], start_time=2.0), 1.9, (0, 0)),
+        (DisturbanceConfig(kind="step", magnitude=[1, 2], start_time=2.0), 2.0, (1, 2)),
+        (
+            DisturbanceConfig(kind="sinusoid", magnitude=[2, 4], frequency=0.25),
+            1.0,
+            (2.0, 4.0),  # sin(2π · 0.25 · 1) = 1
+        ),
+    ],
+)
+def test_disturbance_profiles(config, t, expected):
+    np.testing.assert_allclose(disturbance_force(t, config), expected, atol=1e-12)
+
+
+@pytest.mark.parametrize(
+    "kwargs, words",
+    [
+        ({"mass": -10.0}, "mass must be positive, got mass=-10.0"),
+        ({"wheel_radius": 0.0}, "wheel_radius must be positive, got wheel_radius=0.0"),
+        ({"viscous_friction": [1.0]}, "viscous_friction must have 2 entries"),
+    ],
+)
+def test_bad_parameters(kwargs, words):
+    with pytest.raises(ConfigError, match=words):
+        IdealPlantParameters(**kwargs)
+
+
+def test_bad_disturbance_kind():
+    with pytest.raises(ConfigError, match="kind must be one of none, constant"):
+        DisturbanceConfig(kind="gust")
