@@ -12,8 +12,6 @@ q(0) = [x, y, θ] with V(0) = [v, w], its wheels spinning at the rolling rates.
 Every setting comes from one :class:`PlantConfig`.
 """
 
-from __future__ import annotations
-
 import math
 import os
 from dataclasses import dataclass, field

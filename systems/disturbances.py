@@ -5,10 +5,14 @@ these profiles. Each is a pure function of time: the same profile can act on
 the ideal plant (added to eq. 8) or be logged as the "true" f of eq. (26).
 """
 
-from __future__ import annotations
-
 import math
 from dataclasses import dataclass, field
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.multibody.math import SpatialForce
+from pydrake.multibody.plant import ExternallyAppliedSpatialForce
+from pydrake.systems.framework import LeafSystem
 
 from drake_wmr.validation import (
     require_choice,
@@ -63,3 +67,77 @@ def disturbance_force(t: float, config: DisturbanceConfig) -> tuple[float, float
         return float(F), float(M)
     gain = math.sin(2.0 * math.pi * config.frequency * t)
     return F * gain, M * gain
+
+
+class DisturbanceSource(LeafSystem):
+    """τ̄_d(t) of a :class:`DisturbanceConfig` as a signal.
+
+    Output ports:
+        tau_d (2): [F_d, M_d] [N, N m].
+    """
+
+    def __init__(self, config: DisturbanceConfig):
+        super().__init__()
+        config.validate()
+        self.config = config
+        self.tau_d_output = self.DeclareVectorOutputPort(
+            "tau_d", 2, self._calc, prerequisites_of_calc={self.time_ticket()}
+        )
+
+    def get_tau_d_output_port(self):
+        return self.tau_d_output
+
+    def _calc(self, context, output):
+        output.SetFromVector(
+            np.array(disturbance_force(context.get_time(), self.config))
+        )
+
+
+class ChassisDisturbance(LeafSystem):
+    """Apply τ̄_d = [F_d, M_d] to the contact robot's chassis, as eq. (8) does.
+
+    Eq. (8) subtracts τ̄_d from the drive force, so the chassis receives the
+    force −F_d along its heading and the yaw moment −M_d, at the axle midpoint.
+
+    Input ports:
+        tau_d (2): [F_d, M_d] [N, N m].
+        q (3): the robot pose [x, y, θ] (for the heading).
+
+    Output ports:
+        spatial_forces: list of ExternallyAppliedSpatialForce, for the plant's
+            ``applied_spatial_force`` input.
+    """
+
+    def __init__(self, plant, model_instance):
+        super().__init__()
+        from drake_wmr.robot import BASE_LINK
+
+        self._body_index = plant.GetBodyByName(BASE_LINK, model_instance).index()
+        self.tau_d_input = self.DeclareVectorInputPort("tau_d", 2)
+        self.q_input = self.DeclareVectorInputPort("q", 3)
+        self.spatial_forces_output = self.DeclareAbstractOutputPort(
+            "spatial_forces",
+            lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]),
+            self._calc,
+        )
+
+    def get_tau_d_input_port(self):
+        return self.tau_d_input
+
+    def get_q_input_port(self):
+        return self.q_input
+
+    def get_spatial_forces_output_port(self):
+        return self.spatial_forces_output
+
+    def _calc(self, context, output):
+        F_d, M_d = self.tau_d_input.Eval(context)
+        theta = self.q_input.Eval(context)[2]
+        force = ExternallyAppliedSpatialForce()
+        force.body_index = self._body_index
+        force.p_BoBq_B = np.zeros(3)
+        force.F_Bq_W = SpatialForce(
+            tau=[0.0, 0.0, -M_d],
+            f=[-F_d * math.cos(theta), -F_d * math.sin(theta), 0.0],
+        )
+        output.set_value([force])

@@ -6,15 +6,12 @@ the paper simulates. Its true parameters may differ from the nominal model the
 controllers use, which makes it the paper's "uncertain" plant.
 """
 
-from __future__ import annotations
-
 import math
 from dataclasses import dataclass, field
 
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from drake_wmr.systems.disturbances import DisturbanceConfig, disturbance_force
 from drake_wmr.validation import (
     require_finite,
     require_nonnegative,
@@ -32,6 +29,8 @@ class IdealPlantParameters:
 
         m̄ v̇ − m d w² + b_v v + F_d = F
         Ī ẇ + m d v w + b_w w + M_d = M
+
+    (τ̄_d = [F_d, M_d] arrives on the plant's ``disturbance`` input port.)
 
     with m̄ = s_m (m + 2 I_w/r²), Ī = s_I (I + 2 I_w R²/r²) (I about the axle
     midpoint, wheels included), F = (τ_R + τ_L)/r, M = R (τ_R − τ_L)/r.
@@ -57,8 +56,6 @@ class IdealPlantParameters:
     com_offset: float = 0.0
     # Viscous friction [b_v in N s/m, b_w in N m s/rad].
     viscous_friction: list[float] = field(default_factory=lambda: [0.0, 0.0])
-    # External disturbance τ̄_d(t).
-    disturbance: DisturbanceConfig = field(default_factory=DisturbanceConfig)
 
     def __post_init__(self):
         self.validate()
@@ -91,13 +88,14 @@ class IdealWmrPlant(LeafSystem):
 
     Input ports:
         wheel_torque (2): [τ_R, τ_L] [N m].
+        disturbance (2): τ̄_d = [F_d, M_d] of eq. (8) [N, N m]; optional,
+            zero when not connected.
 
     Output ports:
         q (3): [x, y, θ] [m, m, rad], θ continuous.
         V (2): [v, w] [m/s, rad/s].
         wheel_slip (2): always zero (rolling is enforced); present so that
             both robots expose the same ports.
-        disturbance (2): the τ̄_d(t) acting now [N, N m].
 
     Continuous state: [x, y, θ, v, w].
     """
@@ -112,9 +110,9 @@ class IdealWmrPlant(LeafSystem):
         self._bv, self._bw = (float(b) for b in p.viscous_friction)
         self._r = p.wheel_radius
         self._R = p.half_axle
-        self._disturbance = p.disturbance
 
         self.wheel_torque_input = self.DeclareVectorInputPort("wheel_torque", 2)
+        self.disturbance_input = self.DeclareVectorInputPort("disturbance", 2)
         self.DeclareContinuousState(5)
         self.q_output = self.DeclareVectorOutputPort(
             "q", 3, self._calc_q, prerequisites_of_calc={self.xc_ticket()}
@@ -127,12 +125,6 @@ class IdealWmrPlant(LeafSystem):
             2,
             lambda context, output: output.SetZero(),
             prerequisites_of_calc={self.nothing_ticket()},
-        )
-        self.disturbance_output = self.DeclareVectorOutputPort(
-            "disturbance",
-            2,
-            self._calc_disturbance,
-            prerequisites_of_calc={self.time_ticket()},
         )
 
     def get_wheel_torque_input_port(self):
@@ -147,8 +139,8 @@ class IdealWmrPlant(LeafSystem):
     def get_wheel_slip_output_port(self):
         return self.wheel_slip_output
 
-    def get_disturbance_output_port(self):
-        return self.disturbance_output
+    def get_disturbance_input_port(self):
+        return self.disturbance_input
 
     def set_initial_state(self, context, q0, V0) -> None:
         """Start at pose ``q0`` = [x, y, θ] with velocity ``V0`` = [v, w]."""
@@ -161,7 +153,10 @@ class IdealWmrPlant(LeafSystem):
         theta, v, w = x[2], x[3], x[4]
         F = (tau[0] + tau[1]) / self._r
         M = self._R * (tau[0] - tau[1]) / self._r
-        F_d, M_d = disturbance_force(context.get_time(), self._disturbance)
+        if self.disturbance_input.HasValue(context):
+            F_d, M_d = self.disturbance_input.Eval(context)
+        else:
+            F_d = M_d = 0.0
         v_dot = (F + self._md * w * w - self._bv * v - F_d) / self._m
         w_dot = (M - self._md * v * w - self._bw * w - M_d) / self._I
         derivatives.get_mutable_vector().SetFromVector(
@@ -173,8 +168,3 @@ class IdealWmrPlant(LeafSystem):
 
     def _calc_V(self, context, output: BasicVector):
         output.SetFromVector(context.get_continuous_state_vector().CopyToVector()[3:])
-
-    def _calc_disturbance(self, context, output: BasicVector):
-        output.SetFromVector(
-            np.array(disturbance_force(context.get_time(), self._disturbance))
-        )

@@ -14,12 +14,14 @@ M_BAR = 10.0 + 2 * 6.25e-4 / r**2  # 10.5 kg
 I_BAR = 5.0 + 2 * 6.25e-4 * R**2 / r**2  # 5.03125 kg m²
 
 
-def derivatives(parameters, state, torque, t=0.0):
+def derivatives(parameters, state, torque, t=0.0, disturbance=None):
     plant = IdealWmrPlant(parameters)
     context = plant.CreateDefaultContext()
     context.SetTime(t)
     context.SetContinuousState(state)
     plant.get_wheel_torque_input_port().FixValue(context, torque)
+    if disturbance is not None:
+        plant.get_disturbance_input_port().FixValue(context, disturbance)
     return plant.EvalTimeDerivatives(context).CopyToVector()
 
 
@@ -40,10 +42,9 @@ def test_model_error_terms():
         inertia_scale=0.9,
         com_offset=d,
         viscous_friction=[0.5, 0.1],
-        disturbance=DisturbanceConfig(kind="constant", magnitude=[2.0, -1.0]),
     )
     v, w = 0.8, -0.5
-    xdot = derivatives(p, [0, 0, 0, v, w], [0.0, 0.0])
+    xdot = derivatives(p, [0, 0, 0, v, w], [0.0, 0.0], disturbance=[2.0, -1.0])
     v_dot = (m * d * w * w - 0.5 * v - 2.0) / (1.2 * M_BAR)
     w_dot = (-m * d * v * w - 0.1 * w + 1.0) / (0.9 * I_BAR)
     np.testing.assert_allclose(xdot[3:], [v_dot, w_dot])

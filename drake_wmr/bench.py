@@ -1,0 +1,73 @@
+"""Speed benchmark: real-time factors measured in one run on this machine.
+
+``drake-wmr bench`` prints, for the contact and the ideal plant:
+
+- plant only: the robot driven by a constant wheel torque (no controller);
+- closed loop: :func:`drake_wmr.simulation.simulate` of each controller on the
+  ``field`` scenario (logging and failure checks included: what a user runs);
+- their ratio, closed-loop RTF / plant-only RTF. The target on the contact
+  plant is ≥ 0.5: the three controllers together cost no more than the plant.
+
+Ratios measured in the same run are what hold on a noisy shared machine; the
+absolute figures depend on the machine and its load.
+"""
+
+import dataclasses
+import time
+
+import numpy as np
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ConstantVectorSource
+
+from drake_wmr.robot import add_robot
+from drake_wmr.scenario import load_scenario
+from drake_wmr.simulation import simulate
+
+
+def plant_only_rtf(robot_config, duration: float) -> float:
+    """Real-time factor of the robot alone under a constant torque."""
+    builder = DiagramBuilder()
+    robot = add_robot(builder, robot_config)
+    source = builder.AddSystem(ConstantVectorSource(np.array([0.3, 0.25])))
+    builder.Connect(source.get_output_port(), robot.wheel_torque)
+    # Read the robot's outputs as the closed loop does, so both pay for them.
+    diagram = builder.Build()
+    context = diagram.CreateDefaultContext()
+    robot.set_initial_state(context, [0.0, 0.0, 0.0], [0.5, 0.1])
+    simulator = Simulator(diagram, context)
+    simulator.Initialize()
+    start = time.perf_counter()
+    simulator.AdvanceTo(duration)
+    return duration / (time.perf_counter() - start)
+
+
+def closed_loop_rtf(scenario, controller: str, duration: float) -> tuple[float, str]:
+    """Real-time factor of simulate() for one controller, and the run's status."""
+    start = time.perf_counter()
+    result = simulate(scenario, controller, duration=duration, raise_on_failure=False)
+    simulated = float(result.t[-1]) if len(result.t) else 0.0
+    return simulated / (time.perf_counter() - start), result.status
+
+
+def run_bench(*, duration: float = 5.0, scenario: str = "field", out=print) -> dict:
+    """Measure and print; return {plant: {"plant_only": rtf, controller: rtf}}."""
+    base = load_scenario(scenario)
+    figures = {}
+    out(f"drake-wmr bench: {duration:g} s simulated per run, scenario {scenario}")
+    for plant in ("contact", "ideal"):
+        sc = base.with_plant(plant)
+        robot_config = dataclasses.replace(sc.robot)
+        plant_rtf = plant_only_rtf(robot_config, duration)
+        row = {"plant_only": plant_rtf}
+        out(f"{plant:8s} plant only               RTF {plant_rtf:7.2f}")
+        for controller in ("smc", "tsmc", "bel_tsmc"):
+            rtf, status = closed_loop_rtf(sc, controller, duration)
+            row[controller] = rtf
+            note = "" if status == "ok" else f"  (run {status})"
+            out(
+                f"{plant:8s} closed loop {controller:9s}     RTF {rtf:7.2f}   "
+                f"ratio to plant only {rtf / plant_rtf:5.2f}{note}"
+            )
+        figures[plant] = row
+    return figures

@@ -1,0 +1,204 @@
+"""The result of one closed-loop run: numpy arrays on one time base.
+
+A :class:`SimulationResult` is plain data (picklable, no Drake objects), so
+studies of many runs can ship results between processes. It saves to ``.npz``
+(everything, loadable again) and to ``.csv`` (one row per sample, for a
+spreadsheet); both are written to a temporary file first and renamed, so a
+crash never leaves a half-written file behind.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from dataclasses import dataclass, field
+
+import numpy as np
+
+#: Logged signals: name -> (width, unit, meaning). Order is the CSV's.
+SIGNALS: dict[str, tuple[int, str, str]] = {
+    "q": (3, "m, m, rad", "robot pose [x, y, θ] (θ continuous)"),
+    "q_r": (3, "m, m, rad", "reference pose [x_r, y_r, θ_r]"),
+    "V": (2, "m/s, rad/s", "robot velocity [v, w]"),
+    "V_d": (2, "m/s, rad/s", "kinematic-law command [v_d, w_d], eq. (16)"),
+    "pose_error": (3, "m, m, rad", "e_q = [e1, e2, e3] in the robot frame, eq. (15)"),
+    "e": (2, "m, rad", "integrated velocity error e = ∫(V_d − V) dt"),
+    "s": (2, "m/s, rad/s", "sliding variable, eq. (18)"),
+    "tau_bar": (2, "N, N m", "controller output τ̄ = [F, M]"),
+    "wheel_torque_demand": (2, "N m", "B̄⁻¹ τ̄ before the torque limit [τ_R, τ_L]"),
+    "wheel_torque": (2, "N m", "applied wheel torque after the limit [τ_R, τ_L]"),
+    "saturated": (1, "-", "1 while the torque limit was active"),
+    "wheel_slip": (2, "m/s", "rim minus ground speed per wheel [right, left]"),
+    "mo": (2, "N, N m", "BEL model output MO, eq. (1) (zero for SMC, TSMC)"),
+    "ec": (2, "N, N m", "BEL emotional cue EC, eq. (33) (zero for SMC, TSMC)"),
+    "G_A": (4, "-", "amygdala weights, channel-major"),
+    "G_OC": (4, "-", "orbitofrontal weights, channel-major"),
+    "chassis_height": (1, "m", "height of the axle midpoint above the floor"),
+    "chassis_tilt": (1, "rad", "angle between the chassis z axis and vertical"),
+}
+
+
+@dataclass
+class SimulationResult:
+    """One run: metadata plus arrays ``t`` (N,) and each of :data:`SIGNALS` (N, k).
+
+    ``status`` is ``"ok"`` or ``"failed"``; a failed run keeps the samples up
+    to the failure, and ``failure`` says what happened at ``failure_time``.
+    """
+
+    scenario: str
+    plant: str
+    controller: str
+    t: np.ndarray
+    signals: dict[str, np.ndarray]
+    status: str = "ok"
+    failure: str | None = None
+    failure_time: float | None = None
+    metadata: dict = field(default_factory=dict)
+
+    def __getattr__(self, name):
+        # Signals read as attributes: result.q, result.wheel_torque, ...
+        signals = self.__dict__.get("signals")
+        if signals is not None and name in signals:
+            return signals[name]
+        raise AttributeError(name)
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "ok"
+
+    @property
+    def label(self) -> str:
+        return f"{self.scenario}/{self.plant}/{self.controller}"
+
+    def as_mapping(self) -> dict[str, np.ndarray]:
+        """``{"t": t, **signals}``, the input of :func:`drake_wmr.metrics`."""
+        return {"t": self.t, **self.signals}
+
+    def save(self, path: str) -> str:
+        """Write ``path`` (.npz) atomically; return the path."""
+        header = {
+            "scenario": self.scenario,
+            "plant": self.plant,
+            "controller": self.controller,
+            "status": self.status,
+            "failure": self.failure,
+            "failure_time": self.failure_time,
+            "metadata": self.metadata,
+        }
+        arrays = {"t": self.t, **{f"signal_{k}": v for k, v in self.signals.items()}}
+        arrays["header"] = np.array(json.dumps(header))
+
+        def write(handle):
+            np.savez_compressed(handle, **arrays)
+
+        return atomic_write(path, write, binary=True)
+
+    @classmethod
+    def load(cls, path: str) -> SimulationResult:
+        with np.load(path, allow_pickle=False) as data:
+            header = json.loads(str(data["header"]))
+            signals = {
+                key[len("signal_") :]: data[key]
+                for key in data.files
+                if key.startswith("signal_")
+            }
+            t = data["t"]
+        return cls(t=t, signals=signals, **header)
+
+    def save_csv(self, path: str) -> str:
+        """Write one row per sample (t, then each signal's columns) atomically."""
+        columns = ["t"]
+        blocks = [self.t[:, None]]
+        for name, value in self.signals.items():
+            value = value.reshape(len(self.t), -1)
+            columns += (
+                [name]
+                if value.shape[1] == 1
+                else [f"{name}_{i}" for i in range(value.shape[1])]
+            )
+            blocks.append(value)
+        table = np.hstack(blocks) if len(self.t) else np.zeros((0, len(columns)))
+
+        def write(handle):
+            handle.write(",".join(columns) + "\n")
+            np.savetxt(handle, table, delimiter=",", fmt="%.9g")
+
+        return atomic_write(path, write, binary=False)
+
+
+def atomic_write(path: str, writer, *, binary: bool) -> str:
+    """Call ``writer(handle)`` on a temporary file beside ``path``, then rename."""
+    directory = os.path.dirname(os.path.abspath(path))
+    os.makedirs(directory, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(
+        dir=directory, prefix=f".{os.path.basename(path)}.", suffix=".tmp"
+    )
+    try:
+        with os.fdopen(fd, "wb" if binary else "w") as handle:
+            writer(handle)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    return path
+
+
+def empty_signals(n: int = 0) -> dict[str, np.ndarray]:
+    """All of :data:`SIGNALS` as zero arrays of ``n`` samples."""
+    return {
+        name: np.zeros((n, width)) if width > 1 else np.zeros(n)
+        for name, (width, _, _) in SIGNALS.items()
+    }
+
+
+def make_synthetic_result(
+    controller: str = "tsmc",
+    plant: str = "ideal",
+    scenario: str = "paper",
+    duration: float = 2.0,
+    dt: float = 0.01,
+) -> SimulationResult:
+    """A small, self-consistent fake run (a robot converging onto a circle).
+
+    For tests of plots, replays and reports that should not pay for a
+    simulation. Not a physical result: never report it.
+    """
+    t = np.arange(0.0, duration + 0.5 * dt, dt)
+    n = len(t)
+    signals = empty_signals(n)
+    theta = np.pi / 4 + t  # the paper's circle: v_r = 2, w_r = 1, radius 2
+    q_r = np.stack(
+        [
+            2 * (np.sin(theta) - np.sin(np.pi / 4)),
+            -2 * (np.cos(theta) - np.cos(np.pi / 4)),
+            theta,
+        ],
+        axis=1,
+    )
+    decay = np.exp(-3 * t)[:, None]
+    q = q_r + decay * np.array([1.0, 1.0, -np.pi / 12])
+    signals["q_r"] = q_r
+    signals["q"] = q
+    signals["V"] = np.tile([2.0, 1.0], (n, 1)) - decay * 1.5
+    signals["V_d"] = np.tile([2.0, 1.0], (n, 1))
+    signals["wheel_torque"] = np.stack(
+        [np.sin(5 * t) * decay[:, 0] + 0.3, np.cos(5 * t) * decay[:, 0] + 0.2], axis=1
+    )
+    signals["wheel_torque_demand"] = signals["wheel_torque"].copy()
+    signals["tau_bar"] = signals["wheel_torque"] @ np.array([[20, 5], [20, -5]])
+    signals["s"] = decay * np.array([1.0, -0.5])
+    signals["e"] = decay * np.array([0.2, 0.1])
+    signals["chassis_height"] = np.full(n, 0.05)
+    return SimulationResult(scenario, plant, controller, t, signals)
+
+
+__all__ = [
+    "SIGNALS",
+    "SimulationResult",
+    "atomic_write",
+    "empty_signals",
+    "make_synthetic_result",
+]

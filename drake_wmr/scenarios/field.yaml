@@ -1,0 +1,63 @@
+# The paper's comparison made physically feasible on the 10 kg contact robot
+# (rubber on concrete, mu = 1). Each change from the paper, and why:
+#
+# - Motor limit 2 N m per wheel, saturating by one common factor ("scale"):
+#   traction is mu m g r / 2 = 2.45 N m per wheel, so a 2 N m motor can never
+#   spin the wheels; scaling keeps the direction of tau_bar (clipping each
+#   wheel alone turns a forward command into a spin).
+# - Switching gains / 10 (SMC K_r = 6, TSMC rho = 6, BEL-TSMC rho0 = 5):
+#   rho = 60 alone asks (r/2)(rho + rho/R) = 7.5 N m per wheel, three times
+#   the traction. The ratio rho0 / rho of the paper is kept.
+# - Initial offset a quarter of the paper's: q(0) - q_r(0) = [0.25, 0.25,
+#   -pi/48] instead of [1, 1, -pi/12], so the robot can catch up within the
+#   traction it has.
+# - Anti-windup (conditional integration of e while saturated) for all three
+#   controllers: without it e winds up under the limit and nothing tracks.
+# - The singular term (alpha/beta) l |e|^(alpha/beta - 1) e_dot capped at
+#   10 m/s^2 (and rad/s^2) per channel: at e = 0 it asks for an acceleration
+#   no 2 N m motor gives (F = 80 N at most, 7.6 m/s^2).
+# - BEL's normalized step (divide by 1 + |SI|^2) and weights bounded to 50:
+#   the paper's raw LMS step diverges once |SI| grows past sqrt(2 / Gamma).
+# - EC uses the force held over the previous sample (ec_force_delay 1): the
+#   discrete contact plant steps at the controller's instants.
+name: field
+description: >-
+  The comparison made feasible on the 10 kg contact robot (mu = 1): 2 N m
+  motor limit (traction 2.45 N m) with direction-keeping saturation, switching
+  gains / 10, a quarter of the paper's initial offset, anti-windup, the
+  singular term capped at 10 m/s^2, BEL with a normalized, bounded step.
+  Same circle, disturbance and run length as the paper scenario.
+robot:
+  plant: contact
+  ideal:
+    mass_scale: 1.1
+    inertia_scale: 1.1
+    com_offset: 0.02
+    viscous_friction: [0.5, 0.1]
+initial:
+  q: [0.25, 0.25, 0.7199483164]
+  V: [0.5, 0.5]
+controllers:
+  torque_limit:
+    limit: 2.0
+    mode: scale
+  smc:
+    K_r: [6.0, 6.0]
+    anti_windup: true
+  tsmc:
+    rho: [6.0, 6.0]
+    anti_windup: true
+    singular_term_limit: 10.0
+  bel_tsmc:
+    rho: [5.0, 5.0]
+    anti_windup: true
+    singular_term_limit: 10.0
+  bel:
+    normalized_step: true
+    weight_bound: 50.0
+    ec_force_delay: 1
+disturbance:
+  kind: sinusoid
+  magnitude: [2.0, 0.5]
+  frequency: 0.5
+duration: 10.0

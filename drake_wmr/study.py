@@ -1,0 +1,480 @@
+"""The paper's study: run each controller on each scenario and plant, measure,
+plot, replay, and say plainly which of the paper's claims held.
+
+:func:`run_study` writes, under ``out``::
+
+    <scenario>/<plant>/<controller>.npz, .csv   results (atomic writes)
+    <scenario>/<plant>/figures/*.png            Figures 4-10 and more
+    <scenario>/<plant>/replay_<controller>.html one Meshcat replay per run
+    <scenario>/<plant>/replay_all.html          the three robots side by side
+    metrics.json                                every metric of every run
+    report.md                                   tables, figures, verdicts
+"""
+
+import json
+import math
+import os
+import time
+from collections.abc import Callable
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass, field
+
+from drake_wmr.metrics import compute_metrics
+from drake_wmr.results import SimulationResult, atomic_write
+from drake_wmr.scenario import Scenario, load_scenario
+from drake_wmr.simulation import simulate
+
+CONTROLLER_LABELS = {"smc": "SMC", "tsmc": "TSMC", "bel_tsmc": "BEL-TSMC"}
+
+#: Two values count as "about equal" when they differ by less than this share.
+SIMILAR = 0.25
+
+
+@dataclass
+class RunSummary:
+    """One run of the study: where its files are and what it measured."""
+
+    scenario: str
+    plant: str
+    controller: str
+    status: str
+    failure: str | None
+    failure_time: float | None
+    metrics: dict
+    files: dict = field(default_factory=dict)
+    wall_time_s: float = math.nan
+
+
+@dataclass
+class StudyResult:
+    """All runs of a study, the verdicts per (scenario, plant), the report path."""
+
+    runs: list[RunSummary]
+    verdicts: dict
+    out: str
+    report: str
+    wall_time_s: float
+
+
+def run_study(
+    scenarios: list[str | Scenario],
+    plants: list[str],
+    out: str,
+    *,
+    duration: float | None = None,
+    replay: bool = True,
+    jobs: int = 1,
+    progress: Callable[[str], None] | None = print,
+) -> StudyResult:
+    """Run every controller of every scenario on every plant; write all outputs.
+
+    Args:
+        scenarios: built-in names ("paper", "field"), YAML paths or Scenarios.
+        plants: any of "contact", "ideal".
+        out: output directory (created).
+        duration: override every scenario's run length [s].
+        replay: write Meshcat HTML replays.
+        jobs: simulations run in this many processes at once.
+        progress: called with one line per finished run (None: silent).
+    """
+    from drake_wmr.plots import plot_overview, plot_study
+
+    start = time.perf_counter()
+    loaded = [s if isinstance(s, Scenario) else load_scenario(s) for s in scenarios]
+    tasks = [
+        (scenario.with_plant(plant), controller, duration)
+        for scenario in loaded
+        for plant in plants
+        for controller in scenario.compare
+    ]
+    say = progress or (lambda line: None)
+    results: list[SimulationResult] = []
+    if jobs > 1 and len(tasks) > 1:
+        with ProcessPoolExecutor(max_workers=jobs) as pool:
+            for result in pool.map(_run_task, tasks):
+                say(_progress_line(result, len(results) + 1, len(tasks)))
+                results.append(result)
+    else:
+        for task in tasks:
+            result = _run_task(task)
+            say(_progress_line(result, len(results) + 1, len(tasks)))
+            results.append(result)
+
+    runs, verdicts = [], {}
+    for scenario in loaded:
+        for plant in plants:
+            group = [
+                r for r in results if r.scenario == scenario.name and r.plant == plant
+            ]
+            folder = os.path.join(out, scenario.name, plant)
+            gains = _surface_gains(scenario)
+            group_runs = []
+            for result in group:
+                files = {
+                    "npz": result.save(
+                        os.path.join(folder, f"{result.controller}.npz")
+                    ),
+                    "csv": result.save_csv(
+                        os.path.join(folder, f"{result.controller}.csv")
+                    ),
+                }
+                metrics = compute_metrics(
+                    result.as_mapping(), **gains[result.controller]
+                )
+                metrics["traction_limit_Nm"] = result.metadata.get("traction_limit_Nm")
+                metrics["torque_limit_Nm"] = result.metadata.get("torque_limit")
+                metrics["peak_torque_demand_Nm"] = _peak(
+                    result.signals["wheel_torque_demand"]
+                )
+                metrics["real_time_factor"] = result.metadata.get("real_time_factor")
+                group_runs.append(
+                    RunSummary(
+                        result.scenario,
+                        result.plant,
+                        result.controller,
+                        result.status,
+                        result.failure,
+                        result.failure_time,
+                        metrics,
+                        files,
+                        result.metadata.get("wall_time_s", math.nan),
+                    )
+                )
+            title = f"{scenario.name} scenario, {plant} plant"
+            figures = plot_study(
+                group, os.path.join(folder, "figures"), title_prefix=title
+            )
+            overview = plot_overview(
+                group, os.path.join(folder, "figures", "overview.png")
+            )
+            figures["overview"] = overview
+            for run in group_runs:
+                run.files["figures"] = figures
+            if replay:
+                from drake_wmr.replay import write_replay
+
+                for result, run in zip(group, group_runs, strict=True):
+                    run.files["replay"] = write_replay(
+                        [result],
+                        os.path.join(folder, f"replay_{result.controller}.html"),
+                    )
+                side_by_side = write_replay(
+                    group, os.path.join(folder, "replay_all.html")
+                )
+                for run in group_runs:
+                    run.files["replay_all"] = side_by_side
+            verdicts[f"{scenario.name}/{plant}"] = judge_claims(group_runs)
+            runs.extend(group_runs)
+
+    wall = time.perf_counter() - start
+    metrics_path = os.path.join(out, "metrics.json")
+    payload = {
+        "runs": [
+            {
+                "scenario": r.scenario,
+                "plant": r.plant,
+                "controller": r.controller,
+                "status": r.status,
+                "failure": r.failure,
+                "failure_time_s": r.failure_time,
+                "wall_time_s": r.wall_time_s,
+                "metrics": r.metrics,
+            }
+            for r in runs
+        ],
+        "verdicts": verdicts,
+    }
+    atomic_write(
+        metrics_path,
+        lambda handle: json.dump(_jsonable(payload), handle, indent=2),
+        binary=False,
+    )
+    report = write_report(runs, verdicts, loaded, out, wall)
+    return StudyResult(runs, verdicts, out, report, wall)
+
+
+def judge_claims(runs: list[RunSummary]) -> dict:
+    """The paper's claims checked on one (scenario, plant) group of runs.
+
+    Returns claim -> {"held": True | False | None, "why": text with numbers}.
+    ``None`` means the claim could not be judged (a run is missing or failed).
+
+    Claims (section 5 and the abstract):
+      finite_time: TSMC and BEL-TSMC bring the position error into the band
+          and keep it there (settling time exists) before the run ends.
+      chattering_order: chattering (total variation of the wheel torques per
+          second, over the steady part) is BEL-TSMC < TSMC < SMC.
+      bel_as_fast_as_tsmc: BEL-TSMC settles within 25 % of TSMC's time.
+      faster_than_smc: both terminal controllers settle before SMC.
+    """
+    by = {r.controller: r for r in runs}
+    verdicts = {}
+    failed = [r for r in runs if r.status != "ok"]
+    failed_note = (
+        "; ".join(
+            f"{CONTROLLER_LABELS.get(r.controller, r.controller)} failed at "
+            f"t = {r.failure_time:.2f} s ({r.failure})"
+            for r in failed
+        )
+        or None
+    )
+
+    def settle(kind):
+        run = by.get(kind)
+        if run is None or run.status != "ok":
+            return None
+        return run.metrics.get("settling_time_s")
+
+    def chatter(kind):
+        run = by.get(kind)
+        if run is None or run.status != "ok":
+            return None
+        values = run.metrics.get("tv_rate_Nm_per_s")
+        return None if values is None else sum(values) / len(values)
+
+    terminal = [k for k in ("tsmc", "bel_tsmc") if k in by]
+    if not terminal:
+        verdicts["finite_time"] = {"held": None, "why": "no terminal controller ran"}
+    else:
+        parts, held = [], True
+        for kind in terminal:
+            run = by[kind]
+            t_settle = settle(kind)
+            label = CONTROLLER_LABELS[kind]
+            if run.status != "ok":
+                held = False
+                parts.append(f"{label} failed at t = {run.failure_time:.2f} s")
+            elif t_settle is None:
+                held = False
+                final = run.metrics.get("final_error_m")
+                parts.append(
+                    f"{label} never stayed within the band (final {final:.3g} m)"
+                )
+            else:
+                parts.append(f"{label} within the band from t = {t_settle:.2f} s")
+        verdicts["finite_time"] = {"held": held, "why": "; ".join(parts)}
+
+    values = {k: chatter(k) for k in ("smc", "tsmc", "bel_tsmc")}
+    if any(v is None for v in values.values()):
+        verdicts["chattering_order"] = {
+            "held": None,
+            "why": failed_note or "a run is missing: cannot compare chattering",
+        }
+    else:
+        held = values["bel_tsmc"] < values["tsmc"] < values["smc"]
+        verdicts["chattering_order"] = {
+            "held": held,
+            "why": "torque total variation per second (mean of both wheels): "
+            + ", ".join(
+                f"{CONTROLLER_LABELS[k]} {v:.1f} N m/s" for k, v in values.items()
+            ),
+        }
+
+    t_bel, t_tsmc, t_smc = settle("bel_tsmc"), settle("tsmc"), settle("smc")
+    if t_bel is None or t_tsmc is None:
+        verdicts["bel_as_fast_as_tsmc"] = {
+            "held": None if failed_note else False,
+            "why": failed_note
+            or f"settling times: BEL-TSMC {_fmt(t_bel)}, TSMC {_fmt(t_tsmc)}",
+        }
+    else:
+        held = abs(t_bel - t_tsmc) <= SIMILAR * max(t_tsmc, 1e-9)
+        verdicts["bel_as_fast_as_tsmc"] = {
+            "held": held,
+            "why": f"settling times: BEL-TSMC {t_bel:.2f} s, TSMC {t_tsmc:.2f} s",
+        }
+    if t_bel is None or t_tsmc is None:
+        verdicts["faster_than_smc"] = {
+            "held": None if failed_note else False,
+            "why": failed_note or "a terminal controller did not settle",
+        }
+    else:
+        held = t_smc is None or (t_bel < t_smc and t_tsmc < t_smc)
+        verdicts["faster_than_smc"] = {
+            "held": held,
+            "why": f"settling times: SMC {_fmt(t_smc)}, TSMC {t_tsmc:.2f} s, "
+            f"BEL-TSMC {t_bel:.2f} s",
+        }
+    return verdicts
+
+
+CLAIM_TEXT = {
+    "finite_time": "TSMC and BEL-TSMC converge in finite time",
+    "chattering_order": "BEL-TSMC chatters less than TSMC, both less than SMC",
+    "bel_as_fast_as_tsmc": "BEL-TSMC converges about as fast as TSMC",
+    "faster_than_smc": "TSMC and BEL-TSMC converge faster than SMC",
+}
+
+
+def write_report(runs, verdicts, scenarios, out, wall) -> str:
+    """Write ``out/report.md``: metrics tables, verdicts, figures, failures."""
+    lines = [
+        "# drake-wmr study report",
+        "",
+        f"{len(runs)} runs in {wall:.1f} s. Every number below was measured in "
+        "this run; `metrics.json` has them all.",
+        "",
+    ]
+    descriptions = {s.name: s.description for s in scenarios}
+    groups = sorted({(r.scenario, r.plant) for r in runs}, key=lambda k: (k[0], k[1]))
+    for scenario, plant in groups:
+        group = [r for r in runs if r.scenario == scenario and r.plant == plant]
+        lines += [f"## {scenario} scenario on the {plant} plant", ""]
+        if descriptions.get(scenario):
+            lines += [descriptions[scenario], ""]
+        lines += [summary_table(group, markdown=True), ""]
+        lines += ["Claims of the paper:", ""]
+        for claim, verdict in verdicts[f"{scenario}/{plant}"].items():
+            mark = {True: "held", False: "did NOT hold", None: "not judged"}[
+                verdict["held"]
+            ]
+            lines.append(f"- **{CLAIM_TEXT[claim]}**: {mark}. {verdict['why']}.")
+        lines.append("")
+        failed = [r for r in group if r.status != "ok"]
+        for run in failed:
+            lines.append(
+                f"- {CONTROLLER_LABELS[run.controller]} **failed** at "
+                f"t = {run.failure_time:.3f} s: {run.failure}. Its plots show only "
+                "the valid part, marked."
+            )
+        if failed:
+            lines.append("")
+        figures = group[0].files.get("figures", {})
+        for name, path in figures.items():
+            rel = os.path.relpath(path, out)
+            lines.append(f"![{name}]({rel})")
+        if group[0].files.get("replay_all"):
+            rel = os.path.relpath(group[0].files["replay_all"], out)
+            lines += ["", f"Replay of the three robots side by side: [{rel}]({rel})"]
+        lines.append("")
+    path = os.path.join(out, "report.md")
+    atomic_write(path, lambda h: h.write("\n".join(lines) + "\n"), binary=False)
+    return path
+
+
+def summary_table(runs: list[RunSummary], *, markdown: bool = False) -> str:
+    """The metrics that matter, one row per run (Markdown or plain text)."""
+    header = [
+        "scenario",
+        "plant",
+        "controller",
+        "status",
+        "settle 1 cm [s]",
+        "RMS err [m]",
+        "final err [m]",
+        "peak τ [N m]",
+        "peak demand [N m]",
+        "TV [N m/s]",
+        "HF share",
+        "sat [s]",
+        "peak slip [m/s]",
+    ]
+    rows = []
+    for run in runs:
+        m = run.metrics
+        status = (
+            run.status if run.status == "ok" else f"failed {run.failure_time:.2f} s"
+        )
+        rows.append(
+            [
+                run.scenario,
+                run.plant,
+                CONTROLLER_LABELS.get(run.controller, run.controller),
+                status,
+                _fmt(m.get("settling_time_s")),
+                _fmt(m.get("rms_error_m"), "{:.3g}"),
+                _fmt(m.get("final_error_m"), "{:.3g}"),
+                _fmt(_max(m.get("peak_torque_Nm")), "{:.3g}"),
+                _fmt(m.get("peak_torque_demand_Nm"), "{:.3g}"),
+                _fmt(_mean(m.get("tv_rate_Nm_per_s")), "{:.3g}"),
+                _fmt(_mean(m.get("hf_power_share")), "{:.2f}"),
+                _fmt(m.get("time_saturated_s"), "{:.2f}"),
+                _fmt(m.get("peak_slip_m_s"), "{:.3g}"),
+            ]
+        )
+    if markdown:
+        out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+        out += ["| " + " | ".join(row) + " |" for row in rows]
+        return "\n".join(out)
+    widths = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(header)]
+    out = ["  ".join(h.ljust(w) for h, w in zip(header, widths, strict=True))]
+    out += [
+        "  ".join(c.ljust(w) for c, w in zip(row, widths, strict=True)) for row in rows
+    ]
+    return "\n".join(out)
+
+
+def _run_task(task) -> SimulationResult:
+    scenario, controller, duration = task
+    return simulate(scenario, controller, duration=duration, raise_on_failure=False)
+
+
+def _progress_line(result: SimulationResult, index: int, total: int) -> str:
+    end = result.t[-1] if len(result.t) else 0.0
+    status = (
+        "ok"
+        if result.ok
+        else f"FAILED at {result.failure_time:.2f} s: {result.failure}"
+    )
+    rtf = result.metadata.get("real_time_factor", math.nan)
+    return (
+        f"[{index}/{total}] {result.label}: {end:.2f} s simulated, "
+        f"{rtf:.1f}x real time, {status}"
+    )
+
+
+def _surface_gains(scenario: Scenario) -> dict:
+    """Per controller, the surface parameters the finite-time check needs."""
+    c = scenario.controllers
+    return {
+        "smc": {"l": list(c.smc.l), "alpha": 3, "beta": 5},
+        "tsmc": {"l": list(c.tsmc.l), "alpha": c.tsmc.alpha, "beta": c.tsmc.beta},
+        "bel_tsmc": {
+            "l": list(c.bel_tsmc.l),
+            "alpha": c.bel_tsmc.alpha,
+            "beta": c.bel_tsmc.beta,
+        },
+    }
+
+
+def _peak(values) -> float | None:
+    import numpy as np
+
+    return float(np.max(np.abs(values))) if len(values) else None
+
+
+def _max(values):
+    if values is None:
+        return None
+    values = [v for v in values if v is not None]
+    return max(values) if values else None
+
+
+def _mean(values):
+    if values is None:
+        return None
+    values = [v for v in values if v is not None and not math.isnan(v)]
+    return sum(values) / len(values) if values else None
+
+
+def _fmt(value, pattern: str = "{:.2f}") -> str:
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return "–"
+    return pattern.format(value)
+
+
+def _jsonable(value):
+    import numpy as np
+
+    if isinstance(value, dict):
+        return {str(k): _jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_jsonable(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return _jsonable(value.tolist())
+    if isinstance(value, (np.floating, float)):
+        value = float(value)
+        return value if math.isfinite(value) else None
+    if isinstance(value, np.integer):
+        return int(value)
+    return value

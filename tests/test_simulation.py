@@ -1,0 +1,118 @@
+"""Closed loops of a scenario: shapes, independent checks, failure handling."""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+from pydrake.systems.framework import DiagramBuilder
+
+from drake_wmr.scenario import FailureLimits, load_scenario
+from drake_wmr.simulation import (
+    SimulationFailure,
+    add_tracking_loop,
+    build_tracking_diagram,
+    simulate,
+)
+
+R, r = 0.25, 0.05
+
+
+@pytest.fixture(scope="module")
+def paper_ideal_tsmc():
+    scenario = load_scenario("paper").with_plant("ideal")
+    return simulate(scenario, "tsmc", duration=2.0)
+
+
+def test_one_time_base_and_initial_state(paper_ideal_tsmc):
+    result = paper_ideal_tsmc
+    n = len(result.t)
+    assert n == 2001  # 0 to 2 s every 1 ms
+    np.testing.assert_allclose(np.diff(result.t), 1e-3, atol=1e-9)
+    for name, value in result.signals.items():
+        assert value.shape[0] == n, name
+    np.testing.assert_allclose(result.q[0], [1.0, 1.0, math.pi / 6], atol=1e-12)
+    np.testing.assert_allclose(result.V[0], [0.5, 0.5], atol=1e-12)
+
+
+def test_reference_is_the_papers_circle(paper_ideal_tsmc):
+    t = paper_ideal_tsmc.t
+    theta = math.pi / 4 + t  # w_r = 1 rad/s
+    expected = np.stack(
+        [
+            2 * (np.sin(theta) - math.sin(math.pi / 4)),
+            -2 * (np.cos(theta) - math.cos(math.pi / 4)),
+            theta,
+        ],
+        axis=1,
+    )
+    np.testing.assert_allclose(paper_ideal_tsmc.q_r, expected, atol=1e-9)
+
+
+def test_wheel_torques_are_B_inverse_of_tau_bar(paper_ideal_tsmc):
+    F, M = paper_ideal_tsmc.tau_bar.T
+    expected = np.stack([0.5 * r * (F + M / R), 0.5 * r * (F - M / R)], axis=1)
+    np.testing.assert_allclose(paper_ideal_tsmc.wheel_torque_demand, expected)
+    # No torque limit in the paper scenario: applied = demanded.
+    np.testing.assert_allclose(paper_ideal_tsmc.wheel_torque, expected, atol=1e-9)
+    assert not np.any(paper_ideal_tsmc.saturated > 0.5)
+
+
+def test_tsmc_converges_on_the_ideal_plant(paper_ideal_tsmc):
+    error = np.hypot(*(paper_ideal_tsmc.q_r[:, :2] - paper_ideal_tsmc.q[:, :2]).T)
+    assert error[0] == pytest.approx(math.sqrt(2))
+    assert np.all(error[paper_ideal_tsmc.t >= 1.5] < 0.01)
+
+
+def test_contact_plant_paper_scenario_fails_clearly():
+    scenario = load_scenario("paper").with_plant("contact")
+    with pytest.raises(SimulationFailure) as caught:
+        simulate(scenario, "bel_tsmc", duration=1.0)
+    failure = caught.value
+    assert 0 < failure.time < 1.0
+    assert failure.signal in ("chassis_height", "chassis_tilt", "V", "q")
+    assert f"t = {failure.time:.3f} s" in str(failure)
+    result = failure.result
+    assert result.status == "failed" and result.failure == str(failure)
+    assert result.t[-1] <= failure.time + 1e-9
+    for value in result.signals.values():
+        assert np.all(np.isfinite(value))
+    # The demanded wheel torque is far beyond the traction of 2.45 N m.
+    assert np.max(np.abs(result.wheel_torque_demand)) > 10 * 2.45
+
+
+def test_failure_limits_stop_at_first_check():
+    scenario = load_scenario("paper").with_plant("ideal")
+    scenario = dataclasses.replace(
+        scenario, failure=FailureLimits(max_position_error=1.0)
+    )
+    result = simulate(scenario, "smc", duration=1.0, raise_on_failure=False)
+    # The initial position error is sqrt(2) m > 1 m: failed at t = 0.
+    assert result.status == "failed"
+    assert result.failure_time == 0.0
+    assert "position error 1.4 m exceeded 1 m" in result.failure
+    assert result.metadata["failure_signal"] == "q"
+
+
+def test_diagram_parts_are_named():
+    scenario = load_scenario("field")
+    diagram, loop, loggers = build_tracking_diagram(scenario, "bel_tsmc")
+    names = {s.get_name() for s in diagram.GetSystems()}
+    assert {"wmr_controller", "wmr_state", "wmr_disturbance"} <= names
+    controller = loop.controller
+    inner = {s.get_name() for s in controller.GetSystems()}
+    assert {"kinematic_law", "controller", "torque_map", "reference"} <= inner
+    assert {"mo", "ec", "G_A", "G_OC", "plant_state"} <= set(loggers)
+
+
+def test_two_loops_compose_in_one_builder():
+    scenario = load_scenario("paper").with_plant("ideal")
+    builder = DiagramBuilder()
+    first = add_tracking_loop(builder, scenario, "smc", name="first")
+    second = add_tracking_loop(builder, scenario, "tsmc", name="second")
+    diagram = builder.Build()
+    context = diagram.CreateDefaultContext()
+    first.set_initial_state(context)
+    second.set_initial_state(context)
+    q1 = first.signals["q"].Eval(first.robot.ideal_plant.GetMyContextFromRoot(context))
+    np.testing.assert_allclose(q1, scenario.initial.q)
