@@ -138,7 +138,7 @@ def _cmd_run(args) -> int:
 
 
 def _study(scenarios, plants, args) -> int:
-    from drake_wmr.study import CLAIM_TEXT, summary_table, run_study
+    from drake_wmr.study import CLAIM_TEXT, run_study, summary_table
 
     if args.jobs < 1:
         raise ValueError(f"--jobs must be at least 1, got --jobs={args.jobs}")

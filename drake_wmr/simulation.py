@@ -269,8 +269,8 @@ class _FailureChecker:
                 now,
                 "V",
                 (
-                    f"speed |v| = {abs(V[0]):.1f} m/s exceeded {limits.max_speed:g} m/s "
-                    f"at t = {now:.3f} s (runaway)"
+                    f"speed |v| = {abs(V[0]):.1f} m/s exceeded "
+                    f"{limits.max_speed:g} m/s at t = {now:.3f} s (runaway)"
                 ),
             )
         e = values.get("e")
@@ -301,8 +301,8 @@ class _FailureChecker:
                     now,
                     "chassis_height",
                     (
-                        f"the robot left the floor: axle {lift * 100:.1f} cm above rest "
-                        f"at t = {now:.3f} s"
+                        f"the robot left the floor: axle {lift * 100:.1f} cm "
+                        f"above rest at t = {now:.3f} s"
                     ),
                 )
         return None
