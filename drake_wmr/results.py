@@ -138,6 +138,10 @@ def atomic_write(path: str, writer, *, binary: bool) -> str:
     try:
         with os.fdopen(fd, "wb" if binary else "w") as handle:
             writer(handle)
+        # mkstemp makes the file private (0600); give it the usual mode.
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):

@@ -1,0 +1,632 @@
+"""PNG figures of a study: the paper's Figures 4-10 and what a reader also wants.
+
+:func:`plot_study` takes the runs of one scenario on one plant (normally SMC,
+TSMC and BEL-TSMC) and writes one PNG per figure, the controllers overlaid in
+the colours and labels of :data:`CONTROLLER_STYLE`:
+
+========================  ==================================================
+``fig04_xy_path``         X-Y path, reference dashed, start markers
+``fig05_x``, ``fig06_y``  x(t), y(t) with the reference
+``fig07_x_error``         x_r - x (world frame)
+``fig08_y_error``         y_r - y (world frame)
+``fig09_left_torque``     applied left wheel torque (demand faint if clipped)
+``fig10_right_torque``    applied right wheel torque (demand faint if clipped)
+``sliding_variables``     s_v and s_w, eq. (18)
+``bel_mo_vs_ec``          BEL model output MO against emotional cue EC
+                          (only if a BEL-TSMC run is present)
+``wheel_slip``            rim minus ground speed per wheel (noted "rolling
+                          enforced" for runs on the ideal plant)
+``position_error``        ||(x_r - x, y_r - y)||, log scale, with the band
+========================  ==================================================
+
+:func:`plot_overview` draws one compact figure (path, position error, wheel
+torques) for the README.
+
+Failed runs and garbage: every curve is drawn from the run's valid part only,
+the samples before the first non-finite value of ``t``, ``q``, ``q_r`` or
+the plotted signal (a failed run's arrays already end at the failure). A
+failed run gets "(failed)" in its label and an ``x`` at its last valid point,
+with a legend entry "<controller> failed at t = ... s: <reason>". A run marked
+``ok`` that still holds non-finite samples is cut the same way and its label
+says so, so that no plot is drawn from garbage and no failure is hidden.
+
+Figures use matplotlib's object API (``Figure`` + ``FigureCanvasAgg``), never
+pyplot's global state: plotting is headless, needs no backend set up, leaves
+no figure open, and threads or worker processes that each draw their own
+figures do not interfere through pyplot (matplotlib as a whole is not
+guaranteed thread-safe; for parallel studies prefer processes). Each file is
+written atomically (temporary file beside it, then renamed) with
+:func:`drake_wmr.results.atomic_write`.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import textwrap
+from collections.abc import Callable, Sequence
+
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+from drake_wmr.metrics import position_error, settling_time
+from drake_wmr.results import SimulationResult, atomic_write
+
+#: Controller kind -> matplotlib line style and legend label. Okabe-Ito
+#: colours, distinguishable with the common colour-vision deficiencies.
+CONTROLLER_STYLE: dict[str, dict[str, str]] = {
+    "smc": {"label": "SMC", "color": "#0072B2"},
+    "tsmc": {"label": "TSMC", "color": "#D55E00"},
+    "bel_tsmc": {"label": "BEL-TSMC", "color": "#009E73"},
+}
+
+#: Style of the reference trajectory.
+REFERENCE_STYLE = {"color": "black", "linestyle": "--", "linewidth": 1.2}
+
+#: Size of the study figures, inches, and their resolution, dots per inch.
+FIGSIZE = (8.0, 5.0)
+DPI = 120
+
+# Colours of controllers not in CONTROLLER_STYLE (user-defined kinds).
+_EXTRA_COLORS = ("#CC79A7", "#E69F00", "#56B4E9", "#F0E442", "#000000")
+# Line styles of repeated controller kinds (same kind on two plants, say).
+_REPEAT_LINESTYLES = ("-", "-.", ":")
+# Characters of a "small" legend label per inch of figure width (estimate),
+# and the width failure labels are wrapped to, characters.
+_LEGEND_CHARS_PER_INCH = 16
+_WRAP = 48
+# Longest failure reason shown in a legend, characters.
+_REASON_CHARS = 70
+# Errors below this are drawn at it on the log-scale position error, m.
+_LOG_FLOOR = 1e-6
+# The demand is drawn off scale when its peak exceeds the applied torque's
+# range by this factor, so the applied torque stays readable.
+_OFF_SCALE = 3.0
+
+
+def plot_study(
+    results: Sequence[SimulationResult],
+    out_dir: str,
+    *,
+    title_prefix: str = "",
+    band: float = 0.01,
+) -> dict[str, str]:
+    """Write the study's figures as PNG files into ``out_dir``.
+
+    Args:
+        results: the runs to overlay, normally SMC, TSMC and BEL-TSMC of one
+            scenario on one plant; failed runs included (see module doc).
+        out_dir: directory of the figures, created if missing.
+        title_prefix: text put before every figure title (for example
+            ``"paper / contact: "``).
+        band: position-error band drawn on ``position_error``, m (> 0).
+
+    Returns:
+        Figure name -> path of its PNG file (``<out_dir>/<name>.png``), in the
+        order of the table in the module docstring; ``bel_mo_vs_ec`` is
+        missing when no run is a BEL-TSMC run.
+    """
+    if not (isinstance(band, int | float) and math.isfinite(band) and band > 0):
+        raise ValueError(f"band must be a finite number > 0, got band={band!r}")
+    runs = _runs(results)
+    builders: dict[str, Callable[[], Figure | None]] = {
+        "fig04_xy_path": lambda: _xy_figure(runs),
+        "fig05_x": lambda: _coordinate_figure(runs, 0),
+        "fig06_y": lambda: _coordinate_figure(runs, 1),
+        "fig07_x_error": lambda: _coordinate_error_figure(runs, 0),
+        "fig08_y_error": lambda: _coordinate_error_figure(runs, 1),
+        "fig09_left_torque": lambda: _torque_figure(runs, _LEFT),
+        "fig10_right_torque": lambda: _torque_figure(runs, _RIGHT),
+        "sliding_variables": lambda: _sliding_figure(runs),
+        "bel_mo_vs_ec": lambda: _bel_figure(runs),
+        "wheel_slip": lambda: _slip_figure(runs),
+        "position_error": lambda: _position_error_figure(runs, band),
+    }
+    written = {}
+    for name, build in builders.items():
+        figure = build()
+        if figure is None:
+            continue
+        if title_prefix:
+            figure.suptitle(title_prefix + figure.get_suptitle())
+        written[name] = save_figure(figure, os.path.join(out_dir, f"{name}.png"))
+    return written
+
+
+def plot_overview(
+    results: Sequence[SimulationResult], path: str, *, title: str = ""
+) -> str:
+    """Write one compact figure (path, position error, wheel torques) to ``path``.
+
+    Left: the X-Y path with the reference; right, stacked on one time axis:
+    the position error (log scale, 1 cm band), right and left wheel torque.
+    Meant for the README. Returns ``path``.
+    """
+    return save_figure(make_overview_figure(results, title=title), path)
+
+
+def make_xy_figure(results: Sequence[SimulationResult]) -> Figure:
+    """The X-Y path figure (Figure 4) of ``results``, not saved."""
+    return _xy_figure(_runs(results))
+
+
+def make_overview_figure(
+    results: Sequence[SimulationResult], *, title: str = ""
+) -> Figure:
+    """The figure of :func:`plot_overview`, not saved."""
+    runs = _runs(results)
+    figure = _new_figure((12.0, 6.0))
+    grid = figure.add_gridspec(3, 2, width_ratios=(1.0, 1.3))
+    xy = figure.add_subplot(grid[:, 0])
+    _draw_xy(xy, runs)
+    _legend(figure, xy)
+    error = figure.add_subplot(grid[0, 1])
+    right = figure.add_subplot(grid[1, 1], sharex=error)
+    left = figure.add_subplot(grid[2, 1], sharex=error)
+    _draw_position_error(error, runs, 0.01)
+    for axes, wheel in ((right, _RIGHT), (left, _LEFT)):
+        _draw_torque(axes, runs, wheel, with_demand=False)
+    for axes in (error, right):
+        axes.tick_params(labelbottom=False)
+        axes.set_xlabel("")
+    figure.suptitle(title or "Trajectory tracking: SMC, TSMC, BEL-TSMC")
+    return figure
+
+
+def save_figure(figure: Figure, path: str) -> str:
+    """Write ``figure`` to ``path`` as PNG, atomically; return ``path``."""
+    if figure.canvas is None or not isinstance(figure.canvas, FigureCanvasAgg):
+        FigureCanvasAgg(figure)
+
+    def write(handle):
+        figure.savefig(handle, format="png", dpi=DPI)
+
+    return atomic_write(path, write, binary=True)
+
+
+# --- one run, prepared for plotting ------------------------------------------
+
+_RIGHT, _LEFT = 0, 1  # columns of wheel_torque and wheel_slip: [right, left]
+_WHEEL_NAME = {_RIGHT: "right", _LEFT: "left"}
+# Signals whose non-finite samples end every curve of a run.
+_CORE = ("q", "q_r")
+
+
+class _Run:
+    """A result with its style, label and valid-part bookkeeping."""
+
+    def __init__(self, result: SimulationResult, color: str, linestyle: str, name):
+        self.result = result
+        self.color = color
+        self.linestyle = linestyle
+        self.name = name  # controller label, e.g. "BEL-TSMC"
+        self.failed = result.status != "ok"
+
+    def signal(self, name: str) -> np.ndarray | None:
+        value = self.result.signals.get(name)
+        if value is None:
+            return None
+        value = np.asarray(value, dtype=float)
+        return value.reshape(len(value), -1)
+
+    def valid(self, *names: str) -> int:
+        """Number of leading samples where t, q, q_r and ``names`` are finite."""
+        t = np.asarray(self.result.t, dtype=float)
+        finite = np.isfinite(t)
+        for name in (*_CORE, *names):
+            value = self.signal(name)
+            if value is not None:
+                # A signal shorter than t is invalid where it has no samples.
+                m = min(len(value), len(t))
+                finite[m:] = False
+                finite[:m] &= np.isfinite(value[:m]).all(axis=1)
+        bad = np.flatnonzero(~finite)
+        return int(bad[0]) if bad.size else len(t)
+
+    def series(self, name: str, column: int) -> tuple[np.ndarray, np.ndarray]:
+        """(t, signal[:, column]) over the valid part; empty if not logged."""
+        value = self.signal(name)
+        if value is None:
+            return np.zeros(0), np.zeros(0)
+        n = self.valid(name)
+        return np.asarray(self.result.t[:n], dtype=float), value[:n, column]
+
+    @property
+    def cut(self) -> bool:
+        """True if the run holds non-finite samples (beyond its core signals)."""
+        return self.valid(*self.result.signals) < len(self.result.t)
+
+    @property
+    def label(self) -> str:
+        if self.failed:
+            return f"{self.name} (failed)"
+        if self.cut:
+            return f"{self.name} (non-finite samples cut)"
+        return self.name
+
+    def failure_label(self, t_last: float) -> str:
+        when = self.result.failure_time
+        when = t_last if when is None or not math.isfinite(when) else when
+        reason = (self.result.failure or "unknown reason").strip().splitlines()[0]
+        if len(reason) > _REASON_CHARS:
+            reason = reason[: _REASON_CHARS - 1] + "…"
+        text = f"{self.name} failed at t = {when:.3f} s: {reason}"
+        return textwrap.fill(text, _WRAP, subsequent_indent="  ")
+
+    def line(self, axes, x, y, *, label: bool | str = True, **style):
+        """Draw (x, y) in the run's style; mark the failure at the last point.
+
+        ``label``: True for the run's label, a string for that text, False for
+        no legend entry (of the line and of its failure marker).
+        """
+        kwargs = {"color": self.color, "linestyle": self.linestyle, "lw": 1.4}
+        kwargs.update(style)
+        text = self.label if label is True else (label or None)
+        axes.plot(x, y, label=text, **kwargs)
+        if self.failed:
+            end = (x[-1], y[-1]) if len(x) else None
+            self.mark_failure(axes, end, x[-1] if len(x) else 0.0, label=label)
+
+    def mark_failure(self, axes, point, t_last: float, *, label=True):
+        """An ``x`` at ``point`` (None: no valid sample, legend entry only)."""
+        axes.plot(
+            [] if point is None else [point[0]],
+            [] if point is None else [point[1]],
+            linestyle="none",
+            marker="x",
+            markersize=10,
+            markeredgewidth=2.5,
+            color=self.color,
+            label=self.failure_label(float(t_last)) if label is not False else None,
+            zorder=5,
+        )
+
+
+def _runs(results: Sequence[SimulationResult]) -> list[_Run]:
+    results = list(results)
+    if not results:
+        raise ValueError("results must hold at least one SimulationResult, got []")
+    counts: dict[str, int] = {}
+    extra = 0
+    runs = []
+    for result in results:
+        style = CONTROLLER_STYLE.get(result.controller)
+        if style is None:
+            color = _EXTRA_COLORS[extra % len(_EXTRA_COLORS)]
+            extra += 1
+            name = result.controller
+        else:
+            color, name = style["color"], style["label"]
+        seen = counts.get(result.controller, 0)
+        counts[result.controller] = seen + 1
+        repeated = sum(r.controller == result.controller for r in results) > 1
+        if repeated:
+            name = f"{name} [{result.scenario}/{result.plant}]"
+        linestyle = _REPEAT_LINESTYLES[seen % len(_REPEAT_LINESTYLES)]
+        runs.append(_Run(result, color, linestyle, name))
+    return runs
+
+
+def _reference_run(runs: list[_Run]) -> _Run:
+    """The run with the longest valid reference (failed runs end early)."""
+    return max(runs, key=lambda run: run.valid("q_r"))
+
+
+# --- figures -----------------------------------------------------------------
+
+
+def _new_figure(size=FIGSIZE) -> Figure:
+    figure = Figure(figsize=size, dpi=DPI, layout="constrained")
+    FigureCanvasAgg(figure)
+    return figure
+
+
+def _finish(axes, xlabel: str, ylabel: str):
+    axes.set_xlabel(xlabel)
+    axes.set_ylabel(ylabel)
+    axes.grid(True, alpha=0.35)
+
+
+def _legend(figure: Figure, axes):
+    """One legend of ``axes``' labelled artists, below the plots, off the data."""
+    handles, labels = axes.get_legend_handles_labels()
+    if not handles:
+        return
+    widest = max(len(line) for label in labels for line in label.splitlines())
+    fits = int(figure.get_figwidth() * _LEGEND_CHARS_PER_INCH) // (widest + 5)
+    columns = max(1, min(3, fits))
+    figure.legend(
+        handles, labels, loc="outside lower center", ncols=columns, fontsize="small"
+    )
+
+
+def _xy_figure(runs: list[_Run]) -> Figure:
+    figure = _new_figure((7.0, 6.5))
+    axes = figure.add_subplot()
+    _draw_xy(axes, runs)
+    _legend(figure, axes)
+    figure.suptitle("X-Y path (Fig. 4)")
+    return figure
+
+
+def _draw_xy(axes, runs: list[_Run]):
+    ref = _reference_run(runs)
+    n = ref.valid("q_r")
+    q_r = ref.signal("q_r")[:n]
+    axes.plot(q_r[:, 0], q_r[:, 1], label="reference", **REFERENCE_STYLE)
+    if n:
+        axes.plot(
+            q_r[0, 0],
+            q_r[0, 1],
+            marker="s",
+            color="black",
+            linestyle="none",
+            markersize=7,
+            label="reference start",
+        )
+    for run in runs:
+        n = run.valid("q")
+        q = run.signal("q")[:n]
+        t = run.result.t
+        axes.plot(
+            q[:, 0],
+            q[:, 1],
+            color=run.color,
+            linestyle=run.linestyle,
+            lw=1.4,
+            label=run.label,
+        )
+        if n:
+            axes.plot(
+                q[0, 0],
+                q[0, 1],
+                marker="o",
+                color=run.color,
+                linestyle="none",
+                markersize=7,
+                markerfacecolor="none",
+                markeredgewidth=2,
+            )
+        if run.failed:
+            end = (q[-1, 0], q[-1, 1]) if n else None
+            run.mark_failure(axes, end, t[n - 1] if n else 0.0)
+    axes.plot(
+        [],
+        [],
+        marker="o",
+        color="0.3",
+        linestyle="none",
+        markerfacecolor="none",
+        markeredgewidth=2,
+        label="robot start",
+    )
+    axes.set_aspect("equal", adjustable="box")
+    _finish(axes, "x [m]", "y [m]")
+
+
+_COORD = {0: "x", 1: "y"}
+
+
+def _coordinate_figure(runs: list[_Run], column: int) -> Figure:
+    c = _COORD[column]
+    figure = _new_figure()
+    axes = figure.add_subplot()
+    ref = _reference_run(runs)
+    t, value = ref.series("q_r", column)
+    axes.plot(t, value, label=f"reference {c}_r", **REFERENCE_STYLE)
+    for run in runs:
+        run.line(axes, *run.series("q", column))
+    _finish(axes, "t [s]", f"{c} [m]")
+    _legend(figure, axes)
+    figure.suptitle(f"{c}(t) (Fig. {5 + column})")
+    return figure
+
+
+def _coordinate_error_figure(runs: list[_Run], column: int) -> Figure:
+    c = _COORD[column]
+    figure = _new_figure()
+    axes = figure.add_subplot()
+    axes.axhline(0.0, color="0.5", lw=0.8)
+    for run in runs:
+        n = run.valid()
+        t = run.result.t[:n]
+        error = run.signal("q_r")[:n, column] - run.signal("q")[:n, column]
+        run.line(axes, t, error)
+    _finish(axes, "t [s]", f"{c}_r − {c} [m]")
+    _legend(figure, axes)
+    figure.suptitle(f"{c} error in the world frame (Fig. {7 + column})")
+    return figure
+
+
+def _torque_figure(runs: list[_Run], wheel: int) -> Figure:
+    figure = _new_figure()
+    axes = figure.add_subplot()
+    _draw_torque(axes, runs, wheel, with_demand=True)
+    _legend(figure, axes)
+    number = 9 if wheel == _LEFT else 10
+    figure.suptitle(f"{_WHEEL_NAME[wheel].capitalize()} wheel torque (Fig. {number})")
+    return figure
+
+
+def _draw_torque(axes, runs: list[_Run], wheel: int, *, with_demand: bool):
+    """Applied torque; demand faint where clipped; torque limits as lines."""
+    applied_range = [0.0, 0.0]
+    demand_peak = 0.0
+    demands = []
+    for run in runs:
+        t, applied = run.series("wheel_torque", wheel)
+        run.line(axes, t, applied)
+        if len(applied):
+            applied_range = [
+                min(applied_range[0], applied.min()),
+                max(applied_range[1], applied.max()),
+            ]
+        if with_demand and run.signal("wheel_torque_demand") is not None:
+            n = run.valid("wheel_torque", "wheel_torque_demand")
+            demand = run.signal("wheel_torque_demand")[:n, wheel]
+            if n and not np.allclose(demand, run.signal("wheel_torque")[:n, wheel]):
+                demands.append((run, run.result.t[:n], demand))
+                demand_peak = max(demand_peak, float(np.abs(demand).max()))
+    limits = sorted({lim for run in runs if (lim := _torque_limit(run, wheel))})
+    for i, limit in enumerate(limits):
+        applied_range = [min(applied_range[0], -limit), max(applied_range[1], limit)]
+        label = f"torque limit ±{limit:g} N·m"
+        for sign in (1, -1):
+            axes.axhline(
+                sign * limit,
+                color="0.35",
+                linestyle=":",
+                lw=1.2,
+                label=label if sign == 1 else None,
+                zorder=1 + i,
+            )
+    span = max(abs(applied_range[0]), abs(applied_range[1]))
+    off_scale = span > 0 and demand_peak > _OFF_SCALE * span
+    for run, t, demand in demands:
+        label = f"{run.name} demanded"
+        if off_scale:
+            label += f" (peak {float(np.abs(demand).max()):.3g} N·m, off scale)"
+        axes.plot(t, demand, color=run.color, lw=0.8, alpha=0.35, label=label)
+    if off_scale:
+        low, high = applied_range
+        margin = 0.15 * (high - low) or 1.0
+        axes.set_ylim(low - margin, high + margin)
+    _finish(axes, "t [s]", f"τ_{_WHEEL_NAME[wheel][0].upper()} [N·m]")
+
+
+def _torque_limit(run: _Run, wheel: int) -> float | None:
+    limit = run.result.metadata.get("torque_limit")
+    if limit is None:
+        return None
+    if isinstance(limit, list | tuple | np.ndarray):
+        limit = limit[wheel] if len(limit) > 1 else limit[0]
+    limit = float(limit)
+    return abs(limit) if math.isfinite(limit) and limit != 0 else None
+
+
+def _sliding_figure(runs: list[_Run]) -> Figure:
+    figure = _new_figure((8.0, 6.0))
+    top = figure.add_subplot(2, 1, 1)
+    bottom = figure.add_subplot(2, 1, 2, sharex=top)
+    for column, (axes, unit) in enumerate(((top, "m/s"), (bottom, "rad/s"))):
+        axes.axhline(0.0, color="0.5", lw=0.8)
+        for run in runs:
+            run.line(axes, *run.series("s", column), label=column == 0)
+        channel = "v" if column == 0 else "w"
+        _finish(axes, "t [s]", f"s_{channel} [{unit}]")
+    top.set_xlabel("")
+    _legend(figure, top)
+    figure.suptitle("Sliding variables s = [s_v, s_w] (eq. 18)")
+    return figure
+
+
+def _bel_figure(runs: list[_Run]) -> Figure | None:
+    bel = [run for run in runs if run.result.controller == "bel_tsmc"]
+    if not bel:
+        return None
+    figure = _new_figure((8.0, 6.0))
+    top = figure.add_subplot(2, 1, 1)
+    bottom = figure.add_subplot(2, 1, 2, sharex=top)
+    for column, (axes, unit) in enumerate(((top, "N"), (bottom, "N·m"))):
+        for run in bel:
+            n = run.valid("mo", "ec")
+            t = run.result.t[:n]
+            ec, mo = run.signal("ec")[:n, column], run.signal("mo")[:n, column]
+            axes.plot(
+                t,
+                ec,
+                color=run.color,
+                lw=0.8,
+                alpha=0.4,
+                label=f"EC (eq. 33) {run.label}" if column == 0 else None,
+            )
+            mo_label = f"MO (eq. 1) {run.label}" if column == 0 else False
+            run.line(axes, t, mo, label=mo_label, lw=1.6)
+        channel = "force channel v" if column == 0 else "moment channel w"
+        _finish(axes, "t [s]", f"{channel} [{unit}]")
+    top.set_xlabel("")
+    _legend(figure, top)
+    figure.suptitle("BEL: model output MO against emotional cue EC")
+    return figure
+
+
+def _slip_figure(runs: list[_Run]) -> Figure:
+    figure = _new_figure((8.0, 6.0))
+    top = figure.add_subplot(2, 1, 1)
+    bottom = figure.add_subplot(2, 1, 2, sharex=top)
+    for axes, wheel in ((top, _RIGHT), (bottom, _LEFT)):
+        for run in runs:
+            run.line(axes, *run.series("wheel_slip", wheel), label=wheel == _RIGHT)
+        _finish(axes, "t [s]", f"{_WHEEL_NAME[wheel]} slip [m/s]")
+    ideal = sorted({run.name for run in runs if run.result.plant == "ideal"})
+    if ideal:
+        note = "ideal plant: rolling enforced, slip ≡ 0"
+        if len(ideal) < len(runs):
+            note += f" ({', '.join(ideal)})"
+        top.text(
+            0.02,
+            0.95,
+            note,
+            transform=top.transAxes,
+            va="top",
+            fontsize="small",
+            bbox={"facecolor": "white", "edgecolor": "0.7", "alpha": 0.9},
+        )
+    top.set_xlabel("")
+    _legend(figure, top)
+    figure.suptitle("Wheel slip: rim speed minus ground speed")
+    return figure
+
+
+def _position_error_figure(runs: list[_Run], band: float) -> Figure:
+    figure = _new_figure()
+    axes = figure.add_subplot()
+    _draw_position_error(axes, runs, band)
+    _legend(figure, axes)
+    axes.set_title(
+        "dashed vertical: time the error enters and stays in the band",
+        fontsize="small",
+    )
+    figure.suptitle("Position error ‖(x_r − x, y_r − y)‖")
+    return figure
+
+
+def _draw_position_error(axes, runs: list[_Run], band: float):
+    """Errors on a log axis, the band shaded below its line, settling times.
+
+    Errors below 1 µm (exact zeros included) are drawn at 1 µm.
+    """
+    axes.axhline(
+        band, color="0.35", linestyle=":", lw=1.2, label=f"{band * 100:g} cm band"
+    )
+    bottom = band / 10
+    for run in runs:
+        n = run.valid()
+        t = run.result.t[:n]
+        error = position_error(t, run.signal("q")[:n], run.signal("q_r")[:n])
+        error = np.maximum(error, _LOG_FLOOR)
+        run.line(axes, t, error)
+        if n:
+            bottom = min(bottom, float(error.min()) / 2)
+        settled = settling_time(t, error, band) if n and not run.failed else None
+        if settled is not None and settled > t[0]:
+            axes.axvline(settled, color=run.color, lw=0.8, linestyle="--", alpha=0.7)
+    axes.set_yscale("log")
+    bottom = max(bottom, _LOG_FLOOR / 2)
+    axes.axhspan(bottom, band, color="0.85", alpha=0.6, lw=0, zorder=0)
+    axes.set_ylim(bottom=bottom)
+    _finish(axes, "t [s]", "position error [m] (log)")
+
+
+__all__ = [
+    "CONTROLLER_STYLE",
+    "DPI",
+    "FIGSIZE",
+    "REFERENCE_STYLE",
+    "make_overview_figure",
+    "make_xy_figure",
+    "plot_overview",
+    "plot_study",
+    "save_figure",
+]

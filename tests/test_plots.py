@@ -1,0 +1,331 @@
+"""Tests of drake_wmr.plots on synthetic results (no simulation)."""
+
+import os
+
+import matplotlib.image
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
+
+from drake_wmr import plots
+from drake_wmr.results import SimulationResult, make_synthetic_result
+
+CONTROLLERS = ("smc", "tsmc", "bel_tsmc")
+LABELS = {"smc": "SMC", "tsmc": "TSMC", "bel_tsmc": "BEL-TSMC"}
+STUDY_FIGURES = (
+    "fig04_xy_path",
+    "fig05_x",
+    "fig06_y",
+    "fig07_x_error",
+    "fig08_y_error",
+    "fig09_left_torque",
+    "fig10_right_torque",
+    "sliding_variables",
+    "bel_mo_vs_ec",
+    "wheel_slip",
+    "position_error",
+)
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+REASON = "chassis tilt 0.9 rad > 0.5 rad: robot tipped over"
+
+
+def three_runs(**kwargs):
+    return [make_synthetic_result(controller=c, **kwargs) for c in CONTROLLERS]
+
+
+def truncated(result, n, *, status="failed", failure=REASON):
+    """``result`` cut to its first ``n`` samples, marked as failed there."""
+    return SimulationResult(
+        result.scenario,
+        result.plant,
+        result.controller,
+        result.t[:n].copy(),
+        {k: v[:n].copy() for k, v in result.signals.items()},
+        status=status,
+        failure=failure if status == "failed" else None,
+        failure_time=float(result.t[n - 1]) if status == "failed" else None,
+        metadata=dict(result.metadata),
+    )
+
+
+def lines_labelled(figure, label):
+    return [
+        line
+        for axes in figure.axes
+        for line in axes.get_lines()
+        if line.get_label() == label
+    ]
+
+
+def failure_markers(figure):
+    return [
+        line
+        for axes in figure.axes
+        for line in axes.get_lines()
+        if line.get_marker() == "x"
+    ]
+
+
+def legend_texts(figure):
+    return [text.get_text() for legend in figure.legends for text in legend.texts]
+
+
+def assert_png(path, width, height):
+    with open(path, "rb") as handle:
+        assert handle.read(8) == PNG_SIGNATURE
+    image = matplotlib.image.imread(path)
+    assert image.shape[:2] == (height, width)
+    # Not a blank canvas: some pixels differ from the background.
+    assert image[..., :3].std() > 0.01
+
+
+@pytest.fixture(scope="module")
+def study(tmp_path_factory):
+    out_dir = tmp_path_factory.mktemp("figures")
+    results = three_runs()
+    results[1] = truncated(results[1], 120)
+    written = plots.plot_study(results, str(out_dir), title_prefix="paper / ideal: ")
+    return out_dir, written
+
+
+def test_plot_study_writes_every_figure(study):
+    out_dir, written = study
+    assert list(written) == list(STUDY_FIGURES)
+    for name, path in written.items():
+        assert path == os.path.join(str(out_dir), f"{name}.png")
+    # Atomic writes leave no temporary files behind.
+    assert sorted(os.listdir(out_dir)) == sorted(f"{n}.png" for n in STUDY_FIGURES)
+
+
+@pytest.mark.parametrize("name", STUDY_FIGURES)
+def test_study_figures_are_valid_png_of_the_expected_size(study, name):
+    _, written = study
+    width, height = (7.0, 6.5) if name == "fig04_xy_path" else plots.FIGSIZE
+    if name in ("sliding_variables", "bel_mo_vs_ec", "wheel_slip"):
+        height = 6.0
+    assert_png(written[name], round(width * 120), round(height * 120))
+
+
+def test_plot_overview_writes_a_png_and_no_pyplot_figure(tmp_path):
+    path = str(tmp_path / "overview.png")
+    assert plots.plot_overview(three_runs(), path, title="demo") == path
+    assert_png(path, 12 * 120, 6 * 120)
+    assert plt.get_fignums() == []
+
+
+def test_study_leaves_no_pyplot_figure_open(study):
+    assert plt.get_fignums() == []
+
+
+def test_bel_figure_is_skipped_without_a_bel_run():
+    runs = plots._runs(three_runs()[:2])
+    assert plots._bel_figure(runs) is None
+
+
+def test_xy_figure_holds_the_paths_the_reference_and_the_starts():
+    results = three_runs()
+    figure = plots.make_xy_figure(results)
+    (axes,) = figure.axes
+    assert axes.get_aspect() == 1.0
+    assert axes.get_xlabel() == "x [m]" and axes.get_ylabel() == "y [m]"
+    (reference,) = lines_labelled(figure, "reference")
+    np.testing.assert_array_equal(reference.get_xdata(), results[0].q_r[:, 0])
+    np.testing.assert_array_equal(reference.get_ydata(), results[0].q_r[:, 1])
+    assert reference.get_linestyle() == "--"
+    (ref_start,) = lines_labelled(figure, "reference start")
+    assert (ref_start.get_xdata()[0], ref_start.get_ydata()[0]) == (0.0, 0.0)
+    for result in results:
+        label = LABELS[result.controller]
+        (path,) = lines_labelled(figure, label)
+        np.testing.assert_array_equal(path.get_xdata(), result.q[:, 0])
+        np.testing.assert_array_equal(path.get_ydata(), result.q[:, 1])
+        assert path.get_color() == plots.CONTROLLER_STYLE[result.controller]["color"]
+        # The synthetic robot starts 1 m off the reference in x and y.
+        starts = [
+            line
+            for line in axes.get_lines()
+            if line.get_marker() == "o" and line.get_color() == path.get_color()
+        ]
+        assert len(starts) == 1
+        assert starts[0].get_xdata()[0] == pytest.approx(1.0)
+        assert starts[0].get_ydata()[0] == pytest.approx(1.0)
+    assert failure_markers(figure) == []
+    assert set(legend_texts(figure)) >= {"SMC", "TSMC", "BEL-TSMC", "reference"}
+
+
+def test_controller_styles_are_distinct_and_labelled():
+    assert set(plots.CONTROLLER_STYLE) == set(CONTROLLERS)
+    assert {s["label"] for s in plots.CONTROLLER_STYLE.values()} == set(LABELS.values())
+    assert len({s["color"] for s in plots.CONTROLLER_STYLE.values()}) == 3
+
+
+def test_failed_run_is_marked_at_its_last_valid_point():
+    results = three_runs()
+    results[1] = truncated(results[1], 120)  # t = 0 ... 1.19 s
+    q = results[1].q
+    figure = plots.make_xy_figure(results)
+    (path,) = lines_labelled(figure, "TSMC (failed)")
+    assert len(path.get_xdata()) == 120
+    (marker,) = failure_markers(figure)
+    assert marker.get_xdata()[0] == q[119, 0]
+    assert marker.get_ydata()[0] == q[119, 1]
+    assert marker.get_color() == plots.CONTROLLER_STYLE["tsmc"]["color"]
+    assert "TSMC failed at t = 1.190 s" in marker.get_label()
+    assert "tipped" in marker.get_label()
+    assert any("failed at t = 1.190 s" in text for text in legend_texts(figure))
+    assert lines_labelled(figure, "TSMC") == []
+
+    # On a time plot the marker sits at (t, value) of the last valid sample.
+    figure = plots._coordinate_error_figure(plots._runs(results), 0)
+    (marker,) = failure_markers(figure)
+    assert marker.get_xdata()[0] == pytest.approx(1.19)
+    assert marker.get_ydata()[0] == results[1].q_r[119, 0] - q[119, 0]
+
+
+def test_failed_run_without_valid_samples_is_still_reported():
+    results = three_runs()
+    results[2] = truncated(results[2], 1)
+    results[2].signals["q"][:] = np.nan
+    figure = plots.make_xy_figure(results)
+    (path,) = lines_labelled(figure, "BEL-TSMC (failed)")
+    assert len(path.get_xdata()) == 0
+    (marker,) = failure_markers(figure)
+    assert len(marker.get_xdata()) == 0
+    assert "BEL-TSMC failed at t = 0.000 s" in marker.get_label()
+
+
+@pytest.mark.parametrize(
+    "status, label",
+    [("failed", "TSMC (failed)"), ("ok", "TSMC (non-finite samples cut)")],
+)
+def test_non_finite_tail_is_cut_from_every_figure(status, label):
+    results = three_runs()
+    results[1] = truncated(results[1], 180, status=status)
+    results[1].signals["q"][150:] = np.nan
+    results[1].signals["wheel_torque"][150:, 0] = np.inf
+    runs = plots._runs(results)
+    figures = [
+        plots._xy_figure(runs),
+        plots._coordinate_figure(runs, 0),
+        plots._coordinate_error_figure(runs, 1),
+        plots._torque_figure(runs, plots._RIGHT),
+        plots._sliding_figure(runs),
+        plots._position_error_figure(runs, 0.01),
+    ]
+    for figure in figures:
+        cut = lines_labelled(figure, label)
+        assert cut, figure.get_suptitle()
+        for line in cut:
+            assert len(line.get_xdata()) == 150
+        for axes in figure.axes:
+            for line in axes.get_lines():
+                assert np.isfinite(np.asarray(line.get_xydata(), dtype=float)).all()
+    markers = failure_markers(figures[1])
+    assert len(markers) == (1 if status == "failed" else 0)
+    if markers:
+        # Marked at the last finite sample (t = 1.49 s), labelled with the
+        # reported failure time.
+        assert markers[0].get_xdata()[0] == pytest.approx(1.49)
+        assert "failed at t = 1.790 s" in markers[0].get_label()
+
+
+def test_torque_figures_show_applied_torque_of_the_right_wheel():
+    results = three_runs()
+    runs = plots._runs(results)
+    for wheel, column in ((plots._RIGHT, 0), (plots._LEFT, 1)):
+        figure = plots._torque_figure(runs, wheel)
+        for result in results:
+            (line,) = lines_labelled(figure, LABELS[result.controller])
+            np.testing.assert_array_equal(
+                line.get_ydata(), result.wheel_torque[:, column]
+            )
+        # Demand equals applied and no limit is set: neither is drawn.
+        texts = legend_texts(figure)
+        assert not any("demanded" in t or "limit" in t for t in texts)
+
+
+def test_saturated_torque_shows_demand_faintly_and_the_limit():
+    results = three_runs()
+    limit = 0.5
+    for result in results:
+        demand = 4.0 * result.wheel_torque
+        result.signals["wheel_torque_demand"] = demand
+        result.signals["wheel_torque"] = np.clip(demand, -limit, limit)
+        result.metadata["torque_limit"] = limit
+    figure = plots._torque_figure(plots._runs(results), plots._LEFT)
+    (axes,) = figure.axes
+    (demand,) = [
+        line
+        for line in axes.get_lines()
+        if line.get_label().startswith("TSMC demanded")
+    ]
+    np.testing.assert_array_equal(
+        demand.get_ydata(), 4.0 * make_synthetic_result("tsmc").wheel_torque[:, 1]
+    )
+    assert demand.get_alpha() < 0.5
+    limit_lines = [
+        line
+        for line in axes.get_lines()
+        if line.get_linestyle() == ":" and len(set(line.get_ydata())) == 1
+    ]
+    assert sorted(line.get_ydata()[0] for line in limit_lines) == [-limit, limit]
+    assert "torque limit ±0.5 N·m" in legend_texts(figure)
+    # Peak demand 4 x 1.2 = 4.8 N m is > 3 x the 0.5 N m range: off scale, and
+    # the axis shows the applied torque and the limits with a margin.
+    assert "off scale" in demand.get_label()
+    low, high = axes.get_ylim()
+    assert low == pytest.approx(-0.65) and high == pytest.approx(0.65)
+
+
+def test_position_error_is_the_planar_distance_on_a_log_axis():
+    results = three_runs()
+    figure = plots._position_error_figure(plots._runs(results), 0.01)
+    (axes,) = figure.axes
+    assert axes.get_yscale() == "log"
+    for result in results:
+        (line,) = lines_labelled(figure, LABELS[result.controller])
+        dx = result.q_r[:, 0] - result.q[:, 0]
+        dy = result.q_r[:, 1] - result.q[:, 1]
+        np.testing.assert_allclose(line.get_ydata(), np.sqrt(dx**2 + dy**2))
+    (band,) = lines_labelled(figure, "1 cm band")
+    assert list(band.get_ydata()) == [0.01, 0.01]
+
+
+@pytest.mark.parametrize("plant, noted", [("ideal", True), ("contact", False)])
+def test_wheel_slip_notes_rolling_enforced_on_the_ideal_plant(plant, noted):
+    results = three_runs(plant=plant)
+    figure = plots._slip_figure(plots._runs(results))
+    texts = [text.get_text() for axes in figure.axes for text in axes.texts]
+    assert any("rolling enforced" in text for text in texts) == noted
+
+
+def test_bel_figure_draws_mo_and_ec_of_the_bel_run():
+    results = three_runs()
+    bel = results[2]
+    bel.signals["mo"] = 0.5 * bel.tau_bar
+    bel.signals["ec"] = bel.tau_bar
+    figure = plots._bel_figure(plots._runs(results))
+    (mo,) = lines_labelled(figure, "MO (eq. 1) BEL-TSMC")
+    (ec,) = lines_labelled(figure, "EC (eq. 33) BEL-TSMC")
+    np.testing.assert_array_equal(mo.get_ydata(), 0.5 * bel.tau_bar[:, 0])
+    np.testing.assert_array_equal(ec.get_ydata(), bel.tau_bar[:, 0])
+    # Only the BEL run is drawn: two lines (MO, EC) per channel.
+    assert [len(axes.get_lines()) for axes in figure.axes] == [2, 2]
+
+
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        ({"band": 0.0}, "band must be a finite number > 0, got band=0.0"),
+        ({"band": float("nan")}, "band must be a finite number > 0"),
+    ],
+)
+def test_plot_study_rejects_a_bad_band(tmp_path, kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        plots.plot_study(three_runs(), str(tmp_path), **kwargs)
+    assert os.listdir(tmp_path) == []
+
+
+def test_plot_study_rejects_no_results(tmp_path):
+    with pytest.raises(ValueError, match="at least one SimulationResult"):
+        plots.plot_study([], str(tmp_path))
