@@ -1,0 +1,65 @@
+"""Results save and load; files are written atomically."""
+
+import os
+
+import numpy as np
+import pytest
+
+from drake_wmr.results import (
+    SIGNALS,
+    SimulationResult,
+    atomic_write,
+    make_synthetic_result,
+)
+
+
+def test_npz_round_trip(tmp_path):
+    result = make_synthetic_result("bel_tsmc", duration=0.5)
+    result.status, result.failure, result.failure_time = "failed", "it tipped", 0.42
+    result.metadata["torque_limit"] = 2.0
+    path = result.save(str(tmp_path / "run.npz"))
+    loaded = SimulationResult.load(path)
+    assert (loaded.scenario, loaded.plant, loaded.controller) == (
+        "paper",
+        "ideal",
+        "bel_tsmc",
+    )
+    assert (loaded.status, loaded.failure, loaded.failure_time) == (
+        "failed",
+        "it tipped",
+        0.42,
+    )
+    assert loaded.metadata == {"torque_limit": 2.0}
+    np.testing.assert_array_equal(loaded.t, result.t)
+    for name in SIGNALS:
+        np.testing.assert_array_equal(getattr(loaded, name), result.signals[name])
+
+
+def test_csv_has_one_row_per_sample(tmp_path):
+    result = make_synthetic_result(duration=0.2, dt=0.1)
+    path = result.save_csv(str(tmp_path / "run.csv"))
+    with open(path) as handle:
+        lines = handle.read().splitlines()
+    header = lines[0].split(",")
+    assert header[:4] == ["t", "q_0", "q_1", "q_2"]
+    assert "saturated" in header  # one column, no index
+    assert len(header) == 1 + sum(width for width, _, _ in SIGNALS.values())
+    assert len(lines) == 1 + len(result.t)
+    table = np.loadtxt(path, delimiter=",", skiprows=1)
+    np.testing.assert_allclose(table[:, 0], result.t)
+    np.testing.assert_allclose(table[:, 1:4], result.q, rtol=1e-8)
+    assert oct(os.stat(path).st_mode & 0o777) != oct(0o600)
+
+
+def test_failed_write_leaves_nothing_behind(tmp_path):
+    target = tmp_path / "out.txt"
+    target.write_text("old")
+
+    def broken(handle):
+        handle.write("half")
+        raise OSError("disk full")
+
+    with pytest.raises(OSError, match="disk full"):
+        atomic_write(str(target), broken, binary=False)
+    assert target.read_text() == "old"
+    assert os.listdir(tmp_path) == ["out.txt"]
