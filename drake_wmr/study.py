@@ -389,7 +389,7 @@ def summary_table(runs: list[RunSummary], *, markdown: bool = False) -> str:
                 _fmt(_mean(m.get("tv_rate_Nm_per_s")), "{:.3g}"),
                 _fmt(_mean(m.get("hf_power_share")), "{:.2f}"),
                 _fmt(m.get("time_saturated_s"), "{:.2f}"),
-                _fmt(m.get("peak_slip_m_s"), "{:.3g}"),
+                _fmt(_max(m.get("peak_slip_m_s")), "{:.3g}"),
             ]
         )
     if markdown:
