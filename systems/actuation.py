@@ -1,0 +1,204 @@
+"""From the generalized force τ̄ = [F, M] to wheel torques τ = [τ_R, τ_L], with limits.
+
+The input map of the reduced model (NOTES "Robot"): τ̄ = B̄ τ with
+
+    B̄ = (1/r) [[1, 1], [R, −R]],   so   τ_R = (r/2)(F + M/R),  τ_L = (r/2)(F − M/R),
+
+r the wheel radius [m], R half the wheel separation [m], right wheel first.
+
+A per-wheel torque limit (a motor's, default none) is applied in one of two
+ways:
+
+* ``"clip"``: each wheel on its own, ``τ_i → clip(τ_i, −limit, limit)``. This
+  is what a naive driver does; it changes the direction of τ̄ (clipping one
+  wheel of a forward-and-turn command turns it into more of a spin).
+* ``"scale"`` (default): both torques times one factor
+  ``k = min(1, limit / max_i |τ_i|)``, which keeps the direction of τ (and so
+  of τ̄ = B̄ τ) and only shortens it.
+"""
+
+import dataclasses
+
+import numpy as np
+from pydrake.systems.framework import LeafSystem
+
+from drake_wmr.validation import fail, require, require_choice, require_positive
+
+SATURATION_MODES = ("clip", "scale")
+
+
+@dataclasses.dataclass
+class TorqueLimitConfig:
+    """Per-wheel torque limit and how it is applied."""
+
+    # Largest |wheel torque| per wheel, N·m; None = unlimited (the paper).
+    limit: float | None = None
+    # "clip" each wheel on its own, or "scale" both by one factor (keeps the
+    # direction of τ̄).
+    mode: str = "scale"
+
+    def __post_init__(self):
+        self.validate()
+
+    def validate(self):
+        if self.limit is not None:
+            require_positive("limit", self.limit)
+        require_choice("mode", self.mode, SATURATION_MODES)
+
+
+def input_matrix(r, R):
+    """B̄ = (1/r) [[1, 1], [R, −R]] of τ̄ = B̄ τ, τ = [τ_R, τ_L] (NOTES "Robot")."""
+    return np.array([[1.0, 1.0], [R, -R]]) / r
+
+
+def wheel_torques(tau_bar, r, R):
+    """τ = B̄⁻¹ τ̄: ``τ_R = (r/2)(F + M/R)``, ``τ_L = (r/2)(F − M/R)``.
+
+    ``tau_bar`` is [F, M] or an array of shape (..., 2); returns [τ_R, τ_L].
+    """
+    tau_bar = np.asarray(tau_bar, dtype=float)
+    force = tau_bar[..., 0]
+    moment = tau_bar[..., 1]
+    return np.stack(
+        [0.5 * r * (force + moment / R), 0.5 * r * (force - moment / R)], axis=-1
+    )
+
+
+def saturate(tau, limit, mode="scale"):
+    """Limit wheel torques ``tau`` (shape (2,) or (..., 2)) to ``|τ_i| <= limit``.
+
+    ``mode="clip"`` clips each wheel on its own; ``mode="scale"`` multiplies
+    both by ``min(1, limit / max_i |τ_i|)`` (keeps τ_R/τ_L). ``limit=None``
+    returns the torques unchanged.
+    """
+    tau = np.asarray(tau, dtype=float)
+    if limit is None:
+        return tau.copy()
+    if mode == "clip":
+        return np.clip(tau, -limit, limit)
+    if mode == "scale":
+        peak = np.max(np.abs(tau), axis=-1, keepdims=True)
+        factor = np.where(peak > limit, limit / np.where(peak > 0, peak, 1.0), 1.0)
+        return tau * factor
+    fail("mode", mode, f"be one of {', '.join(SATURATION_MODES)}")
+
+
+class WheelTorqueMap(LeafSystem):
+    """Maps τ̄ = [F, M] to wheel torques τ = B̄⁻¹ τ̄ and applies a torque limit.
+
+    Stateless, direct feedthrough (scalar closed-form 2x2 algebra).
+
+    Input ports:
+        tau_bar (2): generalized force [F, M], [N, N·m].
+    Output ports:
+        wheel_torque (2): applied wheel torques [τ_R, τ_L], N·m (limited).
+        saturated (1): 1.0 when the limit changed the torques (some
+            |B̄⁻¹ τ̄|_i > limit), else 0.0. Feed it to the controllers'
+            ``saturated`` input for anti-windup.
+        applied_tau_bar (2): B̄ τ_applied, the generalized force the robot
+            actually gets, [N, N·m] (for anti-windup and BEL's EC, eq. 33).
+    Parameters:
+        B: the 2x2 input matrix B̄ (from the plant's nominal model, e.g.
+            :func:`input_matrix`), invertible.
+        limit: per-wheel torque limit [N·m], None = unlimited.
+        mode: "scale" (default, keeps the direction of τ̄) or "clip".
+    """
+
+    def __init__(self, B, limit: float | None = None, mode: str = "scale"):
+        super().__init__()
+        config = TorqueLimitConfig(limit=limit, mode=mode)
+        try:
+            B = np.array(B, dtype=float)
+        except (TypeError, ValueError):
+            fail("B", B, "be an invertible 2x2 matrix")
+        require(
+            B.shape == (2, 2) and bool(np.all(np.isfinite(B))),
+            "B",
+            B.tolist() if B.ndim else B,
+            "be an invertible 2x2 matrix",
+        )
+        det = float(B[0, 0] * B[1, 1] - B[0, 1] * B[1, 0])
+        require(
+            abs(det) > 1e-12 * max(1.0, float(np.max(np.abs(B)))) ** 2,
+            "B",
+            B.tolist(),
+            "be an invertible 2x2 matrix",
+        )
+        self._B = B.copy()
+        self._limit = config.limit
+        self._mode = config.mode
+        self._tau_bar = self.DeclareVectorInputPort(name="tau_bar", size=2)
+        wheel_torque, saturated, applied_tau_bar = _make_calcs(
+            B, config.limit, config.mode, self._tau_bar.Eval
+        )
+        self._wheel_torque_out = self.DeclareVectorOutputPort(
+            "wheel_torque", 2, wheel_torque
+        )
+        self._saturated_out = self.DeclareVectorOutputPort("saturated", 1, saturated)
+        self._applied_tau_bar_out = self.DeclareVectorOutputPort(
+            "applied_tau_bar", 2, applied_tau_bar
+        )
+
+    def get_tau_bar_input_port(self):
+        return self._tau_bar
+
+    def get_wheel_torque_output_port(self):
+        return self._wheel_torque_out
+
+    def get_saturated_output_port(self):
+        return self._saturated_out
+
+    def get_applied_tau_bar_output_port(self):
+        return self._applied_tau_bar_out
+
+    def input_matrix(self):
+        """A copy of B̄."""
+        return self._B.copy()
+
+    def torque_limit(self):
+        """The limit configuration, a :class:`TorqueLimitConfig`."""
+        return TorqueLimitConfig(limit=self._limit, mode=self._mode)
+
+
+def _make_calcs(B, limit, mode, eval_tau_bar):
+    """Output callbacks on floats (closures: no LeafSystem attribute lookups)."""
+    b00, b01, b10, b11 = (float(x) for x in B.ravel())
+    det = b00 * b11 - b01 * b10
+    i00, i01, i10, i11 = b11 / det, -b01 / det, -b10 / det, b00 / det
+    limited = limit is not None
+    limit = float(limit) if limited else 0.0
+    scale = mode == "scale"
+
+    def applied(context):
+        """(τ_R, τ_L, saturated) for the current input."""
+        f, m = eval_tau_bar(context).tolist()
+        t0 = i00 * f + i01 * m
+        t1 = i10 * f + i11 * m
+        if not limited:
+            return t0, t1, False
+        peak = abs(t0) if abs(t0) > abs(t1) else abs(t1)
+        if peak <= limit:
+            return t0, t1, False
+        if scale:
+            k = limit / peak
+            return t0 * k, t1 * k, True
+        t0 = limit if t0 > limit else (-limit if t0 < -limit else t0)
+        t1 = limit if t1 > limit else (-limit if t1 < -limit else t1)
+        return t0, t1, True
+
+    def wheel_torque(context, output):
+        t0, t1, _ = applied(context)
+        x = output.get_mutable_value()
+        x[0] = t0
+        x[1] = t1
+
+    def saturated(context, output):
+        output.get_mutable_value()[0] = 1.0 if applied(context)[2] else 0.0
+
+    def applied_tau_bar(context, output):
+        t0, t1, _ = applied(context)
+        x = output.get_mutable_value()
+        x[0] = b00 * t0 + b01 * t1
+        x[1] = b10 * t0 + b11 * t1
+
+    return wheel_torque, saturated, applied_tau_bar

@@ -1,0 +1,788 @@
+"""Sliding-mode velocity controllers: the SMC baseline and the TSMC of eq. (18)-(21).
+
+Both controllers act on the integrated velocity error of NOTES item 3,
+
+    e = ∫ (V_d − V) dt,   ė = V_d − V,   ë = V̇_d − V̇,
+
+per channel [v, w] (e in [m, rad], ė in [m/s, rad/s]), and output the
+generalized force τ̄ = [F, M] in [N, N·m] for the nominal model
+M̄0 V̇ + C̄0 V = τ̄ (eq. 13 without κ). All gains are diagonal matrices, given
+as their two diagonal entries [v channel, w channel].
+
+Laws (pure numpy functions below, one per equation):
+
+* Odd real power (NOTES item 4): ``odd_power(x, a, b) = sign(x) |x|^(a/b)``.
+* SMC (the paper's baseline; it prints the surface, not the law):
+  ``s = ė + l e`` and ``τ̄ = M̄0 (V̇_d + l ė) + C̄0 V + K_r sgn(s)``.
+* TSMC, eq. (18)-(21): ``s = ė + l e^(α/β)``, ``τ̄ = τ̄0 + τ̄_s`` with
+  ``τ̄0 = M̄0 (V̇_d + K_p s + (α/β) l |e|^(α/β−1) ė) + C̄0 V`` (eq. 20; eq. 29
+  of BEL-TSMC is the same with C̄0 = 0) and ``τ̄_s = ρ sgn(s)`` (eq. 21/30) or
+  the smoothed eq. (41).
+* Optional nonsingular surface (Feng, Yu, Man 2002), not in the paper:
+  ``s = e + l^(−β/α) ė^(β/α)``, see :func:`nonsingular_surface`.
+
+The singular term. ``(α/β) l e^(α/β−1) ė`` is the time derivative of
+``l e^(α/β)``; with α, β odd, ``e^(α/β−1) = |e|^(α/β−1)`` (α − β is even), which
+is infinite at e = 0, and e(0) = 0 while ė(0) ≠ 0. It is bounded in two ways
+(:func:`terminal_singular_term`):
+
+1. ``|e|`` is floored at ``singularity_epsilon`` (default 1e-3 m or rad), so
+   the term is at most ``(α/β) l ε^(α/β−1) |ė|`` = 47.5 |ė| 1/s with the
+   paper's l = 5, α = 3, β = 5. The floor also keeps the sampled loop stable:
+   this term is a feedback gain on ė, and with period h it must stay well
+   below 2/h (at the default, 47.5 · 1e-3 = 0.05).
+2. Optionally the whole term is saturated per channel at
+   ``singular_term_limit`` (acceleration units, m/s² and rad/s²). The default
+   is None (no cap): the floor alone is the smallest change to the paper's law
+   (the paper-exact term is unbounded), so the ``paper`` scenario keeps it. A
+   physically feasible scenario should set a cap (e.g. 50): the floored term
+   alone still asks for a first command of about −180 N·m per wheel
+   (NOTES, last section).
+
+On the sliding surface s = 0 the term is the exact derivative and |e| > ε for
+all but the last instants, so the finite-time result of eq. (34)/(40) is kept:
+each channel reaches e = 0 at ``t_s = β / (l (β − α)) |e(t0)|^(1 − α/β)``
+(:func:`terminal_convergence_time`).
+
+Digital implementation. Each controller is a LeafSystem with a periodic
+discrete update at ``control_period`` (default 1 ms). Discrete state (four
+groups of two, all held outputs, zero-order hold): e_k, ė_k, s_k, τ̄_k. At the
+sample t_{k+1} the integrator first advances by forward Euler,
+``e_{k+1} = e_k + h ė_k`` (h the period), then ``ė_{k+1} = V_d − V`` from the
+sampled inputs, ``s_{k+1}`` and ``τ̄_{k+1}`` from the law. This is the same
+sequence as "at t_k use e_k, then integrate", with the integration step done
+at the start of the next sample so that the held output ``e`` is the one used
+in ``s`` and ``τ̄``. At the first sample e = ``initial_e`` (the integrator
+state starts at ``initial_e`` and ė at 0).
+
+Anti-windup (not in the paper, off by default): conditional integration. When
+``anti_windup`` is on and the optional input ``saturated`` (from
+``WheelTorqueMap``) is above 0.5 at a sample, the integration step
+``e_k → e_{k+1}`` is skipped. That input is read at t_{k+1} and reflects τ̄_k,
+the command held over the step being integrated. Left unconnected it counts
+as 0 (never saturated).
+"""
+
+import dataclasses
+import math
+from dataclasses import field
+
+import numpy as np
+from pydrake.systems.framework import LeafSystem
+
+from drake_wmr.validation import (
+    fail,
+    require,
+    require_choice,
+    require_positive,
+    require_vector,
+)
+
+SWITCHING_LAWS = ("sign", "smoothed")
+SLIDING_SURFACES = ("terminal", "nonsingular")
+
+
+# ---------------------------------------------------------------------------
+# Configuration
+# ---------------------------------------------------------------------------
+
+
+@dataclasses.dataclass
+class SmcGains:
+    """Gains of the SMC baseline (linear surface s = ė + l e), paper section 5."""
+
+    # Surface slope l, diagonal entries [v, w], 1/s.
+    l: list[float] = field(default_factory=lambda: [5.0, 5.0])  # noqa: E741
+    # Switching gain K_r, diagonal entries [v, w], N and N·m.
+    K_r: list[float] = field(default_factory=lambda: [60.0, 60.0])
+    # Sample period of the digital controller, s.
+    control_period: float = 1e-3
+    # Conditional integration of e while the applied torque is saturated (not
+    # in the paper; needs the `saturated` input connected).
+    anti_windup: bool = False
+    # Integrated velocity error e at t = 0, [m, rad] (NOTES item 3: zero).
+    initial_e: list[float] = field(default_factory=lambda: [0.0, 0.0])
+
+    def __post_init__(self):
+        self.validate()
+
+    def validate(self):
+        _require_positive_pair("l", self.l)
+        _require_positive_pair("K_r", self.K_r)
+        require_positive("control_period", self.control_period)
+        _require_bool("anti_windup", self.anti_windup)
+        require_vector("initial_e", self.initial_e, 2)
+
+
+@dataclasses.dataclass
+class TsmcGains:
+    """Gains of the terminal sliding mode controller, eq. (18)-(21), (41).
+
+    The defaults are the paper's TSMC (section 5). BEL-TSMC uses the same
+    class with ``rho = [50, 50]`` (its ρ0) and ``switching = "smoothed"``.
+    """
+
+    # Surface gain l, diagonal entries [v, w]; l e^(α/β) is a velocity.
+    l: list[float] = field(default_factory=lambda: [5.0, 5.0])  # noqa: E741
+    # Reaching gain K_p, diagonal entries [v, w], 1/s (eq. 20).
+    K_p: list[float] = field(default_factory=lambda: [4.0, 4.0])
+    # Switching gain ρ (ρ0 of eq. 30/41), per channel [v, w], N and N·m; the
+    # smoothed term (41) is multiplied by it element-wise (the paper's scalar
+    # ρ0 when both entries are equal).
+    rho: list[float] = field(default_factory=lambda: [60.0, 60.0])
+    # Numerator α of the surface exponent α/β: a positive odd integer < β.
+    alpha: int = 3
+    # Denominator β of the surface exponent α/β: a positive odd integer.
+    beta: int = 5
+    # Switching term: "sign" (eq. 21/30) or "smoothed" (eq. 41).
+    switching: str = "sign"
+    # Boundary η of the smoothed switching term (41), in units of ‖M̄0⁻ᵀ s‖
+    # (s is a velocity on the terminal surface, [m, rad] on the nonsingular).
+    eta: float = 0.01
+    # Sliding surface: "terminal" (eq. 18, the paper) or "nonsingular"
+    # (Feng, Yu, Man 2002; needs β < 2α; same sliding dynamics).
+    surface: str = "terminal"
+    # Floor ε on |e| in the singular term (α/β) l |e|^(α/β−1) ė, [m, rad].
+    singularity_epsilon: float = 1e-3
+    # Optional cap on that term per channel, m/s² and rad/s²; None = no cap.
+    singular_term_limit: float | None = None
+    # Sample period of the digital controller, s.
+    control_period: float = 1e-3
+    # Conditional integration of e while the applied torque is saturated (not
+    # in the paper; needs the `saturated` input connected).
+    anti_windup: bool = False
+    # Integrated velocity error e at t = 0, [m, rad] (NOTES item 3: zero).
+    initial_e: list[float] = field(default_factory=lambda: [0.0, 0.0])
+
+    def __post_init__(self):
+        self.validate()
+
+    def validate(self):
+        _require_positive_pair("l", self.l)
+        _require_positive_pair("K_p", self.K_p)
+        _require_positive_pair("rho", self.rho)
+        require(
+            _is_int(self.beta) and self.beta > 0 and self.beta % 2 == 1,
+            "beta",
+            self.beta,
+            "be a positive odd integer",
+        )
+        require(
+            _is_int(self.alpha) and self.alpha > 0,
+            "alpha",
+            self.alpha,
+            "be a positive integer",
+        )
+        require(
+            self.alpha % 2 == 1 and self.alpha < self.beta,
+            "alpha",
+            self.alpha,
+            "be odd and smaller than beta",
+        )
+        require_choice("switching", self.switching, SWITCHING_LAWS)
+        require_positive("eta", self.eta)
+        require_choice("surface", self.surface, SLIDING_SURFACES)
+        if self.surface == "nonsingular":
+            require(
+                self.beta < 2 * self.alpha,
+                "beta",
+                self.beta,
+                "be smaller than 2*alpha for the nonsingular surface "
+                f"(1 < beta/alpha < 2, alpha={self.alpha})",
+            )
+        require_positive("singularity_epsilon", self.singularity_epsilon)
+        if self.singular_term_limit is not None:
+            require_positive("singular_term_limit", self.singular_term_limit)
+        require_positive("control_period", self.control_period)
+        _require_bool("anti_windup", self.anti_windup)
+        require_vector("initial_e", self.initial_e, 2)
+
+
+# ---------------------------------------------------------------------------
+# Laws (pure, numpy-friendly: vectors of shape (2,) or (..., 2); diagonal
+# gains as their diagonal entries; M0, C0 as 2x2 arrays)
+# ---------------------------------------------------------------------------
+
+
+def odd_power(x, alpha, beta):
+    """Real odd power ``sign(x) |x|^(α/β)``, element-wise (NOTES item 4).
+
+    With α and β odd this is the real branch of x^(α/β) used in eq. (18),
+    (20), (34): odd in x, e.g. 32^(3/5) = 8 and (−32)^(3/5) = −8.
+    """
+    x = np.asarray(x, dtype=float)
+    return np.sign(x) * np.abs(x) ** (alpha / beta)
+
+
+def linear_surface(e, e_dot, l):  # noqa: E741
+    """Linear sliding variable of the SMC baseline, ``s = ė + l e`` (NOTES item 5)."""
+    return np.asarray(e_dot, dtype=float) + np.asarray(l, dtype=float) * e
+
+
+def sliding_mode_control(e, e_dot, V_d_dot, V, M0, l, K_r, C0=None):  # noqa: E741
+    """SMC law ``τ̄ = M̄0 (V̇_d + l ė) + C̄0 V + K_r sgn(s)``, s = ė + l e.
+
+    The paper names this baseline (K_r = 60 I, l = 5 I) but does not print its
+    law; this is our reading, derived like eq. (20): with s = ė + l e,
+    ṡ = ë + l ė = V̇_d − V̇ + l ė. Substituting the nominal model
+    V̇ = M̄0⁻¹ (τ̄ − C̄0 V) and this τ̄ gives ṡ = −M̄0⁻¹ K_r sgn(s), so s reaches
+    zero in finite time, after which e decays as e^(−l t).
+    """
+    s = linear_surface(e, e_dot, l)
+    acceleration = np.asarray(V_d_dot, dtype=float) + np.asarray(l, float) * e_dot
+    return _nominal_force(acceleration, V, M0, C0) + np.asarray(K_r, float) * np.sign(s)
+
+
+def terminal_surface(e, e_dot, l, alpha, beta):  # noqa: E741
+    """Terminal sliding variable, eq. (18): ``s = ė + l e^(α/β)`` (odd root)."""
+    return np.asarray(e_dot, dtype=float) + np.asarray(l, dtype=float) * odd_power(
+        e, alpha, beta
+    )
+
+
+def terminal_singular_term(e, e_dot, l, alpha, beta, epsilon=1e-3, limit=None):  # noqa: E741
+    """The singular term ``(α/β) l e^(α/β−1) ė`` of eq. (20)/(29), bounded.
+
+    ``e^(α/β−1)`` is ``|e|^(α/β−1)`` (α − β is even), evaluated with ``|e|``
+    floored at ``epsilon``; the result is then clipped to ``[−limit, limit]``
+    per channel unless ``limit`` is None. Units: acceleration.
+    """
+    magnitude = np.maximum(np.abs(np.asarray(e, dtype=float)), epsilon)
+    term = (alpha / beta) * np.asarray(l, float) * magnitude ** (alpha / beta - 1.0)
+    term = term * e_dot
+    if limit is not None:
+        term = np.clip(term, -limit, limit)
+    return term
+
+
+def terminal_equivalent_control(
+    e,
+    e_dot,
+    V_d_dot,
+    V,
+    M0,
+    l,  # noqa: E741
+    K_p,
+    alpha,
+    beta,
+    C0=None,
+    epsilon=1e-3,
+    limit=None,
+):
+    """Equivalent control τ̄0 of eq. (20) (eq. 29 when C0 is None).
+
+    ``τ̄0 = M̄0 (V̇_d + K_p s + (α/β) l e^(α/β−1) ė) + C̄0 V`` with s of eq. (18)
+    and the singular term bounded by :func:`terminal_singular_term`.
+    """
+    s = terminal_surface(e, e_dot, l, alpha, beta)
+    acceleration = (
+        np.asarray(V_d_dot, dtype=float)
+        + np.asarray(K_p, float) * s
+        + terminal_singular_term(e, e_dot, l, alpha, beta, epsilon, limit)
+    )
+    return _nominal_force(acceleration, V, M0, C0)
+
+
+def nonsingular_surface(e, e_dot, l, alpha, beta):  # noqa: E741
+    """Nonsingular terminal surface ``s = e + (1/γ) ė^(β/α)``, γ = l^(β/α).
+
+    Feng, Yu, Man (2002), with their p/q = β/α (1 < β/α < 2). Not in the paper.
+    On s = 0 it gives ė = −l e^(α/β), exactly the sliding dynamics of eq. (18),
+    so the convergence time (34) is the same; its equivalent control has no
+    negative power of e. Here s is in units of e [m, rad].
+    """
+    gamma = np.asarray(l, dtype=float) ** (beta / alpha)
+    return np.asarray(e, dtype=float) + odd_power(e_dot, beta, alpha) / gamma
+
+
+def nonsingular_equivalent_control(
+    e,
+    e_dot,
+    V_d_dot,
+    V,
+    M0,
+    l,  # noqa: E741
+    K_p,
+    alpha,
+    beta,
+    C0=None,
+):
+    """Equivalent control of the nonsingular surface (Feng, Yu, Man 2002).
+
+    ``τ̄0 = M̄0 (V̇_d + K_p s + γ (α/β) ė^(2 − β/α)) + C̄0 V``, γ = l^(β/α).
+    Derivation: ṡ = ė + (β/(αγ)) |ė|^(β/α−1) ë; the nominal model with
+    τ̄ = τ̄0 + τ̄_s gives ë = −γ (α/β) ė^(2−β/α) − K_p s − M̄0⁻¹ τ̄_s, and the
+    first part cancels ė, leaving ṡ = (β/(αγ)) |ė|^(β/α−1) (−K_p s − M̄0⁻¹ τ̄_s).
+    """
+    gamma = np.asarray(l, dtype=float) ** (beta / alpha)
+    s = nonsingular_surface(e, e_dot, l, alpha, beta)
+    acceleration = (
+        np.asarray(V_d_dot, dtype=float)
+        + np.asarray(K_p, float) * s
+        + gamma * (alpha / beta) * odd_power(e_dot, 2 * alpha - beta, alpha)
+    )
+    return _nominal_force(acceleration, V, M0, C0)
+
+
+def sign_switching(s, rho):
+    """Switching term ``τ̄_s = ρ sgn(s)``, element-wise, eq. (21) and (30)."""
+    return np.asarray(rho, dtype=float) * np.sign(s)
+
+
+def smoothed_switching(s, M0, rho0, eta):
+    """Smoothed switching term, eq. (41), read as NOTES item 8.
+
+    ``u = M̄0⁻ᵀ s``, ``τ̄_s = ρ0 u ‖s‖ ‖M̄0⁻¹‖ / max(‖u‖, η)²`` with ‖M̄0⁻¹‖ the
+    spectral norm. ``rho0`` is the paper's scalar ρ0 or a per-channel pair
+    (then it multiplies element-wise, i.e. diag(ρ0)). Continuous in s,
+    including across ‖u‖ = η; for ‖u‖ ≥ η its size is ρ0 ‖s‖ ‖M̄0⁻¹‖ / ‖u‖.
+    """
+    s = np.asarray(s, dtype=float)
+    M0_inv = np.linalg.inv(np.asarray(M0, dtype=float))
+    u = s @ M0_inv  # (M̄0⁻ᵀ s)ᵀ = sᵀ M̄0⁻¹, row-wise for batches
+    u_norm = np.linalg.norm(u, axis=-1, keepdims=True)
+    s_norm = np.linalg.norm(s, axis=-1, keepdims=True)
+    gain = s_norm * np.linalg.norm(M0_inv, 2) / np.maximum(u_norm, eta) ** 2
+    return np.asarray(rho0, dtype=float) * u * gain
+
+
+def terminal_convergence_time(e0, l, alpha, beta):  # noqa: E741
+    """Time to reach e = 0 from e0 on the surface, eq. (34)/(40).
+
+    ``t_s = β / (l (β − α)) |e0|^(1 − α/β)``, per channel.
+    """
+    return (
+        beta
+        / (np.asarray(l, dtype=float) * (beta - alpha))
+        * np.abs(np.asarray(e0, dtype=float)) ** (1.0 - alpha / beta)
+    )
+
+
+def _nominal_force(acceleration, V, M0, C0):
+    """``M̄0 a + C̄0 V`` for a of shape (2,) or (..., 2)."""
+    force = np.asarray(acceleration, dtype=float) @ np.asarray(M0, float).T
+    if C0 is not None:
+        force = force + np.asarray(V, dtype=float) @ np.asarray(C0, float).T
+    return force
+
+
+# ---------------------------------------------------------------------------
+# LeafSystems
+# ---------------------------------------------------------------------------
+
+
+class _SampledVelocityController(LeafSystem):
+    """Ports, state and the sampled integrator shared by SMC and TSMC.
+
+    ``law(e0, e1, d0, d1, a0, a1, v0, v1) -> (s0, s1, F, M)`` is the control
+    law on floats (e, ė, V̇_d, V per channel): the scalar fast path, a plain
+    closure because attribute access on a pydrake LeafSystem costs about
+    0.5 µs per lookup.
+    """
+
+    def __init__(self, M0, C0, control_period, anti_windup, initial_e, law, mo_input):
+        super().__init__()
+        self._M0 = M0.copy()
+        self._C0 = None if C0 is None else C0.copy()
+        self._period = float(control_period)
+
+        self._V_d = self.DeclareVectorInputPort(name="V_d", size=2)
+        self._V_d_dot = self.DeclareVectorInputPort(name="V_d_dot", size=2)
+        self._V = self.DeclareVectorInputPort(name="V", size=2)
+        self._saturated = self.DeclareVectorInputPort(name="saturated", size=1)
+        self._mo = self.DeclareVectorInputPort(name="mo", size=2) if mo_input else None
+
+        e_index = self.DeclareDiscreteState([float(x) for x in initial_e])
+        e_dot_index = self.DeclareDiscreteState(2)
+        s_index = self.DeclareDiscreteState(2)
+        tau_bar_index = self.DeclareDiscreteState(2)
+        self._e_index = e_index
+        self.DeclarePeriodicDiscreteUpdateEvent(
+            period_sec=self._period,
+            offset_sec=0.0,
+            update=_make_update(
+                law,
+                self._period,
+                self._V_d,
+                self._V_d_dot,
+                self._V,
+                self._saturated if anti_windup else None,
+                self._mo,
+                (e_index, e_dot_index, s_index, tau_bar_index),
+            ),
+        )
+
+        self._tau_bar_out = self.DeclareStateOutputPort("tau_bar", tau_bar_index)
+        self._s_out = self.DeclareStateOutputPort("s", s_index)
+        self._e_out = self.DeclareStateOutputPort("e", e_index)
+        self._e_dot_out = self.DeclareStateOutputPort("e_dot", e_dot_index)
+
+    def get_V_d_input_port(self):
+        return self._V_d
+
+    def get_V_d_dot_input_port(self):
+        return self._V_d_dot
+
+    def get_V_input_port(self):
+        return self._V
+
+    def get_saturated_input_port(self):
+        return self._saturated
+
+    def get_tau_bar_output_port(self):
+        return self._tau_bar_out
+
+    def get_s_output_port(self):
+        return self._s_out
+
+    def get_e_output_port(self):
+        return self._e_out
+
+    def get_e_dot_output_port(self):
+        return self._e_dot_out
+
+    def e_state_index(self):
+        """Index of the discrete state group holding e (for SetDiscreteState)."""
+        return self._e_index
+
+    def nominal_inertia(self):
+        """A copy of M̄0 (2x2)."""
+        return self._M0.copy()
+
+    def control_period(self):
+        """The sample period h, s."""
+        return self._period
+
+
+class SlidingModeController(_SampledVelocityController):
+    """The paper's SMC baseline: s = ė + l e, τ̄ = M̄0 (V̇_d + l ė) + C̄0 V + K_r sgn(s).
+
+    See :func:`sliding_mode_control` for the law and its derivation (our
+    reading: the paper does not print it) and the module docstring for the
+    sampling scheme.
+
+    Input ports:
+        V_d (2): desired velocity [v, w] from the kinematic law, [m/s, rad/s].
+        V_d_dot (2): its time derivative, [m/s², rad/s²].
+        V (2): measured velocity [v, w], [m/s, rad/s].
+        saturated (1, optional to connect): > 0.5 when the last applied torque
+            was limited (``WheelTorqueMap``); read only if ``anti_windup``.
+    Output ports (discrete state, held between samples):
+        tau_bar (2): [F, M], [N, N·m].
+        s (2): sliding variable, [m/s, rad/s].
+        e (2): integrated velocity error used at this sample, [m, rad].
+        e_dot (2): ė = V_d − V at this sample, [m/s, rad/s].
+    State: four discrete groups e, ė, s, τ̄ (indices 0-3), updated every
+        ``gains.control_period`` s starting at t = 0.
+    Parameters:
+        M0: nominal inertia M̄0, 2x2 symmetric positive definite [kg, kg·m²].
+        gains: :class:`SmcGains`.
+        C0: optional nominal 2x2 C̄0 (τ̄ gets + C̄0 V); None means zero.
+    """
+
+    def __init__(self, M0, gains: SmcGains, C0=None):
+        gains.validate()
+        M0 = _validated_inertia(M0)
+        C0 = None if C0 is None else _validated_matrix("C0", C0)
+        self._gains = dataclasses.replace(gains)
+        super().__init__(
+            M0,
+            C0,
+            gains.control_period,
+            gains.anti_windup,
+            gains.initial_e,
+            law=_make_smc_law(M0, C0, gains),
+            mo_input=False,
+        )
+
+    def gains(self):
+        """A copy of the gains."""
+        return dataclasses.replace(self._gains)
+
+
+class TerminalSlidingModeController(_SampledVelocityController):
+    """TSMC of eq. (18)-(21), the switching term of eq. (21) or smoothed (41).
+
+    ``τ̄ = M̄0 (V̇_d + K_p s + (α/β) l |e|^(α/β−1) ė) + C̄0 V + τ̄_s`` with
+    ``s = ė + l e^(α/β)`` and ``τ̄_s = ρ sgn(s)`` (``switching="sign"``) or
+    eq. (41) (``"smoothed"``). The singular term is bounded by
+    ``gains.singularity_epsilon`` (floor on |e|) and, if set,
+    ``gains.singular_term_limit`` (per-channel cap), see the module docstring.
+    With ``gains.surface = "nonsingular"`` it uses :func:`nonsingular_surface`
+    and :func:`nonsingular_equivalent_control` instead (no singular term).
+
+    With ``use_compensation_input=True`` it has an extra input ``mo`` (2,
+    [N, N·m]) whose sampled value is added to τ̄ (the held ``tau_bar``
+    includes it): this is BEL-TSMC's τ̄ = τ̄0 + τ̄_s + τ̄_p, eq. (28), (31).
+
+    Input ports:
+        V_d (2): desired velocity [v, w] from the kinematic law, [m/s, rad/s].
+        V_d_dot (2): its time derivative, [m/s², rad/s²].
+        V (2): measured velocity [v, w], [m/s, rad/s].
+        saturated (1, optional to connect): > 0.5 when the last applied torque
+            was limited (``WheelTorqueMap``); read only if ``anti_windup``.
+        mo (2, only with use_compensation_input): compensation τ̄_p [N, N·m].
+    Output ports (discrete state, held between samples):
+        tau_bar (2): [F, M], [N, N·m].
+        s (2): sliding variable, [m/s, rad/s] ([m, rad] if nonsingular).
+        e (2): integrated velocity error used at this sample, [m, rad].
+        e_dot (2): ė = V_d − V at this sample, [m/s, rad/s].
+    State: four discrete groups e, ė, s, τ̄ (indices 0-3), updated every
+        ``gains.control_period`` s starting at t = 0.
+    Parameters:
+        M0: nominal inertia M̄0, 2x2 symmetric positive definite [kg, kg·m²].
+        gains: :class:`TsmcGains`.
+        C0: optional nominal 2x2 C̄0 (τ̄ gets + C̄0 V); None means zero
+            (eq. 29 of BEL-TSMC has no C̄0 term).
+        use_compensation_input: declare the ``mo`` input.
+    """
+
+    def __init__(
+        self, M0, gains: TsmcGains, C0=None, use_compensation_input: bool = False
+    ):
+        gains.validate()
+        M0 = _validated_inertia(M0)
+        C0 = None if C0 is None else _validated_matrix("C0", C0)
+        self._gains = dataclasses.replace(gains)
+        super().__init__(
+            M0,
+            C0,
+            gains.control_period,
+            gains.anti_windup,
+            gains.initial_e,
+            law=_make_tsmc_law(M0, C0, gains),
+            mo_input=use_compensation_input,
+        )
+
+    def get_mo_input_port(self):
+        """The ``mo`` input; only with ``use_compensation_input=True``."""
+        if self._mo is None:
+            raise RuntimeError(
+                "TerminalSlidingModeController has no mo input; construct it "
+                "with use_compensation_input=True"
+            )
+        return self._mo
+
+    def gains(self):
+        """A copy of the gains."""
+        return dataclasses.replace(self._gains)
+
+
+# ---------------------------------------------------------------------------
+# Scalar fast path (closures over floats; tested to agree with the laws above)
+# ---------------------------------------------------------------------------
+
+
+def _make_update(law, h, V_d, V_d_dot, V, saturated, mo, indices):
+    """The periodic update: integrate e, sample ė, evaluate the law, hold."""
+    eval_V_d = V_d.Eval
+    eval_V_d_dot = V_d_dot.Eval
+    eval_V = V.Eval
+    eval_mo = None if mo is None else mo.Eval
+    saturated_connected = None if saturated is None else saturated.HasValue
+    eval_saturated = None if saturated is None else saturated.Eval
+    e_index, e_dot_index, s_index, tau_bar_index = indices
+
+    def update(context, discrete_state):
+        state = context.get_discrete_state()
+        e0, e1 = state.value(e_index).tolist()
+        if not (
+            eval_saturated is not None
+            and saturated_connected(context)
+            and eval_saturated(context)[0] > 0.5
+        ):
+            d0, d1 = state.value(e_dot_index).tolist()
+            e0 += h * d0
+            e1 += h * d1
+        v_d0, v_d1 = eval_V_d(context).tolist()
+        a0, a1 = eval_V_d_dot(context).tolist()
+        v0, v1 = eval_V(context).tolist()
+        d0 = v_d0 - v0
+        d1 = v_d1 - v1
+        s0, s1, f, m = law(e0, e1, d0, d1, a0, a1, v0, v1)
+        if eval_mo is not None:
+            mo0, mo1 = eval_mo(context).tolist()
+            f += mo0
+            m += mo1
+        x = discrete_state.get_mutable_value(e_index)
+        x[0] = e0
+        x[1] = e1
+        x = discrete_state.get_mutable_value(e_dot_index)
+        x[0] = d0
+        x[1] = d1
+        x = discrete_state.get_mutable_value(s_index)
+        x[0] = s0
+        x[1] = s1
+        x = discrete_state.get_mutable_value(tau_bar_index)
+        x[0] = f
+        x[1] = m
+
+    return update
+
+
+def _matrix_entries(M0, C0):
+    """(m00, m01, m10, m11, c00, c01, c10, c11) as floats; C0 None is zero."""
+    C0 = np.zeros((2, 2)) if C0 is None else C0
+    return tuple(float(x) for x in (*M0.ravel(), *C0.ravel()))
+
+
+def _make_smc_law(M0, C0, gains):
+    m00, m01, m10, m11, c00, c01, c10, c11 = _matrix_entries(M0, C0)
+    l0, l1 = (float(x) for x in gains.l)
+    k0, k1 = (float(x) for x in gains.K_r)
+
+    def law(e0, e1, d0, d1, a0, a1, v0, v1):
+        s0 = d0 + l0 * e0
+        s1 = d1 + l1 * e1
+        # M̄0 (V̇_d + l ė) + C̄0 V + K_r sgn(s)
+        b0 = a0 + l0 * d0
+        b1 = a1 + l1 * d1
+        f = m00 * b0 + m01 * b1 + c00 * v0 + c01 * v1
+        m = m10 * b0 + m11 * b1 + c10 * v0 + c11 * v1
+        f += k0 if s0 > 0.0 else (-k0 if s0 < 0.0 else 0.0)
+        m += k1 if s1 > 0.0 else (-k1 if s1 < 0.0 else 0.0)
+        return s0, s1, f, m
+
+    return law
+
+
+def _make_tsmc_law(M0, C0, gains):
+    m00, m01, m10, m11, c00, c01, c10, c11 = _matrix_entries(M0, C0)
+    alpha, beta = gains.alpha, gains.beta
+    l0, l1 = (float(x) for x in gains.l)
+    kp0, kp1 = (float(x) for x in gains.K_p)
+    switching = _make_switching(M0, gains)
+    copysign = math.copysign
+
+    if gains.surface == "nonsingular":
+        # s = e + ė^(β/α) / γ and the term γ (α/β) ė^(2−β/α), γ = l^(β/α).
+        p = beta / alpha
+        q = (2 * alpha - beta) / alpha
+        c0 = 1.0 / l0**p
+        c1 = 1.0 / l1**p
+        g0 = l0**p * alpha / beta
+        g1 = l1**p * alpha / beta
+
+        def law(e0, e1, d0, d1, a0, a1, v0, v1):
+            s0 = e0 + c0 * copysign(abs(d0) ** p, d0)
+            s1 = e1 + c1 * copysign(abs(d1) ** p, d1)
+            b0 = a0 + kp0 * s0 + g0 * copysign(abs(d0) ** q, d0)
+            b1 = a1 + kp1 * s1 + g1 * copysign(abs(d1) ** q, d1)
+            f_s, m_s = switching(s0, s1)
+            return (
+                s0,
+                s1,
+                m00 * b0 + m01 * b1 + c00 * v0 + c01 * v1 + f_s,
+                m10 * b0 + m11 * b1 + c10 * v0 + c11 * v1 + m_s,
+            )
+
+        return law
+
+    p = alpha / beta
+    q = p - 1.0
+    g0 = p * l0
+    g1 = p * l1
+    eps = float(gains.singularity_epsilon)
+    capped = gains.singular_term_limit is not None
+    limit = float(gains.singular_term_limit) if capped else 0.0
+
+    def law(e0, e1, d0, d1, a0, a1, v0, v1):
+        s0 = d0 + l0 * copysign(abs(e0) ** p, e0)
+        s1 = d1 + l1 * copysign(abs(e1) ** p, e1)
+        # The singular term (α/β) l |e|^(α/β−1) ė: |e| floored at ε, capped.
+        r0 = abs(e0)
+        r1 = abs(e1)
+        t0 = g0 * (r0 if r0 > eps else eps) ** q * d0
+        t1 = g1 * (r1 if r1 > eps else eps) ** q * d1
+        if capped:
+            t0 = limit if t0 > limit else (-limit if t0 < -limit else t0)
+            t1 = limit if t1 > limit else (-limit if t1 < -limit else t1)
+        b0 = a0 + kp0 * s0 + t0
+        b1 = a1 + kp1 * s1 + t1
+        f_s, m_s = switching(s0, s1)
+        return (
+            s0,
+            s1,
+            m00 * b0 + m01 * b1 + c00 * v0 + c01 * v1 + f_s,
+            m10 * b0 + m11 * b1 + c10 * v0 + c11 * v1 + m_s,
+        )
+
+    return law
+
+
+def _make_switching(M0, gains):
+    """Scalar τ̄_s(s0, s1): eq. (21)/(30) or the smoothed eq. (41)."""
+    rho0, rho1 = (float(x) for x in gains.rho)
+    if gains.switching == "sign":
+
+        def switching(s0, s1):
+            return (
+                rho0 if s0 > 0.0 else (-rho0 if s0 < 0.0 else 0.0),
+                rho1 if s1 > 0.0 else (-rho1 if s1 < 0.0 else 0.0),
+            )
+
+        return switching
+
+    M0_inv = np.linalg.inv(M0)
+    i00, i01, i10, i11 = (float(x) for x in M0_inv.ravel())
+    inv_norm = float(np.linalg.norm(M0_inv, 2))
+    eta = float(gains.eta)
+    sqrt = math.sqrt
+
+    def switching(s0, s1):
+        # u = M̄0⁻ᵀ s; (41): ρ0 u ‖s‖ ‖M̄0⁻¹‖ / max(‖u‖, η)².
+        u0 = i00 * s0 + i10 * s1
+        u1 = i01 * s0 + i11 * s1
+        u_squared = u0 * u0 + u1 * u1
+        if u_squared < eta * eta:
+            u_squared = eta * eta
+        gain = sqrt(s0 * s0 + s1 * s1) * inv_norm / u_squared
+        return rho0 * u0 * gain, rho1 * u1 * gain
+
+    return switching
+
+
+# ---------------------------------------------------------------------------
+# Helpers
+# ---------------------------------------------------------------------------
+
+
+def _is_int(value):
+    return isinstance(value, int) and not isinstance(value, bool)
+
+
+def _require_bool(name, value):
+    require(isinstance(value, bool), name, value, "be true or false")
+
+
+def _require_positive_pair(name, value):
+    require_vector(name, value, 2)
+    require(all(x > 0 for x in value), name, value, "contain only positive gains")
+
+
+def _validated_matrix(name, value):
+    try:
+        matrix = np.array(value, dtype=float)
+    except (TypeError, ValueError):
+        fail(name, value, "be a 2x2 matrix of finite numbers")
+    require(
+        matrix.shape == (2, 2) and bool(np.all(np.isfinite(matrix))),
+        name,
+        value,
+        "be a 2x2 matrix of finite numbers",
+    )
+    return matrix
+
+
+def _validated_inertia(value):
+    matrix = _validated_matrix("M0", value)
+    symmetric = abs(matrix[0, 1] - matrix[1, 0]) <= 1e-12 * max(
+        1.0, float(np.max(np.abs(matrix)))
+    )
+    require(
+        symmetric and bool(np.all(np.linalg.eigvalsh(matrix) > 0.0)),
+        "M0",
+        matrix.tolist(),
+        "be symmetric positive definite",
+    )
+    return matrix
