@@ -120,6 +120,7 @@ class ChassisDisturbance(LeafSystem):
             lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]),
             self._calc,
         )
+        self._origin = np.zeros(3)
 
     def get_tau_d_input_port(self):
         return self.tau_d_input

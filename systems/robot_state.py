@@ -67,17 +67,17 @@ class RobotStateReader(LeafSystem):
         )
         self._heading = self.DeclareDiscreteState(1)
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update_heading)
+        # V and the slip do not depend on the heading branch: declaring that
+        # keeps the heading update from invalidating (and recomputing) them.
+        state_only = {self.input_port_ticket(self.plant_state_input.get_index())}
         self.q_output = self.DeclareVectorOutputPort(
             "q", 3, self._calc_q, prerequisites_of_calc={self.all_sources_ticket()}
         )
         self.V_output = self.DeclareVectorOutputPort(
-            "V", 2, self._calc_V, prerequisites_of_calc={self.all_sources_ticket()}
+            "V", 2, self._calc_V, prerequisites_of_calc=state_only
         )
         self.wheel_slip_output = self.DeclareVectorOutputPort(
-            "wheel_slip",
-            2,
-            self._calc_slip,
-            prerequisites_of_calc={self.all_sources_ticket()},
+            "wheel_slip", 2, self._calc_slip, prerequisites_of_calc=state_only
         )
 
     def get_plant_state_input_port(self):
