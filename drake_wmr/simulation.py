@@ -21,7 +21,7 @@ import time
 import numpy as np
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import LogVectorOutput
+from pydrake.systems.primitives import LogVectorOutput, Multiplexer
 
 from drake_wmr.results import SIGNALS, SimulationResult
 from drake_wmr.robot import Robot, add_robot
@@ -91,26 +91,25 @@ def add_tracking_loop(
     builder.Connect(robot.V, tracking.get_V_input_port())
     builder.Connect(tracking.get_wheel_torque_output_port(), robot.wheel_torque)
     if scenario.disturbance.kind != "none":
-        source = builder.AddNamedSystem(
-            f"{name}_disturbance", DisturbanceSource(scenario.disturbance)
-        )
         if robot.kind == "ideal":
+            source = builder.AddNamedSystem(
+                f"{name}_disturbance", DisturbanceSource(scenario.disturbance)
+            )
             builder.Connect(
                 source.get_tau_d_output_port(),
                 robot.ideal_plant.get_disturbance_input_port(),
             )
         else:
             applier = builder.AddNamedSystem(
-                f"{name}_chassis_disturbance",
-                ChassisDisturbance(robot.plant, robot.model_instance),
-            )
-            builder.Connect(
-                source.get_tau_d_output_port(), applier.get_tau_d_input_port()
+                f"{name}_disturbance",
+                ChassisDisturbance(
+                    robot.plant, robot.model_instance, scenario.disturbance
+                ),
             )
             builder.Connect(robot.q, applier.get_q_input_port())
             builder.Connect(
-                applier.get_spatial_forces_output_port(),
-                robot.plant.get_applied_spatial_force_input_port(),
+                applier.get_generalized_force_output_port(),
+                robot.plant.get_applied_generalized_force_input_port(),
             )
     signals = {"q": robot.q, "V": robot.V, "wheel_slip": robot.wheel_slip}
     outputs = tracking.output_names()
@@ -134,28 +133,55 @@ def build_tracking_diagram(scenario: Scenario, controller: str, meshcat=None):
             geometry: use :mod:`drake_wmr.replay` on its result instead).
 
     Returns:
-        (diagram, loop, loggers): the built Diagram, the :class:`TrackingLoop`
-        and a dict of signal name -> VectorLogSink (plus ``plant_state`` on
-        the contact plant).
+        (diagram, loop, log): the built Diagram, the :class:`TrackingLoop` and
+        a :class:`SignalLog` of every signal (plus ``plant_state`` on the
+        contact plant).
     """
     builder = DiagramBuilder()
     loop = add_tracking_loop(builder, scenario, controller)
-    period = scenario.log_period
-    loggers = {
-        name: LogVectorOutput(port, builder, publish_period=period)
-        for name, port in loop.signals.items()
-    }
+    ports = dict(loop.signals)
     if loop.plant_state is not None:
-        loggers["plant_state"] = LogVectorOutput(
-            loop.plant_state, builder, publish_period=period
-        )
+        ports["plant_state"] = loop.plant_state
+    log = SignalLog(builder, ports, scenario.log_period)
     if meshcat is not None and loop.robot.kind == "contact":
         from pydrake.visualization import AddDefaultVisualization
 
         AddDefaultVisualization(builder, meshcat)
     diagram = builder.Build()
     diagram.set_name(f"{scenario.name}_{loop.robot.kind}_{controller}")
-    return diagram, loop, loggers
+    return diagram, loop, log
+
+
+class SignalLog:
+    """All signals of a loop into one logger, through one Multiplexer.
+
+    One VectorLogSink instead of one per signal: a single publish event per
+    sample, which costs much less per step than twenty.
+    """
+
+    def __init__(self, builder, ports: dict, period: float):
+        self.names = list(ports)
+        sizes = [ports[name].size() for name in self.names]
+        mux = builder.AddNamedSystem("signal_log_mux", Multiplexer(sizes))
+        for index, name in enumerate(self.names):
+            builder.Connect(ports[name], mux.get_input_port(index))
+        self.logger = LogVectorOutput(
+            mux.get_output_port(), builder, publish_period=period
+        )
+        self.logger.set_name("signal_log")
+        bounds = np.cumsum([0, *sizes])
+        self.slices = {
+            name: slice(int(bounds[i]), int(bounds[i + 1]))
+            for i, name in enumerate(self.names)
+        }
+
+    def read(self, root_context) -> tuple[np.ndarray, dict]:
+        """(sample times, {name: array (N, size)}) logged so far."""
+        log = self.logger.FindLog(root_context)
+        data = log.data()
+        return log.sample_times().copy(), {
+            name: data[rows].T.copy() for name, rows in self.slices.items()
+        }
 
 
 def simulate(
@@ -183,7 +209,7 @@ def simulate(
     """
     scenario = validated(scenario)
     duration = scenario.duration if duration is None else float(duration)
-    diagram, loop, loggers = build_tracking_diagram(scenario, controller, meshcat)
+    diagram, loop, log = build_tracking_diagram(scenario, controller, meshcat)
     context = diagram.CreateDefaultContext()
     loop.set_initial_state(context)
     simulator = Simulator(diagram, context)
@@ -207,7 +233,7 @@ def simulate(
             break
         failure = checker.check()
     wall = time.perf_counter() - wall_start
-    result = _collect(scenario, controller, loop, loggers, context, failure)
+    result = _collect(scenario, controller, loop, log, context, failure)
     result.metadata["wall_time_s"] = wall
     result.metadata["real_time_factor"] = (
         float(result.t[-1]) / wall if len(result.t) and wall > 0 else math.nan
@@ -308,26 +334,20 @@ class _FailureChecker:
         return None
 
 
-def _collect(scenario, controller, loop, loggers, context, failure):
-    """Turn the loggers' data into a SimulationResult on one time base."""
-    logs = {name: logger.FindLog(context) for name, logger in loggers.items()}
-    n = min(log.num_samples() for log in logs.values())
-    t = logs["q"].sample_times()[:n].copy()
+def _collect(scenario, controller, loop, log, context, failure):
+    """Turn the logged data into a SimulationResult on one time base."""
+    t, logs = log.read(context)
+    n = len(t)
     signals = {}
     for name, (width, _, _) in SIGNALS.items():
-        if name in logs:
-            data = logs[name].data()[:, :n].T.copy()
-        else:
-            data = np.zeros((n, width))
+        data = logs[name] if name in logs else np.zeros((n, width))
         signals[name] = data[:, 0] if width == 1 else data
     geometry = loop.robot.geometry
     signals["wheel_torque_demand"] = wheel_torques(
         signals["tau_bar"], geometry.wheel_radius, geometry.half_axle
     ).reshape(n, 2)
     if "plant_state" in logs:
-        height, tilt = _chassis_height_and_tilt(
-            logs["plant_state"].data()[:, :n].T, loop
-        )
+        height, tilt = _chassis_height_and_tilt(logs["plant_state"], loop)
         signals["chassis_height"], signals["chassis_tilt"] = height, tilt
     else:
         signals["chassis_height"] = np.full(n, geometry.wheel_radius)

@@ -9,9 +9,6 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from pydrake.common.value import AbstractValue
-from pydrake.multibody.math import SpatialForce
-from pydrake.multibody.plant import ExternallyAppliedSpatialForce
 from pydrake.systems.framework import LeafSystem
 
 from drake_wmr.validation import (
@@ -98,29 +95,39 @@ class ChassisDisturbance(LeafSystem):
 
     Eq. (8) subtracts τ̄_d from the drive force, so the chassis receives the
     force −F_d along its heading and the yaw moment −M_d, at the axle midpoint.
+    It enters the plant as generalized forces on the floating base (whose
+    generalized forces are the torque and force at the body origin, in world),
+    a plain vector: much cheaper per step than a list of spatial forces.
+
+    τ̄_d(t) comes from ``config`` (computed here, one callback per step) or,
+    with ``config=None``, from the ``tau_d`` input port.
 
     Input ports:
-        tau_d (2): [F_d, M_d] [N, N m].
+        tau_d (2): [F_d, M_d] [N, N m]; only when ``config`` is None.
         q (3): the robot pose [x, y, θ] (for the heading).
 
     Output ports:
-        spatial_forces: list of ExternallyAppliedSpatialForce, for the plant's
-            ``applied_spatial_force`` input.
+        generalized_force (nv): for the plant's
+            ``applied_generalized_force`` input.
     """
 
-    def __init__(self, plant, model_instance):
+    def __init__(self, plant, model_instance, config: DisturbanceConfig | None = None):
         super().__init__()
         from drake_wmr.robot import BASE_LINK
 
-        self._body_index = plant.GetBodyByName(BASE_LINK, model_instance).index()
-        self.tau_d_input = self.DeclareVectorInputPort("tau_d", 2)
+        base = plant.GetBodyByName(BASE_LINK, model_instance)
+        self._start = base.floating_velocities_start_in_v()
+        self._force = np.zeros(plant.num_velocities())
+        self._config = config
+        if config is not None:
+            config.validate()
+            self.tau_d_input = None
+        else:
+            self.tau_d_input = self.DeclareVectorInputPort("tau_d", 2)
         self.q_input = self.DeclareVectorInputPort("q", 3)
-        self.spatial_forces_output = self.DeclareAbstractOutputPort(
-            "spatial_forces",
-            lambda: AbstractValue.Make([ExternallyAppliedSpatialForce()]),
-            self._calc,
+        self.generalized_force_output = self.DeclareVectorOutputPort(
+            "generalized_force", plant.num_velocities(), self._calc
         )
-        self._origin = np.zeros(3)
 
     def get_tau_d_input_port(self):
         return self.tau_d_input
@@ -128,17 +135,17 @@ class ChassisDisturbance(LeafSystem):
     def get_q_input_port(self):
         return self.q_input
 
-    def get_spatial_forces_output_port(self):
-        return self.spatial_forces_output
+    def get_generalized_force_output_port(self):
+        return self.generalized_force_output
 
     def _calc(self, context, output):
-        F_d, M_d = self.tau_d_input.Eval(context)
+        if self._config is None:
+            F_d, M_d = self.tau_d_input.Eval(context)
+        else:
+            F_d, M_d = disturbance_force(context.get_time(), self._config)
         theta = self.q_input.Eval(context)[2]
-        force = ExternallyAppliedSpatialForce()
-        force.body_index = self._body_index
-        force.p_BoBq_B = np.zeros(3)
-        force.F_Bq_W = SpatialForce(
-            tau=[0.0, 0.0, -M_d],
-            f=[-F_d * math.cos(theta), -F_d * math.sin(theta), 0.0],
-        )
-        output.set_value([force])
+        force, i = self._force, self._start
+        force[i + 2] = -M_d
+        force[i + 3] = -F_d * math.cos(theta)
+        force[i + 4] = -F_d * math.sin(theta)
+        output.SetFromVector(force)

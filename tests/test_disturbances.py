@@ -49,8 +49,8 @@ def test_constant_push_decelerates_both_plants_alike(kind):
         builder.Connect(source.get_tau_d_output_port(), applier.get_tau_d_input_port())
         builder.Connect(robot.q, applier.get_q_input_port())
         builder.Connect(
-            applier.get_spatial_forces_output_port(),
-            robot.plant.get_applied_spatial_force_input_port(),
+            applier.get_generalized_force_output_port(),
+            robot.plant.get_applied_generalized_force_input_port(),
         )
     diagram = builder.Build()
     context = diagram.CreateDefaultContext()
@@ -65,3 +65,19 @@ def test_constant_push_decelerates_both_plants_alike(kind):
         q[:2], [travelled * math.cos(theta), travelled * math.sin(theta)], atol=2e-3
     )
     assert q[2] == pytest.approx(theta, abs=1e-3)
+
+
+def test_chassis_disturbance_from_config_is_the_generalized_force():
+    builder = DiagramBuilder()
+    robot = add_robot(builder, RobotConfig(plant="contact"))
+    config = DisturbanceConfig(kind="sinusoid", magnitude=[4.0, 1.5], frequency=0.25)
+    applier = ChassisDisturbance(robot.plant, robot.model_instance, config)
+    context = applier.CreateDefaultContext()
+    context.SetTime(1.0)  # sin(π/2) = 1: τ̄_d = [4, 1.5]
+    theta = 2.0
+    applier.get_q_input_port().FixValue(context, [0.0, 0.0, theta])
+    force = applier.get_generalized_force_output_port().Eval(context)
+    i = robot.plant.GetBodyByName("base_link").floating_velocities_start_in_v()
+    expected = np.zeros(robot.plant.num_velocities())
+    expected[i : i + 6] = [0, 0, -1.5, -4 * math.cos(theta), -4 * math.sin(theta), 0]
+    np.testing.assert_allclose(force, expected)

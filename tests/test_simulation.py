@@ -96,13 +96,13 @@ def test_failure_limits_stop_at_first_check():
 
 def test_diagram_parts_are_named():
     scenario = load_scenario("field")
-    diagram, loop, loggers = build_tracking_diagram(scenario, "bel_tsmc")
+    diagram, loop, log = build_tracking_diagram(scenario, "bel_tsmc")
     names = {s.get_name() for s in diagram.GetSystems()}
     assert {"wmr_controller", "wmr_state", "wmr_disturbance"} <= names
     controller = loop.controller
     inner = {s.get_name() for s in controller.GetSystems()}
     assert {"kinematic_law", "controller", "torque_map", "reference"} <= inner
-    assert {"mo", "ec", "G_A", "G_OC", "plant_state"} <= set(loggers)
+    assert {"mo", "ec", "G_A", "G_OC", "plant_state"} <= set(log.names)
 
 
 def test_two_loops_compose_in_one_builder():
