@@ -99,7 +99,7 @@ def plot_study(
             scenario on one plant; failed runs included (see module doc).
         out_dir: directory of the figures, created if missing.
         title_prefix: text put before every figure title (for example
-            ``"paper / contact: "``).
+            ``"paper / contact"``; joined to the title by a colon).
         band: position-error band drawn on ``position_error``, m (> 0).
 
     Returns:
@@ -129,7 +129,8 @@ def plot_study(
         if figure is None:
             continue
         if title_prefix:
-            figure.suptitle(title_prefix + figure.get_suptitle())
+            title = figure.get_suptitle()
+            figure.suptitle(f"{title_prefix}: {title}" if title else title_prefix)
         written[name] = save_figure(figure, os.path.join(out_dir, f"{name}.png"))
     return written
 

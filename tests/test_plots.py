@@ -84,7 +84,7 @@ def study(tmp_path_factory):
     out_dir = tmp_path_factory.mktemp("figures")
     results = three_runs()
     results[1] = truncated(results[1], 120)
-    written = plots.plot_study(results, str(out_dir), title_prefix="paper / ideal: ")
+    written = plots.plot_study(results, str(out_dir), title_prefix="paper / ideal")
     return out_dir, written
 
 
