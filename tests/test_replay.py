@@ -1,0 +1,483 @@
+"""Meshcat HTML replays: the file, its embedded scene and animation, a browser.
+
+The replay's scene travels inside the HTML as msgpack messages in base64
+``data:`` URLs (Meshcat's ``StaticHtml``); a small msgpack reader below opens
+them, so the tests check what the browser will be told: objects, colours and
+the animation's keyframes, against values computed here from the log.
+"""
+
+import base64
+import gc
+import math
+import os
+import re
+import shutil
+import signal
+import socket
+import struct
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+from matplotlib.colors import rgb_to_hsv
+from matplotlib.image import imread
+from pydrake.geometry import Meshcat, MeshcatParams, Sphere
+
+import drake_wmr.replay as replay
+from drake_wmr.replay import FAILED_COLOR, REPLAY_COLORS, REPLAY_PATH, write_replay
+from drake_wmr.results import make_synthetic_result
+from drake_wmr.validation import ConfigError
+
+CONTROLLERS = ("smc", "tsmc", "bel_tsmc")
+FPS = 30
+
+
+# ---------------------------------------------------------------- the file
+
+
+def test_replay_is_self_contained_and_holds_the_scene(tmp_path):
+    runs = [make_synthetic_result(controller=c, duration=1.0) for c in CONTROLLERS]
+    path = str(tmp_path / "sub" / "all.html")
+    assert write_replay(runs, path, trail_segments=4) == path
+    html = Path(path).read_text(encoding="utf-8")
+    assert html.lstrip().lower().startswith("<!doctype html")
+    # Nothing is fetched from outside: no external scripts, styles, images.
+    tags = re.findall(r"<(?:script|link|img|iframe)\b[^>]*>", html, flags=re.I)
+    assert tags, "the page has no script tags at all"
+    for tag in tags:
+        assert not re.search(r"(?:src|href)\s*=\s*[\"']?\s*(?:https?:)?//", tag), tag
+    paths = {m.get("path") for m in _messages(html)}
+    assert f"{REPLAY_PATH}/reference" in paths
+    for controller in CONTROLLERS:
+        root = f"{REPLAY_PATH}/{controller}"
+        for part in ("chassis", "chassis_failed", "heading_marker"):
+            assert f"{root}/robot/base_link/{part}" in paths
+        for wheel in ("wheel_right", "wheel_left"):
+            assert f"{root}/robot/{wheel}/{wheel}_visual" in paths
+        assert {f"{root}/trail/{k}" for k in range(4)} <= paths
+        assert f"{root}/trail/4" not in paths
+    assert not [name for name in os.listdir(tmp_path / "sub") if name != "all.html"]
+
+
+def test_geometry_and_colours_match_the_urdf_and_the_controllers(tmp_path):
+    runs = [make_synthetic_result(controller=c, duration=0.5) for c in CONTROLLERS]
+    objects = _objects(_write(runs, tmp_path))
+    for controller in CONTROLLERS:
+        robot = f"{REPLAY_PATH}/{controller}/robot"
+        chassis = objects[f"{robot}/base_link/chassis"]
+        geometry = chassis["geometries"][0]
+        assert geometry["type"] == "BoxGeometry"
+        assert [geometry["width"], geometry["height"], geometry["depth"]] == [
+            0.5,
+            0.4,
+            0.08,
+        ]
+        _assert_colour(chassis["materials"][0]["color"], REPLAY_COLORS[controller])
+        failed = objects[f"{robot}/base_link/chassis_failed"]
+        _assert_colour(failed["materials"][0]["color"], FAILED_COLOR)
+        marker = objects[f"{robot}/failure_marker"]
+        _assert_colour(marker["materials"][0]["color"], REPLAY_COLORS[controller])
+        wheel = objects[f"{robot}/wheel_left/wheel_left_visual"]["geometries"][0]
+        assert wheel["type"] == "CylinderGeometry"
+        assert wheel["radiusTop"] == wheel["radiusBottom"] == 0.05
+        assert wheel["height"] == 0.03
+    assert len(set(REPLAY_COLORS.values())) == 3
+
+
+def test_the_robot_follows_the_logged_pose(tmp_path):
+    run = make_synthetic_result(controller="tsmc", duration=1.0, dt=0.01)
+    run.signals["chassis_height"] = 0.05 + 0.01 * run.t  # a visible trend
+    tracks = _tracks(_write(run, tmp_path))
+    robot = f"{REPLAY_PATH}/tsmc/robot"
+    position = tracks[(robot, ".position")]
+    quaternion = tracks[(robot, ".quaternion")]
+    assert [key["time"] for key in position] == list(range(FPS + 1))
+    for key, rotation in zip(position, quaternion, strict=True):
+        t = key["time"] / FPS
+        x, y, theta = (np.interp(t, run.t, run.q[:, k]) for k in range(3))
+        z = 0.05 + 0.01 * t
+        np.testing.assert_allclose(key["value"], [x, y, z], atol=1e-9)
+        # three.js order (x, y, z, w); a pure yaw about +z.
+        expected = [0, 0, math.sin(theta / 2), math.cos(theta / 2)]
+        _assert_same_rotation(rotation["value"], expected)
+
+
+def test_the_wheels_roll_with_the_logged_velocity(tmp_path):
+    run = make_synthetic_result(controller="smc", duration=1.0, dt=0.001)
+    run.signals["V"] = np.tile([0.5, 1.0], (len(run.t), 1))  # v [m/s], w [rad/s]
+    tracks = _tracks(_write(run, tmp_path))
+    robot = f"{REPLAY_PATH}/smc/robot"
+    # After 1 s: right wheel (0.5 + 0.25 * 1) / 0.05 = 15 rad, left 5 rad,
+    # both about the wheel axis +y, the wheels at y = -0.25 and +0.25.
+    for wheel, angle, y in (("wheel_right", 15.0, -0.25), ("wheel_left", 5.0, 0.25)):
+        last = tracks[(f"{robot}/{wheel}", ".quaternion")][-1]["value"]
+        _assert_same_rotation(last, [0, math.sin(angle / 2), 0, math.cos(angle / 2)])
+        first = tracks[(f"{robot}/{wheel}", ".position")][0]["value"]
+        np.testing.assert_allclose(first, [0, y, 0], atol=1e-12)
+
+
+def test_the_trail_grows_behind_the_robot(tmp_path):
+    run = make_synthetic_result(controller="bel_tsmc", duration=2.0)
+    html = _write(run, tmp_path, trail_segments=7)
+    tracks, objects = _tracks(html), _objects(html)
+    root = f"{REPLAY_PATH}/bel_tsmc"
+    position = {k["time"]: k["value"] for k in tracks[(f"{root}/robot", ".position")]}
+    shown_at = []
+    for k in range(7):
+        keys = tracks[(f"{root}/trail/{k}", ".visible")]
+        assert keys[0] == {"time": 0, "value": False}
+        (switch,) = [key["time"] for key in keys if key["value"]]
+        shown_at.append(switch)
+        vertices = _float32(objects[f"{root}/trail/{k}"]).reshape(-1, 3)
+        # The piece that appears at frame f ends where the robot is at f:
+        # the trail never shows the future.
+        np.testing.assert_allclose(vertices[-1, :2], position[switch][:2], atol=1e-5)
+    assert shown_at == sorted(shown_at) and len(set(shown_at)) == 7
+    assert shown_at[-1] == 2 * FPS
+    first = _float32(objects[f"{root}/trail/0"]).reshape(-1, 3)
+    np.testing.assert_allclose(first[0, :2], run.q[0, :2], atol=1e-5)
+    reference = _float32(objects[f"{REPLAY_PATH}/reference"]).reshape(-1, 3)
+    np.testing.assert_allclose(reference[:, :2], run.q_r[:, :2], atol=1e-5)
+
+
+def test_a_failed_run_stops_and_turns_grey_at_its_failure_time(tmp_path):
+    run = make_synthetic_result(controller="smc", duration=1.0, dt=0.01)
+    keep = run.t <= 0.6 + 1e-9
+    run.t = run.t[keep]
+    run.signals = {name: value[keep] for name, value in run.signals.items()}
+    run.signals["q"][-1] = np.nan  # the sample that blew up
+    run.status, run.failure, run.failure_time = "failed", "tipped over", 0.6
+    ok = make_synthetic_result(controller="tsmc", duration=1.0, dt=0.01)
+    html = _write([run, ok], tmp_path)
+    tracks = _tracks(html)
+    robot = f"{REPLAY_PATH}/smc/robot"
+    position = tracks[(robot, ".position")]
+    # The last finite sample (t = 0.59 s) is held from frame 18 (0.6 s) on.
+    assert position[-1]["time"] == 18
+    np.testing.assert_allclose(position[-1]["value"][:2], run.q[-2, :2], atol=1e-9)
+    at_failure = 18  # 0.6 s * 30 fps
+    for part, before in (
+        ("base_link/chassis", True),
+        ("base_link/chassis_failed", False),
+        ("failure_marker", False),
+    ):
+        keys = tracks[(f"{robot}/{part}", ".visible")]
+        assert keys == [
+            {"time": 0, "value": before},
+            {"time": at_failure, "value": not before},
+        ], part
+    # The shared reference is the longest one, the failed log's ends early.
+    reference = _float32(_objects(html)[f"{REPLAY_PATH}/reference"]).reshape(-1, 3)
+    np.testing.assert_allclose(reference[-1, :2], ok.q_r[-1, :2], atol=1e-5)
+    # The run that went well keeps its colour to the end.
+    keys = tracks[(f"{REPLAY_PATH}/tsmc/robot/base_link/chassis", ".visible")]
+    assert keys == [{"time": 0, "value": True}]
+
+
+def test_defaults_for_missing_signals_names_and_colours(tmp_path):
+    bare = make_synthetic_result(controller="my law", duration=0.5)
+    del bare.signals["chassis_height"], bare.signals["V"], bare.signals["q_r"]
+    twin = make_synthetic_result(controller="my law", duration=0.5)
+    html = _write([bare, twin], tmp_path)
+    objects, tracks = _objects(html), _tracks(html)
+    assert f"{REPLAY_PATH}/reference" in objects  # from the twin
+    for index in range(2):  # same controller twice: numbered folders
+        robot = f"{REPLAY_PATH}/my_law_{index}/robot"
+        chassis = objects[f"{robot}/base_link/chassis"]
+        _assert_colour(chassis["materials"][0]["color"], replay.DEFAULT_COLOR)
+    robot = f"{REPLAY_PATH}/my_law_0/robot"
+    # No chassis_height: the axle at the wheel radius; no V: wheels still.
+    assert {key["value"][2] for key in tracks[(robot, ".position")]} == {0.05}
+    for key in tracks[(f"{robot}/wheel_left", ".quaternion")]:
+        _assert_same_rotation(key["value"], [0, 0, 0, 1])
+    hidden = _write(bare, tmp_path, show_reference=False)
+    assert f"{REPLAY_PATH}/reference" not in _objects(hidden)
+
+
+def test_its_own_meshcat_is_shut_down_also_on_error(tmp_path, monkeypatch):
+    ports = []
+
+    def recording_meshcat(*args, **kwargs):
+        meshcat = Meshcat(*args, **kwargs)
+        ports.append(meshcat.port())
+        return meshcat
+
+    monkeypatch.setattr(replay, "Meshcat", recording_meshcat)
+    run = make_synthetic_result(duration=0.2)
+    write_replay(run, str(tmp_path / "ok.html"))
+
+    def broken_camera(*args):
+        raise RuntimeError("camera broke")
+
+    monkeypatch.setattr(replay, "_aim_camera", broken_camera)
+    with pytest.raises(RuntimeError, match="camera broke"):
+        write_replay(run, str(tmp_path / "broken.html"))
+    assert len(ports) == 2
+    for port in ports:
+        with pytest.raises(ConnectionRefusedError):
+            socket.create_connection(("localhost", port), timeout=2).close()
+    assert os.listdir(tmp_path) == ["ok.html"]  # no half-written file
+
+
+def test_a_given_meshcat_is_drawn_into_and_left_open(tmp_path):
+    meshcat = Meshcat(MeshcatParams(host="localhost", port=0))
+    try:
+        meshcat.SetObject(f"{REPLAY_PATH}/stale", Sphere(1.0))
+        write_replay(
+            make_synthetic_result(duration=0.2),
+            str(tmp_path / "r.html"),
+            meshcat=meshcat,
+        )
+        assert meshcat.HasPath(f"{REPLAY_PATH}/tsmc/robot/base_link/chassis")
+        assert not meshcat.HasPath(f"{REPLAY_PATH}/stale")
+        socket.create_connection(("localhost", meshcat.port()), timeout=2).close()
+    finally:
+        del meshcat
+        gc.collect()
+
+
+@pytest.mark.parametrize(
+    "kwargs, field",
+    [
+        ({"fps": 0}, "fps"),
+        ({"trail_segments": 0}, "trail_segments"),
+        ({"trail_segments": 2.5}, "trail_segments"),
+    ],
+)
+def test_bad_arguments_are_rejected(tmp_path, kwargs, field):
+    with pytest.raises(ConfigError, match=f"^{field} must"):
+        write_replay(make_synthetic_result(), str(tmp_path / "r.html"), **kwargs)
+
+
+def test_an_empty_or_all_nan_run_is_rejected(tmp_path):
+    with pytest.raises(ConfigError, match="results must"):
+        write_replay([], str(tmp_path / "r.html"))
+    run = make_synthetic_result()
+    run.signals["q"][:] = np.nan
+    with pytest.raises(ConfigError, match=r"paper/ideal/tsmc\.q must"):
+        write_replay(run, str(tmp_path / "r.html"))
+    assert not os.listdir(tmp_path)
+
+
+# ------------------------------------------------------------- the browser
+
+
+#: Flags that render WebGL in headless Chromium on a machine without a GPU
+#: (SwiftShader, opted in explicitly: the silent fallback is deprecated).
+#: ``--timeout`` (real time) and not ``--virtual-time-budget``: with the
+#: latter, Chromium 156 hangs before the screenshot in about one run of six
+#: on a Meshcat page (its render loop never lets virtual time run out).
+CHROMIUM_FLAGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--use-angle=swiftshader",
+    "--enable-unsafe-swiftshader",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--window-size=800,600",
+    "--timeout=4000",
+]
+
+
+def test_the_replay_renders_in_headless_chromium(tmp_path):
+    chromium = shutil.which("chromium")
+    if chromium is None:
+        if os.environ.get("DRAKE_WMR_REQUIRE_BROWSER") == "1":
+            pytest.fail("DRAKE_WMR_REQUIRE_BROWSER=1 but chromium is not on PATH")
+        pytest.skip("headless Chromium not found: apt-get install chromium")
+    runs = [make_synthetic_result(controller=c, duration=0.5) for c in CONTROLLERS]
+    for i, run in enumerate(runs):  # three robots side by side, 0.7 m apart
+        run.signals["q"] = run.q + [0.0, 0.7 * (i - 1), 0.0]
+    html = write_replay(runs, str(tmp_path / "all.html"))
+    png = tmp_path / "shot.png"
+    _screenshot(chromium, html, png, tmp_path / "profile")
+    image = imread(str(png))[:, :, :3]
+    assert image.shape[:2] == (600, 800)
+    problems = _scene_problems(image)
+    assert not problems, problems
+
+
+@pytest.mark.parametrize("background", [1.0, 0.5])  # white page, grey page
+def test_the_screenshot_check_sees_an_empty_page(background):
+    image = np.full((600, 800, 3), background)
+    image[10:30, 550:800] = 0.0  # the "Open Controls" bar of the Meshcat page
+    problems = " ".join(_scene_problems(image))
+    assert "distinct colours" in problems
+    for controller in CONTROLLERS:
+        assert f"{controller}: only 0 pixels" in problems
+
+
+def _screenshot(chromium, html, png, profile) -> None:
+    """Run headless Chromium on ``html``; retry once if it hangs."""
+    command = [
+        chromium,
+        *CHROMIUM_FLAGS,
+        f"--user-data-dir={profile}",
+        f"--screenshot={png}",
+        f"file://{html}",
+    ]
+    for _ in range(2):
+        process = subprocess.Popen(
+            command,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.PIPE,
+            start_new_session=True,  # its helpers go with it when killed
+        )
+        try:
+            _, stderr = process.communicate(timeout=60)
+        except subprocess.TimeoutExpired:
+            os.killpg(process.pid, signal.SIGKILL)
+            process.communicate()
+            continue
+        tail = stderr.decode(errors="replace")[-2000:]
+        assert process.returncode == 0 and png.exists(), tail
+        return
+    pytest.fail("headless Chromium hung twice (60 s each)")
+
+
+def _scene_problems(image: np.ndarray) -> list[str]:
+    """What says an RGB screenshot (floats in [0, 1]) shows no rendered scene.
+
+    The scene is grey (floor, grid, background); colour is the robots and
+    their trails, so each controller's colour must cover a robot-sized patch.
+    Shading changes brightness, not hue: pixels are matched by hue.
+    """
+    problems = []
+    if image.std() < 0.05:
+        problems.append(f"nearly uniform (std {image.std():.3f})")
+    rgb = (image * 255).astype(np.uint32)
+    distinct = np.unique((rgb[..., 0] << 16) | (rgb[..., 1] << 8) | rgb[..., 2])
+    if len(distinct) < 200:
+        problems.append(f"only {len(distinct)} distinct colours")
+    hsv = rgb_to_hsv(image)
+    saturated = (hsv[..., 1] > 0.5) & (hsv[..., 2] > 0.25)
+    for controller in CONTROLLERS:
+        hue = rgb_to_hsv(np.array(REPLAY_COLORS[controller]))[0]
+        distance = np.abs((hsv[..., 0] - hue + 0.5) % 1.0 - 0.5)
+        pixels = int(np.sum(saturated & (distance < 0.03)))
+        if pixels < 500:
+            problems.append(f"{controller}: only {pixels} pixels of its colour")
+    return problems
+
+
+# ------------------------------------------------------------- helpers
+
+
+def _write(results, tmp_path, **kwargs) -> str:
+    path = write_replay(results, str(tmp_path / "replay.html"), **kwargs)
+    return Path(path).read_text(encoding="utf-8")
+
+
+def _messages(html: str) -> list[dict]:
+    """The Meshcat commands embedded in a StaticHtml page."""
+    found = re.findall(r"data:application/octet-binary;base64,([A-Za-z0-9+/=]+)", html)
+    assert found, "no embedded Meshcat data"
+    messages = []
+    for blob in found:
+        data = base64.b64decode(blob)
+        message, end = _unpack(data, 0)
+        assert end == len(data)
+        messages.append(message)
+    return messages
+
+
+def _objects(html: str) -> dict[str, dict]:
+    """path -> the three.js object description of every set_object."""
+    return {
+        m["path"]: m["object"] for m in _messages(html) if m["type"] == "set_object"
+    }
+
+
+def _tracks(html: str) -> dict[tuple[str, str], list[dict]]:
+    """(path, track name) -> keyframes [{"time": frame, "value": ...}]."""
+    (animation,) = [m for m in _messages(html) if m["type"] == "set_animation"]
+    tracks = {}
+    for entry in animation["animations"]:
+        assert entry["clip"]["fps"] == FPS
+        for track in entry["clip"]["tracks"]:
+            tracks[(entry["path"], track["name"])] = track["keys"]
+    return tracks
+
+
+def _float32(line: dict) -> np.ndarray:
+    array = line["geometries"][0]["data"]["attributes"]["position"]["array"]
+    assert array[0] == "ext"
+    return np.frombuffer(array[2], dtype="<f4")
+
+
+def _assert_colour(packed: int, rgb) -> None:
+    """A three.js 0xRRGGBB colour is ``rgb`` to within one step of 1/255."""
+    channels = [(packed >> shift) & 0xFF for shift in (16, 8, 0)]
+    np.testing.assert_allclose(np.array(channels) / 255, rgb, atol=1.01 / 255)
+
+
+def _assert_same_rotation(quaternion, expected) -> None:
+    """Unit quaternions q and -q are the same rotation."""
+    assert abs(float(np.dot(quaternion, expected))) == pytest.approx(1.0, abs=1e-9)
+
+
+# A minimal msgpack reader (https://github.com/msgpack/msgpack/blob/master/spec.md),
+# enough for Meshcat's messages: typed arrays come back as ("ext", code, bytes).
+_FIXED = {0xCA: ">f", 0xCB: ">d", 0xCC: ">B", 0xCD: ">H", 0xCE: ">I", 0xCF: ">Q"}
+_FIXED.update({0xD0: ">b", 0xD1: ">h", 0xD2: ">i", 0xD3: ">q"})
+_SIZED = {0xC4: (">B", "bin"), 0xC5: (">H", "bin"), 0xC6: (">I", "bin")}
+_SIZED.update({0xD9: (">B", "str"), 0xDA: (">H", "str"), 0xDB: (">I", "str")})
+_SIZED.update({0xDC: (">H", "array"), 0xDD: (">I", "array")})
+_SIZED.update({0xDE: (">H", "map"), 0xDF: (">I", "map")})
+_SIZED.update({0xC7: (">B", "ext"), 0xC8: (">H", "ext"), 0xC9: (">I", "ext")})
+
+
+def _unpack(data: bytes, i: int):
+    byte = data[i]
+    i += 1
+    if byte <= 0x7F:
+        return byte, i
+    if byte >= 0xE0:
+        return byte - 0x100, i
+    if byte <= 0x8F:
+        return _unpack_map(data, i, byte & 0x0F)
+    if byte <= 0x9F:
+        return _unpack_array(data, i, byte & 0x0F)
+    if byte <= 0xBF:
+        n = byte & 0x1F
+        return data[i : i + n].decode(), i + n
+    if byte in (0xC0, 0xC2, 0xC3):
+        return {0xC0: None, 0xC2: False, 0xC3: True}[byte], i
+    if byte in _FIXED:
+        value = struct.unpack_from(_FIXED[byte], data, i)[0]
+        return value, i + struct.calcsize(_FIXED[byte])
+    if 0xD4 <= byte <= 0xD8:  # fixext 1, 2, 4, 8, 16
+        n = 1 << (byte - 0xD4)
+        return ("ext", data[i], bytes(data[i + 1 : i + 1 + n])), i + 1 + n
+    size, kind = _SIZED[byte]
+    n = struct.unpack_from(size, data, i)[0]
+    i += struct.calcsize(size)
+    if kind == "array":
+        return _unpack_array(data, i, n)
+    if kind == "map":
+        return _unpack_map(data, i, n)
+    if kind == "ext":
+        return ("ext", data[i], bytes(data[i + 1 : i + 1 + n])), i + 1 + n
+    raw = bytes(data[i : i + n])
+    return (raw.decode() if kind == "str" else raw), i + n
+
+
+def _unpack_array(data, i, n):
+    items = []
+    for _ in range(n):
+        item, i = _unpack(data, i)
+        items.append(item)
+    return items, i
+
+
+def _unpack_map(data, i, n):
+    items = {}
+    for _ in range(n):
+        key, i = _unpack(data, i)
+        items[key], i = _unpack(data, i)
+    return items, i
