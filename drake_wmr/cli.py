@@ -1,7 +1,8 @@
 """The ``drake-wmr`` command.
 
     drake-wmr paper [--plant contact|ideal|both] [--scenario paper|field|all]
-                    [--out DIR] [--duration S] [--no-replay] [--jobs N]
+                    [--out DIR] [--duration S] [--no-replay] [--no-ablation]
+                    [--jobs N]
     drake-wmr run SCENARIO.yaml [--controller smc tsmc bel_tsmc] [--plant ...]
     drake-wmr bench [--duration S]
 
@@ -55,7 +56,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     paper.add_argument("--plant", choices=list(PLANT_CHOICES), default="both")
     paper.add_argument("--scenario", choices=list(SCENARIO_CHOICES), default="all")
-    _common_options(paper, default_out="drake_wmr_study")
+    _common_options(paper, default_out="drake_wmr_study", ablation=True)
     paper.set_defaults(handler=_cmd_paper)
 
     run = commands.add_parser(
@@ -77,7 +78,7 @@ def build_parser() -> argparse.ArgumentParser:
         default="scenario",
         help="plant(s) to run on (default: the scenario's own)",
     )
-    _common_options(run, default_out="drake_wmr_run")
+    _common_options(run, default_out="drake_wmr_run", ablation=False)
     run.set_defaults(handler=_cmd_run)
 
     bench = commands.add_parser(
@@ -91,13 +92,20 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _common_options(parser, *, default_out):
+def _common_options(parser, *, default_out, ablation):
     parser.add_argument("--out", default=default_out, help="output directory")
     parser.add_argument(
         "--duration", type=_positive_float, help="run length [s] (default: scenario's)"
     )
     parser.add_argument(
         "--no-replay", action="store_true", help="skip the Meshcat HTML replays"
+    )
+    parser.add_argument(
+        "--ablation",
+        action=argparse.BooleanOptionalAction,
+        default=ablation,
+        help="also run the ablation variants (TSMC with eq. 41, BEL-TSMC without "
+        f"BEL, BEL-TSMC with sign switching); default: {'on' if ablation else 'off'}",
     )
     parser.add_argument(
         "--jobs",
@@ -148,6 +156,7 @@ def _study(scenarios, plants, args) -> int:
         args.out,
         duration=args.duration,
         replay=not args.no_replay,
+        ablation=args.ablation,
         jobs=args.jobs,
         progress=lambda line: print(line, flush=True),
     )

@@ -11,6 +11,7 @@ plot, replay, and say plainly which of the paper's claims held.
     report.md                                   tables, figures, verdicts
 """
 
+import dataclasses
 import json
 import math
 import os
@@ -18,6 +19,8 @@ import time
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
+
+import numpy as np
 
 from drake_wmr.metrics import compute_metrics
 from drake_wmr.results import SimulationResult, atomic_write
@@ -28,6 +31,49 @@ CONTROLLER_LABELS = {"smc": "SMC", "tsmc": "TSMC", "bel_tsmc": "BEL-TSMC"}
 
 #: Two values count as "about equal" when they differ by less than this share.
 SIMILAR = 0.25
+
+#: MO "approximates f" when RMS(EC − MO) is below this share of RMS(EC).
+APPROXIMATES = 0.5
+
+
+def _tsmc_smoothed(c):
+    return dataclasses.replace(
+        c, tsmc=dataclasses.replace(c.tsmc, switching="smoothed")
+    )
+
+
+def _bel_off(c):
+    # BEL-TSMC's own TSMC part (ρ0, eq. 41) with no learner: BelTsmcGains is
+    # a TsmcGains, so it drives the plain TSMC.
+    return dataclasses.replace(c, tsmc=c.bel_tsmc)
+
+
+def _bel_sign(c):
+    return dataclasses.replace(
+        c, bel_tsmc=dataclasses.replace(c.bel_tsmc, switching="sign")
+    )
+
+
+#: Ablation variants: name -> (controller kind, change of the controllers'
+#: config, what it isolates). Together with TSMC and BEL-TSMC they separate
+#: the effect of BEL from that of the smoothed switching (41) and of ρ0 < ρ.
+ABLATIONS = {
+    "tsmc_smoothed": (
+        "tsmc",
+        _tsmc_smoothed,
+        "TSMC with the smoothed switching (41) at its own ρ: the effect of (41)",
+    ),
+    "bel_off": (
+        "tsmc",
+        _bel_off,
+        "BEL-TSMC with BEL switched off (ρ0, eq. 41, no MO): the effect of BEL",
+    ),
+    "bel_tsmc_sign": (
+        "bel_tsmc",
+        _bel_sign,
+        "BEL-TSMC with the sign switching (30) at ρ0: BEL without (41)",
+    ),
+}
 
 
 @dataclass
@@ -43,6 +89,8 @@ class RunSummary:
     metrics: dict
     files: dict = field(default_factory=dict)
     wall_time_s: float = math.nan
+    # Ablation variant (a key of ABLATIONS), or None for the paper's controller.
+    variant: str | None = None
 
 
 @dataclass
@@ -54,6 +102,8 @@ class StudyResult:
     out: str
     report: str
     wall_time_s: float
+    # Runs of the ABLATIONS variants (empty when the study ran without them).
+    ablations: list[RunSummary] = field(default_factory=list)
 
 
 def run_study(
@@ -63,6 +113,7 @@ def run_study(
     *,
     duration: float | None = None,
     replay: bool = True,
+    ablation: bool = True,
     jobs: int = 1,
     progress: Callable[[str], None] | None = print,
 ) -> StudyResult:
@@ -74,6 +125,8 @@ def run_study(
         out: output directory (created).
         duration: override every scenario's run length [s].
         replay: write Meshcat HTML replays.
+        ablation: also run the variants of :data:`ABLATIONS` (results under
+            ``<scenario>/<plant>/ablation/``, a table in the report).
         jobs: simulations run in this many processes at once.
         progress: called with one line per finished run (None: silent).
     """
@@ -82,11 +135,18 @@ def run_study(
     start = time.perf_counter()
     loaded = [s if isinstance(s, Scenario) else load_scenario(s) for s in scenarios]
     tasks = [
-        (scenario.with_plant(plant), controller, duration)
+        (scenario.with_plant(plant), controller, duration, None)
         for scenario in loaded
         for plant in plants
         for controller in scenario.compare
     ]
+    if ablation:
+        tasks += [
+            (_variant(scenario.with_plant(plant), change), kind, duration, name)
+            for scenario in loaded
+            for plant in plants
+            for name, (kind, change, _) in ABLATIONS.items()
+        ]
     say = progress or (lambda line: None)
     results: list[SimulationResult] = []
     if jobs > 1 and len(tasks) > 1:
@@ -100,54 +160,33 @@ def run_study(
             say(_progress_line(result, len(results) + 1, len(tasks)))
             results.append(result)
 
-    runs, verdicts = [], {}
+    runs, verdicts, ablations = [], {}, []
     for scenario in loaded:
         for plant in plants:
-            group = [
+            mine = [
                 r for r in results if r.scenario == scenario.name and r.plant == plant
             ]
+            group = [r for r in mine if "variant" not in r.metadata]
             folder = os.path.join(out, scenario.name, plant)
             gains = _surface_gains(scenario)
-            group_runs = []
-            for result in group:
-                files = {
-                    "npz": result.save(
-                        os.path.join(folder, f"{result.controller}.npz")
-                    ),
-                    "csv": result.save_csv(
-                        os.path.join(folder, f"{result.controller}.csv")
-                    ),
-                }
-                metrics = compute_metrics(
-                    result.as_mapping(), **gains[result.controller]
+            group_runs = [_summarize(r, folder, gains, None) for r in group]
+            ablations += [
+                _summarize(
+                    r,
+                    os.path.join(folder, "ablation"),
+                    gains,
+                    r.metadata["variant"],
                 )
-                metrics["traction_limit_Nm"] = result.metadata.get("traction_limit_Nm")
-                metrics["torque_limit_Nm"] = result.metadata.get("torque_limit")
-                metrics["peak_torque_demand_Nm"] = _peak(
-                    result.signals["wheel_torque_demand"]
-                )
-                metrics["real_time_factor"] = result.metadata.get("real_time_factor")
-                group_runs.append(
-                    RunSummary(
-                        result.scenario,
-                        result.plant,
-                        result.controller,
-                        result.status,
-                        result.failure,
-                        result.failure_time,
-                        metrics,
-                        files,
-                        result.metadata.get("wall_time_s", math.nan),
-                    )
-                )
+                for r in mine
+                if "variant" in r.metadata
+            ]
             title = f"{scenario.name} scenario, {plant} plant"
             figures = plot_study(
                 group, os.path.join(folder, "figures"), title_prefix=title
             )
-            overview = plot_overview(
+            figures["overview"] = plot_overview(
                 group, os.path.join(folder, "figures", "overview.png")
             )
-            figures["overview"] = overview
             for run in group_runs:
                 run.files["figures"] = figures
             if replay:
@@ -167,30 +206,77 @@ def run_study(
             runs.extend(group_runs)
 
     wall = time.perf_counter() - start
-    metrics_path = os.path.join(out, "metrics.json")
     payload = {
-        "runs": [
-            {
-                "scenario": r.scenario,
-                "plant": r.plant,
-                "controller": r.controller,
-                "status": r.status,
-                "failure": r.failure,
-                "failure_time_s": r.failure_time,
-                "wall_time_s": r.wall_time_s,
-                "metrics": r.metrics,
-            }
-            for r in runs
+        "runs": [_run_record(r) for r in runs],
+        "ablations": [
+            {**_run_record(r), "variant": r.variant, "meaning": ABLATIONS[r.variant][2]}
+            for r in ablations
         ],
         "verdicts": verdicts,
     }
     atomic_write(
-        metrics_path,
+        os.path.join(out, "metrics.json"),
         lambda handle: json.dump(_jsonable(payload), handle, indent=2),
         binary=False,
     )
-    report = write_report(runs, verdicts, loaded, out, wall)
-    return StudyResult(runs, verdicts, out, report, wall)
+    report = write_report(runs, verdicts, loaded, out, wall, ablations)
+    return StudyResult(runs, verdicts, out, report, wall, ablations)
+
+
+def _run_record(run: "RunSummary") -> dict:
+    return {
+        "scenario": run.scenario,
+        "plant": run.plant,
+        "controller": run.controller,
+        "status": run.status,
+        "failure": run.failure,
+        "failure_time_s": run.failure_time,
+        "wall_time_s": run.wall_time_s,
+        "metrics": run.metrics,
+    }
+
+
+def _variant(scenario: Scenario, change) -> Scenario:
+    return dataclasses.replace(scenario, controllers=change(scenario.controllers))
+
+
+def _summarize(result: SimulationResult, folder: str, gains: dict, variant):
+    """Save one result, compute its metrics, return its RunSummary."""
+    stem = result.controller if variant is None else variant
+    files = {
+        "npz": result.save(os.path.join(folder, f"{stem}.npz")),
+        "csv": result.save_csv(os.path.join(folder, f"{stem}.csv")),
+    }
+    metrics = compute_metrics(result.as_mapping(), **gains[result.controller])
+    metrics["traction_limit_Nm"] = result.metadata.get("traction_limit_Nm")
+    metrics["torque_limit_Nm"] = result.metadata.get("torque_limit")
+    metrics["peak_torque_demand_Nm"] = _peak(result.signals["wheel_torque_demand"])
+    metrics["real_time_factor"] = result.metadata.get("real_time_factor")
+    metrics["bel_rms_ec"] = _rms_after(
+        result.t, result.signals["ec"], metrics.get("steady_from_s")
+    )
+    return RunSummary(
+        result.scenario,
+        result.plant,
+        result.controller,
+        result.status,
+        result.failure,
+        result.failure_time,
+        metrics,
+        files,
+        result.metadata.get("wall_time_s", math.nan),
+        variant,
+    )
+
+
+def _rms_after(t, values, t0) -> float | None:
+    """RMS of the vector norm of ``values`` over t ≥ t0 (None if all zero)."""
+    if t0 is None or not len(t):
+        return None
+    rows = np.asarray(values)[np.asarray(t) >= t0]
+    if not len(rows) or not np.any(rows):
+        return None
+    return float(np.sqrt(np.mean(np.sum(rows.reshape(len(rows), -1) ** 2, axis=1))))
 
 
 def judge_claims(runs: list[RunSummary]) -> dict:
@@ -206,6 +292,8 @@ def judge_claims(runs: list[RunSummary]) -> dict:
           second, over the steady part) is BEL-TSMC < TSMC < SMC.
       bel_as_fast_as_tsmc: BEL-TSMC settles within 25 % of TSMC's time.
       faster_than_smc: both terminal controllers settle before SMC.
+      bel_learns_f: MO approximates f (Remark 4.2): over the steady part,
+          RMS(EC − MO) < 50 % of RMS(EC), EC being the estimate of f (33).
     """
     by = {r.controller: r for r in runs}
     verdicts = {}
@@ -295,6 +383,22 @@ def judge_claims(runs: list[RunSummary]) -> dict:
             "why": f"settling times: SMC {_fmt(t_smc)}, TSMC {t_tsmc:.2f} s, "
             f"BEL-TSMC {t_bel:.2f} s",
         }
+    bel = by.get("bel_tsmc")
+    error = size = None
+    if bel is not None and bel.status == "ok":
+        error = bel.metrics.get("bel_rms_approx_error")
+        size = bel.metrics.get("bel_rms_ec")
+    if error is None or size is None:
+        verdicts["bel_learns_f"] = {
+            "held": None,
+            "why": failed_note or "no BEL-TSMC run with a non-zero EC",
+        }
+    else:
+        verdicts["bel_learns_f"] = {
+            "held": error < APPROXIMATES * size,
+            "why": f"steady part: RMS(EC − MO) = {error:.3g} against "
+            f"RMS(EC) = {size:.3g} (N, N m)",
+        }
     return verdicts
 
 
@@ -303,10 +407,11 @@ CLAIM_TEXT = {
     "chattering_order": "BEL-TSMC chatters less than TSMC, both less than SMC",
     "bel_as_fast_as_tsmc": "BEL-TSMC converges about as fast as TSMC",
     "faster_than_smc": "TSMC and BEL-TSMC converge faster than SMC",
+    "bel_learns_f": "BEL's output MO approximates the lumped uncertainty f",
 }
 
 
-def write_report(runs, verdicts, scenarios, out, wall) -> str:
+def write_report(runs, verdicts, scenarios, out, wall, ablations=()) -> str:
     """Write ``out/report.md``: metrics tables, verdicts, figures, failures."""
     lines = [
         "# drake-wmr study report",
@@ -323,6 +428,10 @@ def write_report(runs, verdicts, scenarios, out, wall) -> str:
         if descriptions.get(scenario):
             lines += [descriptions[scenario], ""]
         lines += [summary_table(group, markdown=True), ""]
+        lines += [finite_time_table(group), ""]
+        mine = [a for a in ablations if a.scenario == scenario and a.plant == plant]
+        if mine:
+            lines += [ablation_table(group, mine), ""]
         lines += ["Claims of the paper:", ""]
         for claim, verdict in verdicts[f"{scenario}/{plant}"].items():
             mark = {True: "held", False: "did NOT hold", None: "not judged"}[
@@ -350,6 +459,63 @@ def write_report(runs, verdicts, scenarios, out, wall) -> str:
     path = os.path.join(out, "report.md")
     atomic_write(path, lambda h: h.write("\n".join(lines) + "\n"), binary=False)
     return path
+
+
+def finite_time_table(runs: list[RunSummary]) -> str:
+    """Eq. (34) per channel: time from reaching |s| ≤ band to |e| ≤ tol."""
+    lines = [
+        "Finite-time check, eq. (34): once the sliding variable is in its band "
+        "(t_reach), |e| should reach zero within t_s = β/(l(β−α)) "
+        "|e(t_reach)|^(1−α/β); the last column is the time eq. (34) gives to the "
+        "tolerance the measurement stops at.",
+        "",
+        "| controller | channel | t_reach [s] | e(t_reach) | measured [s] "
+        "| eq. (34) t_s [s] | eq. (34) to tolerance [s] |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for run in runs:
+        if run.controller == "smc" or run.status != "ok":
+            continue
+        checks = run.metrics.get("finite_time") or []
+        for channel, check in zip(("v", "w"), checks, strict=False):
+            lines.append(
+                f"| {CONTROLLER_LABELS[run.controller]} | {channel} "
+                f"| {_fmt(check.get('t_reach_s'), '{:.3f}')} "
+                f"| {_fmt(check.get('e_at_reach'), '{:.3g}')} "
+                f"| {_fmt(check.get('measured_s'), '{:.3f}')} "
+                f"| {_fmt(check.get('predicted_s'), '{:.3f}')} "
+                f"| {_fmt(check.get('predicted_to_tol_s'), '{:.3f}')} |"
+            )
+    return "\n".join(lines)
+
+
+def ablation_table(runs: list[RunSummary], ablations: list[RunSummary]) -> str:
+    """TSMC, BEL-TSMC and their variants side by side (what causes what)."""
+    lines = [
+        "Ablation: where the chattering reduction and the speed come from.",
+        "",
+        "| run | what it isolates | status | settle 1 cm [s] | TV [N m/s] "
+        "| HF share | final err [m] |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    rows = [
+        (CONTROLLER_LABELS[r.controller], "the paper's controller", r)
+        for r in runs
+        if r.controller != "smc"
+    ]
+    rows += [(a.variant, ABLATIONS[a.variant][2], a) for a in ablations]
+    for name, meaning, run in rows:
+        m = run.metrics
+        status = (
+            run.status if run.status == "ok" else f"failed {run.failure_time:.2f} s"
+        )
+        lines.append(
+            f"| {name} | {meaning} | {status} | {_fmt(m.get('settling_time_s'))} "
+            f"| {_fmt(_mean(m.get('tv_rate_Nm_per_s')), '{:.3g}')} "
+            f"| {_fmt(_mean(m.get('hf_power_share')), '{:.2f}')} "
+            f"| {_fmt(m.get('final_error_m'), '{:.3g}')} |"
+        )
+    return "\n".join(lines)
 
 
 def summary_table(runs: list[RunSummary], *, markdown: bool = False) -> str:
@@ -405,12 +571,17 @@ def summary_table(runs: list[RunSummary], *, markdown: bool = False) -> str:
 
 
 def _run_task(task) -> SimulationResult:
-    scenario, controller, duration = task
-    return simulate(scenario, controller, duration=duration, raise_on_failure=False)
+    scenario, controller, duration, variant = task
+    result = simulate(scenario, controller, duration=duration, raise_on_failure=False)
+    if variant is not None:
+        result.metadata["variant"] = variant
+    return result
 
 
 def _progress_line(result: SimulationResult, index: int, total: int) -> str:
     end = result.t[-1] if len(result.t) else 0.0
+    variant = result.metadata.get("variant")
+    label = result.label if variant is None else f"{result.label} [{variant}]"
     status = (
         "ok"
         if result.ok
@@ -418,7 +589,7 @@ def _progress_line(result: SimulationResult, index: int, total: int) -> str:
     )
     rtf = result.metadata.get("real_time_factor", math.nan)
     return (
-        f"[{index}/{total}] {result.label}: {end:.2f} s simulated, "
+        f"[{index}/{total}] {label}: {end:.2f} s simulated, "
         f"{rtf:.1f}x real time, {status}"
     )
 
@@ -438,8 +609,6 @@ def _surface_gains(scenario: Scenario) -> dict:
 
 
 def _peak(values) -> float | None:
-    import numpy as np
-
     return float(np.max(np.abs(values))) if len(values) else None
 
 
@@ -464,8 +633,6 @@ def _fmt(value, pattern: str = "{:.2f}") -> str:
 
 
 def _jsonable(value):
-    import numpy as np
-
     if isinstance(value, dict):
         return {str(k): _jsonable(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):

@@ -8,11 +8,13 @@ import pytest
 from drake_wmr.study import RunSummary, judge_claims, run_study, summary_table
 
 
-def run(controller, settle, tv, status="ok", failure_time=None):
+def run(controller, settle, tv, status="ok", failure_time=None, approx=(0.1, 1.0)):
     metrics = {
         "settling_time_s": settle,
         "tv_rate_Nm_per_s": [tv, tv],
         "final_error_m": 0.5,
+        "bel_rms_approx_error": approx[0],
+        "bel_rms_ec": approx[1],
     }
     failure = None if status == "ok" else "the robot tipped over"
     return RunSummary("s", "ideal", controller, status, failure, failure_time, metrics)
@@ -35,6 +37,16 @@ def test_claims_fail_with_their_numbers():
     assert verdicts["chattering_order"]["held"] is False
     assert "SMC 10.0 N m/s" in verdicts["chattering_order"]["why"]
     assert verdicts["bel_as_fast_as_tsmc"]["held"] is False
+    # RMS(EC − MO) of 0.6 against RMS(EC) of 1.0 is no approximation of f.
+    verdicts = judge_claims(
+        [
+            run("smc", 1.0, 3.0),
+            run("tsmc", 1.0, 2.0),
+            run("bel_tsmc", 1.0, 1.0, approx=(0.6, 1.0)),
+        ]
+    )
+    assert verdicts["bel_learns_f"]["held"] is False
+    assert "RMS(EC − MO) = 0.6 against RMS(EC) = 1" in verdicts["bel_learns_f"]["why"]
     # 25 % rule: 1.3 s against 1.0 s is not "about as fast".
     verdicts = judge_claims(
         [run("smc", 2.0, 3.0), run("tsmc", 1.0, 2.0), run("bel_tsmc", 1.3, 1.0)]
@@ -69,12 +81,16 @@ def short_study(tmp_path_factory):
         replay=False,
         progress=lines.append,
     )
+    assert len(study.ablations) == 3
     return study, str(out), lines
 
 
 def test_study_writes_everything(short_study):
     study, out, lines = short_study
-    assert len(lines) == 3 and lines[0].startswith("[1/3] paper/ideal/smc")
+    assert len(lines) == 6 and lines[0].startswith("[1/6] paper/ideal/smc")
+    assert lines[3].startswith("[4/6] paper/ideal/tsmc [tsmc_smoothed]")
+    ablation = os.listdir(os.path.join(out, "paper", "ideal", "ablation"))
+    assert {"tsmc_smoothed.npz", "bel_off.npz", "bel_tsmc_sign.csv"} <= set(ablation)
     for controller in ("smc", "tsmc", "bel_tsmc"):
         for ext in ("npz", "csv"):
             assert os.path.isfile(
@@ -92,6 +108,13 @@ def test_study_writes_everything(short_study):
     assert "## paper scenario on the ideal plant" in report
     assert "BEL-TSMC chatters less than TSMC" in report
     assert "![fig04_xy_path](paper/ideal/figures/fig04_xy_path.png)" in report
+    assert "| bel_off | BEL-TSMC with BEL switched off" in report
+    assert "Finite-time check, eq. (34)" in report
+    assert [a["variant"] for a in payload["ablations"]] == [
+        "tsmc_smoothed",
+        "bel_off",
+        "bel_tsmc_sign",
+    ]
 
 
 def test_summary_table_lists_each_run(short_study):
