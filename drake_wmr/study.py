@@ -130,8 +130,6 @@ def run_study(
         jobs: simulations run in this many processes at once.
         progress: called with one line per finished run (None: silent).
     """
-    from drake_wmr.plots import plot_overview, plot_study
-
     start = time.perf_counter()
     loaded = [s if isinstance(s, Scenario) else load_scenario(s) for s in scenarios]
     tasks = [
@@ -149,61 +147,56 @@ def run_study(
         ]
     say = progress or (lambda line: None)
     results: list[SimulationResult] = []
-    if jobs > 1 and len(tasks) > 1:
-        with ProcessPoolExecutor(max_workers=jobs) as pool:
-            for result in pool.map(_run_task, tasks):
-                say(_progress_line(result, len(results) + 1, len(tasks)))
-                results.append(result)
-    else:
-        for task in tasks:
-            result = _run_task(task)
+    pool = ProcessPoolExecutor(max_workers=jobs) if jobs > 1 else None
+    try:
+        mapper = pool.map if pool is not None else map
+        for result in mapper(_run_task, tasks):
             say(_progress_line(result, len(results) + 1, len(tasks)))
             results.append(result)
+        groups = [
+            (scenario, plant, [r for r in results if _in_group(r, scenario, plant)])
+            for scenario in loaded
+            for plant in plants
+        ]
+        # Figures and replays of each (scenario, plant), in parallel too.
+        outputs = list(
+            mapper(
+                _render_group,
+                [
+                    (
+                        [r for r in group if "variant" not in r.metadata],
+                        os.path.join(out, scenario.name, plant),
+                        f"{scenario.name} scenario, {plant} plant",
+                        replay,
+                    )
+                    for scenario, plant, group in groups
+                ],
+            )
+        )
+    finally:
+        if pool is not None:
+            pool.shutdown()
 
     runs, verdicts, ablations = [], {}, []
-    for scenario in loaded:
-        for plant in plants:
-            mine = [
-                r for r in results if r.scenario == scenario.name and r.plant == plant
-            ]
-            group = [r for r in mine if "variant" not in r.metadata]
-            folder = os.path.join(out, scenario.name, plant)
-            gains = _surface_gains(scenario)
-            group_runs = [_summarize(r, folder, gains, None) for r in group]
-            ablations += [
-                _summarize(
-                    r,
-                    os.path.join(folder, "ablation"),
-                    gains,
-                    r.metadata["variant"],
-                )
-                for r in mine
-                if "variant" in r.metadata
-            ]
-            title = f"{scenario.name} scenario, {plant} plant"
-            figures = plot_study(
-                group, os.path.join(folder, "figures"), title_prefix=title
+    for (scenario, plant, mine), files in zip(groups, outputs, strict=True):
+        folder = os.path.join(out, scenario.name, plant)
+        gains = _surface_gains(scenario)
+        group = [r for r in mine if "variant" not in r.metadata]
+        group_runs = [_summarize(r, folder, gains, None) for r in group]
+        ablations += [
+            _summarize(
+                r, os.path.join(folder, "ablation"), gains, r.metadata["variant"]
             )
-            figures["overview"] = plot_overview(
-                group, os.path.join(folder, "figures", "overview.png")
-            )
-            for run in group_runs:
-                run.files["figures"] = figures
+            for r in mine
+            if "variant" in r.metadata
+        ]
+        for run in group_runs:
+            run.files["figures"] = files["figures"]
             if replay:
-                from drake_wmr.replay import write_replay
-
-                for result, run in zip(group, group_runs, strict=True):
-                    run.files["replay"] = write_replay(
-                        [result],
-                        os.path.join(folder, f"replay_{result.controller}.html"),
-                    )
-                side_by_side = write_replay(
-                    group, os.path.join(folder, "replay_all.html")
-                )
-                for run in group_runs:
-                    run.files["replay_all"] = side_by_side
-            verdicts[f"{scenario.name}/{plant}"] = judge_claims(group_runs)
-            runs.extend(group_runs)
+                run.files["replay"] = files["replays"][run.controller]
+                run.files["replay_all"] = files["replay_all"]
+        verdicts[f"{scenario.name}/{plant}"] = judge_claims(group_runs)
+        runs.extend(group_runs)
 
     wall = time.perf_counter() - start
     payload = {
@@ -221,6 +214,47 @@ def run_study(
     )
     report = write_report(runs, verdicts, loaded, out, wall, ablations)
     return StudyResult(runs, verdicts, out, report, wall, ablations)
+
+
+def _in_group(result: SimulationResult, scenario: Scenario, plant: str) -> bool:
+    return result.scenario == scenario.name and result.plant == plant
+
+
+def _render_group(task) -> dict:
+    """Figures (and replays) of one (scenario, plant) group; returns the paths."""
+    from drake_wmr.plots import plot_overview, plot_study
+
+    group, folder, title, replay = task
+    figures = plot_study(group, os.path.join(folder, "figures"), title_prefix=title)
+    figures["overview"] = plot_overview(
+        group, os.path.join(folder, "figures", "overview.png")
+    )
+    files = {"figures": figures}
+    if replay:
+        import gc
+
+        from pydrake.geometry import Meshcat, MeshcatParams
+
+        from drake_wmr.replay import write_replay
+
+        # One Meshcat for the group's replays: starting one costs ~0.6 s.
+        meshcat = Meshcat(MeshcatParams(host="localhost", port=0))
+        try:
+            files["replays"] = {
+                result.controller: write_replay(
+                    [result],
+                    os.path.join(folder, f"replay_{result.controller}.html"),
+                    meshcat=meshcat,
+                )
+                for result in group
+            }
+            files["replay_all"] = write_replay(
+                group, os.path.join(folder, "replay_all.html"), meshcat=meshcat
+            )
+        finally:
+            del meshcat
+            gc.collect()
+    return files
 
 
 def _run_record(run: "RunSummary") -> dict:
