@@ -333,12 +333,16 @@ def judge_claims(runs: list[RunSummary]) -> dict:
     verdicts = {}
     failed = [r for r in runs if r.status != "ok"]
     failed_note = (
-        "; ".join(
-            f"{CONTROLLER_LABELS.get(r.controller, r.controller)} failed at "
-            f"t = {r.failure_time:.2f} s ({r.failure})"
-            for r in failed
+        (
+            "cannot compare: "
+            + ", ".join(
+                f"{CONTROLLER_LABELS.get(r.controller, r.controller)} failed at "
+                f"t = {r.failure_time:.2f} s"
+                for r in failed
+            )
         )
-        or None
+        if failed
+        else None
     )
 
     def settle(kind):
@@ -455,7 +459,7 @@ def write_report(runs, verdicts, scenarios, out, wall, ablations=()) -> str:
         "",
     ]
     descriptions = {s.name: s.description for s in scenarios}
-    groups = sorted({(r.scenario, r.plant) for r in runs}, key=lambda k: (k[0], k[1]))
+    groups = list(dict.fromkeys((r.scenario, r.plant) for r in runs))
     for scenario, plant in groups:
         group = [r for r in runs if r.scenario == scenario and r.plant == plant]
         lines += [f"## {scenario} scenario on the {plant} plant", ""]
@@ -475,11 +479,7 @@ def write_report(runs, verdicts, scenarios, out, wall, ablations=()) -> str:
         lines.append("")
         failed = [r for r in group if r.status != "ok"]
         for run in failed:
-            lines.append(
-                f"- {CONTROLLER_LABELS[run.controller]} **failed** at "
-                f"t = {run.failure_time:.3f} s: {run.failure}. Its plots show only "
-                "the valid part, marked."
-            )
+            lines.append(f"- {failure_story(run)}")
         if failed:
             lines.append("")
         figures = group[0].files.get("figures", {})
@@ -550,6 +550,31 @@ def ablation_table(runs: list[RunSummary], ablations: list[RunSummary]) -> str:
             f"| {_fmt(m.get('final_error_m'), '{:.3g}')} |"
         )
     return "\n".join(lines)
+
+
+def failure_story(run: RunSummary) -> str:
+    """What happened to a failed run, with the traction numbers of the contact plant."""
+    m = run.metrics
+    text = (
+        f"{CONTROLLER_LABELS.get(run.controller, run.controller)} **failed** at "
+        f"t = {run.failure_time:.3f} s: {run.failure}."
+    )
+    traction = m.get("traction_limit_Nm")
+    demand = m.get("peak_torque_demand_Nm")
+    if traction is not None and demand is not None:
+        text += (
+            f" It demanded up to {demand:.3g} N m per wheel against a traction limit "
+            f"of {traction:.3g} N m"
+        )
+        onset = m.get("slip_onset_s")
+        peak_slip = _max(m.get("peak_slip_m_s"))
+        if onset is not None:
+            text += (
+                f"; the wheels lost traction at t = {onset:.3f} s (slip up to "
+                f"{peak_slip:.3g} m/s)"
+            )
+        text += "."
+    return text + " Its plots show only the valid part, marked."
 
 
 def summary_table(runs: list[RunSummary], *, markdown: bool = False) -> str:
