@@ -44,6 +44,7 @@ def main(argv=None) -> int:
         args.out,
         duration=args.duration,
         replay=not args.no_replay,
+        ablation=False,
     )
     print(summary_table(study.runs))
     print(f"report: {study.report}")

@@ -2,6 +2,7 @@
 
     python examples/paper_study.py [--scenario paper|field|FILE.yaml]
         [--plant ideal|contact] [--duration S] [--out DIR] [--no-replay]
+        [--no-ablation]
 
 The same as ``drake-wmr paper`` for one scenario and one plant, written out
 with the library's functions so you can change any step.
@@ -19,6 +20,7 @@ def main(argv=None) -> int:
     parser.add_argument("--duration", type=float, default=None)
     parser.add_argument("--out", default="paper_study")
     parser.add_argument("--no-replay", action="store_true")
+    parser.add_argument("--no-ablation", action="store_true")
     args = parser.parse_args(argv)
     study = run_study(
         [args.scenario],
@@ -26,6 +28,7 @@ def main(argv=None) -> int:
         args.out,
         duration=args.duration,
         replay=not args.no_replay,
+        ablation=not args.no_ablation,
     )
     print(summary_table(study.runs))
     for verdicts in study.verdicts.values():

@@ -24,3 +24,37 @@ def test_drive_open_loop(capsys):
     result = module.simulate(plant="ideal", duration=0.3, torque=[0.2, 0.2])
     a = 2 * 0.2 / 0.05 / 10.5
     np.testing.assert_allclose(result["q"][-1], [0.5 * a * 0.3**2, 0, 0], atol=1e-6)
+
+
+def test_paper_study_script(tmp_path, capsys):
+    module = load("paper_study.py")
+    out = tmp_path / "study"
+    argv = ["--duration", "0.2", "--out", str(out), "--no-replay", "--no-ablation"]
+    assert module.main(argv) == 0
+    printed = capsys.readouterr().out
+    assert "BEL-TSMC" in printed and "report:" in printed
+    assert (out / "paper" / "ideal" / "bel_tsmc.npz").is_file()
+
+
+def test_larger_diagram_runs_two_loops(capsys):
+    module = load("larger_diagram.py")
+    errors = module.simulate(duration=0.3, noise=0.01)
+    # Both start 1.41 m off the reference and are still closing in at 0.3 s.
+    assert set(errors) == {"clean", "noisy"}
+    assert all(0.0 < error < 1.42 for error in errors.values())
+    # Same seed, same noise: the composed diagram is repeatable.
+    assert module.simulate(duration=0.3, noise=0.01) == errors
+    assert module.main(["--duration", "0.1"]) == 0
+    assert "BEL-TSMC, noisy V" in capsys.readouterr().out
+
+
+def test_figure_eight(tmp_path):
+    module = load("figure_eight.py")
+    scenario = module.figure_eight_scenario("ideal")
+    q_r0, _, _ = scenario.trajectory.figure_eight.evaluate(0.0)
+    np.testing.assert_allclose(
+        scenario.initial.q, [q_r0[0] - 0.1, q_r0[1] + 0.1, q_r0[2]]
+    )
+    argv = ["--plant", "ideal", "--duration", "0.2", "--out", str(tmp_path)]
+    assert module.main(argv + ["--no-replay"]) == 0
+    assert (tmp_path / "figure_eight" / "ideal" / "tsmc.npz").is_file()
