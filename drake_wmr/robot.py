@@ -171,7 +171,8 @@ def add_wmr_plant(
             to, composing it with other models; both or neither. When given,
             the plant's own time step and contact settings are kept.
         model_name: model instance name, distinct for several robots.
-        add_floor: register the floor (a half space with the config's μ).
+        add_floor: register the floor (a box whose top face is z = 0, with
+            the config's μ); pass False for a second robot in one plant.
         finalize: finalize the plant; pass False to add more models first.
     """
     config = config or PlantConfig()
@@ -398,7 +399,7 @@ class RobotConfig:
     plant: str = "contact"
     # Settings of the contact plant.
     contact: PlantConfig = field(default_factory=PlantConfig)
-    # True parameters of the ideal plant (model error and disturbance).
+    # True parameters of the ideal plant (its model error).
     ideal: IdealPlantParameters = field(default_factory=IdealPlantParameters)
 
     def __post_init__(self):
