@@ -131,12 +131,17 @@ class WheelTorqueMap(LeafSystem):
         wheel_torque, saturated, applied_tau_bar = _make_calcs(
             B, config.limit, config.mode, self._tau_bar.Eval
         )
+        # The outputs are functions of tau_bar alone: declaring just that keeps
+        # a change of time or of another system's state from recomputing them.
+        tau_bar_only = {self._tau_bar.ticket()}
         self._wheel_torque_out = self.DeclareVectorOutputPort(
-            "wheel_torque", 2, wheel_torque
+            "wheel_torque", 2, wheel_torque, prerequisites_of_calc=tau_bar_only
         )
-        self._saturated_out = self.DeclareVectorOutputPort("saturated", 1, saturated)
+        self._saturated_out = self.DeclareVectorOutputPort(
+            "saturated", 1, saturated, prerequisites_of_calc=tau_bar_only
+        )
         self._applied_tau_bar_out = self.DeclareVectorOutputPort(
-            "applied_tau_bar", 2, applied_tau_bar
+            "applied_tau_bar", 2, applied_tau_bar, prerequisites_of_calc=tau_bar_only
         )
 
     def get_tau_bar_input_port(self):

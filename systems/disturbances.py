@@ -85,9 +85,10 @@ class DisturbanceSource(LeafSystem):
         return self.tau_d_output
 
     def _calc(self, context, output):
-        output.SetFromVector(
-            np.array(disturbance_force(context.get_time(), self.config))
-        )
+        F_d, M_d = disturbance_force(context.get_time(), self.config)
+        value = output.get_mutable_value()
+        value[0] = F_d
+        value[1] = M_d
 
 
 class ChassisDisturbance(LeafSystem):

@@ -126,6 +126,7 @@ class IdealWmrPlant(LeafSystem):
             lambda context, output: output.SetZero(),
             prerequisites_of_calc={self.nothing_ticket()},
         )
+        self._derivatives = _make_derivatives(self)
 
     def get_wheel_torque_input_port(self):
         return self.wheel_torque_input
@@ -148,23 +149,42 @@ class IdealWmrPlant(LeafSystem):
         context.SetContinuousState(state)
 
     def DoCalcTimeDerivatives(self, context, derivatives):
-        x = context.get_continuous_state_vector().CopyToVector()
-        tau = self.wheel_torque_input.Eval(context)
-        theta, v, w = x[2], x[3], x[4]
-        F = (tau[0] + tau[1]) / self._r
-        M = self._R * (tau[0] - tau[1]) / self._r
-        if self.disturbance_input.HasValue(context):
-            F_d, M_d = self.disturbance_input.Eval(context)
-        else:
-            F_d = M_d = 0.0
-        v_dot = (F + self._md * w * w - self._bv * v - F_d) / self._m
-        w_dot = (M - self._md * v * w - self._bw * w - M_d) / self._I
-        derivatives.get_mutable_vector().SetFromVector(
-            np.array([v * math.cos(theta), v * math.sin(theta), w, v_dot, w_dot])
-        )
+        self._derivatives(context, derivatives)
 
     def _calc_q(self, context, output: BasicVector):
         output.SetFromVector(context.get_continuous_state_vector().CopyToVector()[:3])
 
     def _calc_V(self, context, output: BasicVector):
         output.SetFromVector(context.get_continuous_state_vector().CopyToVector()[3:])
+
+
+def _make_derivatives(plant: IdealWmrPlant):
+    """Eq. (8)-(9) on floats, a closure over the plant's constants and ports."""
+    m, I, md = plant._m, plant._I, plant._md
+    bv, bw = plant._bv, plant._bw
+    r, R = plant._r, plant._R
+    eval_tau = plant.wheel_torque_input.Eval
+    has_disturbance = plant.disturbance_input.HasValue
+    eval_disturbance = plant.disturbance_input.Eval
+    cos = math.cos
+    sin = math.sin
+    array = np.array
+
+    def derivatives(context, output):
+        _, _, theta, v, w = (
+            context.get_continuous_state_vector().CopyToVector().tolist()
+        )
+        tau_R, tau_L = eval_tau(context).tolist()
+        F = (tau_R + tau_L) / r
+        M = R * (tau_R - tau_L) / r
+        if has_disturbance(context):
+            F_d, M_d = eval_disturbance(context).tolist()
+        else:
+            F_d = M_d = 0.0
+        v_dot = (F + md * w * w - bv * v - F_d) / m
+        w_dot = (M - md * v * w - bw * w - M_d) / I
+        output.get_mutable_vector().SetFromVector(
+            array([v * cos(theta), v * sin(theta), w, v_dot, w_dot])
+        )
+
+    return derivatives

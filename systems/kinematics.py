@@ -30,8 +30,6 @@ from pydrake.systems.framework import LeafSystem
 from drake_wmr.validation import require_positive
 
 _TWO_PI = 2.0 * math.pi
-# Outputs are set from arrays: converting a tuple costs several µs more.
-_array = np.array
 
 
 @dataclasses.dataclass
@@ -95,20 +93,30 @@ class KinematicLaw(LeafSystem):
         self._q_port = self.DeclareVectorInputPort("q", 3)
         self._V_port = self.DeclareVectorInputPort("V", 2)
         poses = {self._q_r_port.ticket(), self._q_port.ticket()}
+        calc_V_d, calc_V_d_dot, calc_pose_error = _make_calcs(
+            self._k1,
+            self._k2,
+            self._k3,
+            self._q_r_port,
+            self._V_r_port,
+            self._V_r_dot_port,
+            self._q_port,
+            self._V_port,
+        )
         self._V_d_port = self.DeclareVectorOutputPort(
             "V_d",
             2,
-            self._calc_V_d,
+            calc_V_d,
             prerequisites_of_calc=poses | {self._V_r_port.ticket()},
         )
         self._V_d_dot_port = self.DeclareVectorOutputPort(
             "V_d_dot",
             2,
-            self._calc_V_d_dot,
+            calc_V_d_dot,
             prerequisites_of_calc={self.all_input_ports_ticket()},
         )
         self._pose_error_port = self.DeclareVectorOutputPort(
-            "pose_error", 3, self._calc_pose_error, prerequisites_of_calc=poses
+            "pose_error", 3, calc_pose_error, prerequisites_of_calc=poses
         )
 
     @property
@@ -140,44 +148,66 @@ class KinematicLaw(LeafSystem):
     def get_pose_error_output_port(self):
         return self._pose_error_port
 
-    def _pose_error_floats(self, context):
-        x_r, y_r, theta_r = self._q_r_port.Eval(context).tolist()
-        x, y, theta = self._q_port.Eval(context).tolist()
-        c = math.cos(theta)
-        s = math.sin(theta)
+
+def _make_calcs(k1, k2, k3, q_r_port, V_r_port, V_r_dot_port, q_port, V_port):
+    """(V_d, V_d_dot, pose_error) output callbacks of :class:`KinematicLaw`.
+
+    The same algebra as :func:`pose_error`, :func:`kinematic_law` and
+    :func:`kinematic_law_derivative`, on floats, as closures (no attribute
+    lookups on the per-step path).
+    """
+    eval_q_r = q_r_port.Eval
+    eval_V_r = V_r_port.Eval
+    eval_V_r_dot = V_r_dot_port.Eval
+    eval_q = q_port.Eval
+    eval_V = V_port.Eval
+    cos = math.cos
+    sin = math.sin
+    pi = math.pi
+
+    def pose_error_floats(context):
+        x_r, y_r, theta_r = eval_q_r(context).tolist()
+        x, y, theta = eval_q(context).tolist()
+        c = cos(theta)
+        s = sin(theta)
         dx = x_r - x
         dy = y_r - y
-        e3 = math.pi - (math.pi - (theta_r - theta)) % _TWO_PI
+        e3 = pi - (pi - (theta_r - theta)) % _TWO_PI
         return c * dx + s * dy, c * dy - s * dx, e3
 
-    def _calc_pose_error(self, context, output):
-        output.SetFromVector(_array(self._pose_error_floats(context)))
+    def calc_pose_error(context, output):
+        e1, e2, e3 = pose_error_floats(context)
+        value = output.get_mutable_value()
+        value[0] = e1
+        value[1] = e2
+        value[2] = e3
 
-    def _calc_V_d(self, context, output):
-        e1, e2, e3 = self._pose_error_floats(context)
-        v_r, w_r = self._V_r_port.Eval(context).tolist()
-        v_d = self._k1 * e1 + v_r * math.cos(e3)
-        w_d = w_r + v_r * (self._k2 * e2 + self._k3 * math.sin(e3))
-        output.SetFromVector(_array((v_d, w_d)))
+    def calc_V_d(context, output):
+        e1, e2, e3 = pose_error_floats(context)
+        v_r, w_r = eval_V_r(context).tolist()
+        value = output.get_mutable_value()
+        value[0] = k1 * e1 + v_r * cos(e3)
+        value[1] = w_r + v_r * (k2 * e2 + k3 * sin(e3))
 
-    def _calc_V_d_dot(self, context, output):
-        e1, e2, e3 = self._pose_error_floats(context)
-        v_r, w_r = self._V_r_port.Eval(context).tolist()
-        v_r_dot, w_r_dot = self._V_r_dot_port.Eval(context).tolist()
-        v, w = self._V_port.Eval(context).tolist()
-        k2, k3 = self._k2, self._k3
-        c3 = math.cos(e3)
-        s3 = math.sin(e3)
+    def calc_V_d_dot(context, output):
+        e1, e2, e3 = pose_error_floats(context)
+        v_r, w_r = eval_V_r(context).tolist()
+        v_r_dot, w_r_dot = eval_V_r_dot(context).tolist()
+        v, w = eval_V(context).tolist()
+        c3 = cos(e3)
+        s3 = sin(e3)
         e1_dot = w * e2 - v + v_r * c3
         e2_dot = -w * e1 + v_r * s3
         e3_dot = w_r - w
-        v_d_dot = self._k1 * e1_dot + v_r_dot * c3 - v_r * s3 * e3_dot
-        w_d_dot = (
+        value = output.get_mutable_value()
+        value[0] = k1 * e1_dot + v_r_dot * c3 - v_r * s3 * e3_dot
+        value[1] = (
             w_r_dot
             + k2 * (v_r_dot * e2 + v_r * e2_dot)
             + k3 * (v_r_dot * s3 + v_r * c3 * e3_dot)
         )
-        output.SetFromVector(_array((v_d_dot, w_d_dot)))
+
+    return calc_V_d, calc_V_d_dot, calc_pose_error
 
 
 def wrap_angle(angle):

@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 
@@ -66,18 +65,33 @@ class RobotStateReader(LeafSystem):
             "plant_state", plant.num_multibody_states()
         )
         self._heading = self.DeclareDiscreteState(1)
-        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update_heading)
-        # V and the slip do not depend on the heading branch: declaring that
-        # keeps the heading update from invalidating (and recomputing) them.
+        calc_q, calc_V, calc_slip, update_heading = _make_callbacks(
+            self.plant_state_input,
+            self._heading,
+            self._quaternion,
+            self._velocity,
+            self._wheel_rates,
+            self._r,
+            self._R,
+        )
+        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, update_heading)
+        # q depends on the plant state and the heading branch only (not on
+        # time), so a time change alone does not recompute it. V and the slip
+        # do not depend on the heading branch: declaring that keeps the
+        # heading update from invalidating (and recomputing) them.
         state_only = {self.input_port_ticket(self.plant_state_input.get_index())}
         self.q_output = self.DeclareVectorOutputPort(
-            "q", 3, self._calc_q, prerequisites_of_calc={self.all_sources_ticket()}
+            "q",
+            3,
+            calc_q,
+            prerequisites_of_calc=state_only
+            | {self.discrete_state_ticket(self._heading)},
         )
         self.V_output = self.DeclareVectorOutputPort(
-            "V", 2, self._calc_V, prerequisites_of_calc=state_only
+            "V", 2, calc_V, prerequisites_of_calc=state_only
         )
         self.wheel_slip_output = self.DeclareVectorOutputPort(
-            "wheel_slip", 2, self._calc_slip, prerequisites_of_calc=state_only
+            "wheel_slip", 2, calc_slip, prerequisites_of_calc=state_only
         )
 
     def get_plant_state_input_port(self):
@@ -96,51 +110,67 @@ class RobotStateReader(LeafSystem):
         """Choose the branch of θ: the next output is the yaw nearest ``theta``."""
         context.get_mutable_discrete_state(self._heading).SetAtIndex(0, float(theta))
 
-    def _yaw(self, x) -> float:
-        i = self._quaternion
-        qw, qx, qy, qz = x[i], x[i + 1], x[i + 2], x[i + 3]
-        norm2 = qw * qw + qx * qx + qy * qy + qz * qz
-        # atan2 is invariant to a common scale of its arguments except through
-        # the "1" below, so normalize explicitly.
-        return math.atan2(
-            2.0 * (qw * qz + qx * qy) / norm2, 1.0 - 2.0 * (qy * qy + qz * qz) / norm2
-        )
 
-    def _continuous_heading(self, context, x) -> float:
-        previous = context.get_discrete_state(self._heading).GetAtIndex(0)
-        delta = self._yaw(x) - previous
-        return previous + math.remainder(delta, 2.0 * math.pi)
+def _yaw(qw, qx, qy, qz) -> float:
+    """Yaw of a (not necessarily unit) quaternion [w, x, y, z], rad in (−π, π]."""
+    norm2 = qw * qw + qx * qx + qy * qy + qz * qz
+    # atan2 is invariant to a common scale of its arguments except through
+    # the "1" below, so normalize explicitly.
+    return math.atan2(
+        2.0 * (qw * qz + qx * qy) / norm2, 1.0 - 2.0 * (qy * qy + qz * qz) / norm2
+    )
 
-    def _update_heading(self, context, discrete_state):
-        x = self.plant_state_input.Eval(context)
-        discrete_state.get_mutable_vector(self._heading).SetAtIndex(
-            0, self._continuous_heading(context, x)
-        )
 
-    def _calc_q(self, context, output: BasicVector):
-        x = self.plant_state_input.Eval(context)
-        i = self._quaternion + 4
-        output.SetFromVector(
-            np.array([x[i], x[i + 1], self._continuous_heading(context, x)])
-        )
+def _make_callbacks(port, heading, quaternion, velocity, wheel_rates, r, R):
+    """(calc_q, calc_V, calc_slip, update_heading) of :class:`RobotStateReader`.
 
-    def _forward_and_yaw_rate(self, x) -> tuple[float, float]:
-        theta = self._yaw(x)
-        j = self._velocity
-        w = x[j + 2]
-        v = math.cos(theta) * x[j + 3] + math.sin(theta) * x[j + 4]
-        return v, w
+    Closures over plain ints and floats: the per-step path reads the plant
+    state once per callback as a list (indexing a list of floats is cheaper
+    than indexing a numpy array) and does no attribute lookups.
+    """
+    eval_state = port.Eval
+    i = quaternion
+    j = velocity
+    right, left = wheel_rates
+    two_pi = 2.0 * math.pi
+    remainder = math.remainder
+    cos = math.cos
+    sin = math.sin
 
-    def _calc_V(self, context, output: BasicVector):
-        x = self.plant_state_input.Eval(context)
-        v, w = self._forward_and_yaw_rate(x)
-        output.SetFromVector(np.array([v, w]))
+    def nearest_branch(previous, x) -> float:
+        delta = _yaw(x[i], x[i + 1], x[i + 2], x[i + 3]) - previous
+        return previous + remainder(delta, two_pi)
 
-    def _calc_slip(self, context, output: BasicVector):
-        x = self.plant_state_input.Eval(context)
-        v, w = self._forward_and_yaw_rate(x)
-        right, left = self._wheel_rates
-        Rw = self._R * w
-        output.SetFromVector(
-            np.array([x[right] * self._r - (v + Rw), x[left] * self._r - (v - Rw)])
-        )
+    def forward_and_yaw_rate(x) -> tuple[float, float]:
+        theta = _yaw(x[i], x[i + 1], x[i + 2], x[i + 3])
+        return cos(theta) * x[j + 3] + sin(theta) * x[j + 4], x[j + 2]
+
+    def update_heading(context, discrete_state):
+        # Drake hands the handler a copy of the current discrete state: read
+        # the previous heading from it and overwrite it.
+        value = discrete_state.get_mutable_value(heading)
+        value[0] = nearest_branch(value[0], eval_state(context).tolist())
+
+    def calc_q(context, output: BasicVector):
+        x = eval_state(context).tolist()
+        value = output.get_mutable_value()
+        value[0] = x[i + 4]
+        value[1] = x[i + 5]
+        previous = context.get_discrete_state(heading).GetAtIndex(0)
+        value[2] = nearest_branch(previous, x)
+
+    def calc_V(context, output: BasicVector):
+        v, w = forward_and_yaw_rate(eval_state(context).tolist())
+        value = output.get_mutable_value()
+        value[0] = v
+        value[1] = w
+
+    def calc_slip(context, output: BasicVector):
+        x = eval_state(context).tolist()
+        v, w = forward_and_yaw_rate(x)
+        Rw = R * w
+        value = output.get_mutable_value()
+        value[0] = x[right] * r - (v + Rw)
+        value[1] = x[left] * r - (v - Rw)
+
+    return calc_q, calc_V, calc_slip, update_heading

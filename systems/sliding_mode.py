@@ -584,14 +584,17 @@ def _make_update(law, h, V_d, V_d_dot, V, saturated, mo, indices):
     e_index, e_dot_index, s_index, tau_bar_index = indices
 
     def update(context, discrete_state):
-        state = context.get_discrete_state()
-        e0, e1 = state.value(e_index).tolist()
+        # Drake hands the handler a copy of the current discrete state: read
+        # e_k and ė_k from it (fewer calls into the context), then overwrite.
+        e_value = discrete_state.get_mutable_value(e_index)
+        e_dot_value = discrete_state.get_mutable_value(e_dot_index)
+        e0, e1 = e_value.tolist()
         if not (
             eval_saturated is not None
             and saturated_connected(context)
             and eval_saturated(context)[0] > 0.5
         ):
-            d0, d1 = state.value(e_dot_index).tolist()
+            d0, d1 = e_dot_value.tolist()
             e0 += h * d0
             e1 += h * d1
         v_d0, v_d1 = eval_V_d(context).tolist()
@@ -604,12 +607,10 @@ def _make_update(law, h, V_d, V_d_dot, V, saturated, mo, indices):
             mo0, mo1 = eval_mo(context).tolist()
             f += mo0
             m += mo1
-        x = discrete_state.get_mutable_value(e_index)
-        x[0] = e0
-        x[1] = e1
-        x = discrete_state.get_mutable_value(e_dot_index)
-        x[0] = d0
-        x[1] = d1
+        e_value[0] = e0
+        e_value[1] = e1
+        e_dot_value[0] = d0
+        e_dot_value[1] = d1
         x = discrete_state.get_mutable_value(s_index)
         x[0] = s0
         x[1] = s1

@@ -64,7 +64,6 @@ TrajectorySample = tuple[
 ]
 
 _TWO_PI = 2.0 * math.pi
-_array = np.array
 
 
 @runtime_checkable
@@ -107,14 +106,15 @@ class ReferenceTrajectory(LeafSystem):
         if dataclasses.is_dataclass(self._shape):
             validate_tree(self._shape, type(self._shape).__name__)
         time_only = {self.time_ticket()}
+        calc_q_r, calc_V_r, calc_V_r_dot = _make_calcs(self._shape.evaluate)
         self._q_r_port = self.DeclareVectorOutputPort(
-            "q_r", 3, self._calc_q_r, prerequisites_of_calc=time_only
+            "q_r", 3, calc_q_r, prerequisites_of_calc=time_only
         )
         self._V_r_port = self.DeclareVectorOutputPort(
-            "V_r", 2, self._calc_V_r, prerequisites_of_calc=time_only
+            "V_r", 2, calc_V_r, prerequisites_of_calc=time_only
         )
         self._V_r_dot_port = self.DeclareVectorOutputPort(
-            "V_r_dot", 2, self._calc_V_r_dot, prerequisites_of_calc=time_only
+            "V_r_dot", 2, calc_V_r_dot, prerequisites_of_calc=time_only
         )
 
     @property
@@ -131,16 +131,43 @@ class ReferenceTrajectory(LeafSystem):
     def get_V_r_dot_output_port(self):
         return self._V_r_dot_port
 
-    # A numpy array converts to the output's vector several µs faster than a
-    # tuple does, which matters at one evaluation per port per control step.
-    def _calc_q_r(self, context, output):
-        output.SetFromVector(_array(self._shape.evaluate(context.get_time())[0]))
 
-    def _calc_V_r(self, context, output):
-        output.SetFromVector(_array(self._shape.evaluate(context.get_time())[1]))
+def _make_calcs(evaluate):
+    """(q_r, V_r, V_r_dot) output callbacks of :class:`ReferenceTrajectory`.
 
-    def _calc_V_r_dot(self, context, output):
-        output.SetFromVector(_array(self._shape.evaluate(context.get_time())[2]))
+    The three outputs are evaluated at the same time every control step, so
+    the last sample of ``evaluate`` is kept and reused while the time is the
+    same. That is a memo of a pure function of t (a shape's ``evaluate`` is
+    analytic in t), not state: the outputs are the same with or without it.
+    """
+    last = [None, None]  # [t, evaluate(t)]
+
+    def sample(t):
+        if t != last[0]:
+            last[1] = evaluate(t)
+            last[0] = t
+        return last[1]
+
+    def calc_q_r(context, output):
+        x, y, theta = sample(context.get_time())[0]
+        value = output.get_mutable_value()
+        value[0] = x
+        value[1] = y
+        value[2] = theta
+
+    def calc_V_r(context, output):
+        v, w = sample(context.get_time())[1]
+        value = output.get_mutable_value()
+        value[0] = v
+        value[1] = w
+
+    def calc_V_r_dot(context, output):
+        v_dot, w_dot = sample(context.get_time())[2]
+        value = output.get_mutable_value()
+        value[0] = v_dot
+        value[1] = w_dot
+
+    return calc_q_r, calc_V_r, calc_V_r_dot
 
 
 @dataclasses.dataclass
