@@ -139,43 +139,46 @@ def run_study(
         for controller in scenario.compare
     ]
     if ablation:
+        # On each scenario's own plant (paper: ideal, field: contact), where
+        # its comparison is meant to be made.
         tasks += [
-            (_variant(scenario.with_plant(plant), change), kind, duration, name)
+            (_variant(scenario, change), kind, duration, name)
             for scenario in loaded
-            for plant in plants
+            if scenario.robot.plant in plants
             for name, (kind, change, _) in ABLATIONS.items()
         ]
     say = progress or (lambda line: None)
     results: list[SimulationResult] = []
-    pool = ProcessPoolExecutor(max_workers=jobs) if jobs > 1 else None
+    groups = [(scenario, plant) for scenario in loaded for plant in plants]
+    pool = ProcessPoolExecutor(max_workers=jobs) if jobs > 1 else _InlinePool()
     try:
-        mapper = pool.map if pool is not None else map
-        for result in mapper(_run_task, tasks):
-            say(_progress_line(result, len(results) + 1, len(tasks)))
-            results.append(result)
+        futures = [pool.submit(_run_task, task) for task in tasks]
+        # Scenarios are dataclasses (unhashable): groups are known by position.
+        members = [
+            [i for i, task in enumerate(tasks) if _task_in_group(task, *group)]
+            for group in groups
+        ]
+        done: dict[int, SimulationResult] = {}
+        renders = []
+        # Render each (scenario, plant) as soon as its runs are in, while the
+        # other groups still simulate.
+        for (scenario, plant), indices in zip(groups, members, strict=True):
+            for index in indices:
+                if index not in done:
+                    done[index] = futures[index].result()
+                    results.append(done[index])
+                    say(_progress_line(done[index], len(results), len(tasks)))
+            group = [done[i] for i in indices if "variant" not in done[i].metadata]
+            folder = os.path.join(out, scenario.name, plant)
+            title = f"{scenario.name} scenario, {plant} plant"
+            renders.append(pool.submit(_render_group, (group, folder, title, replay)))
+        outputs = [render.result() for render in renders]
         groups = [
             (scenario, plant, [r for r in results if _in_group(r, scenario, plant)])
-            for scenario in loaded
-            for plant in plants
+            for scenario, plant in groups
         ]
-        # Figures and replays of each (scenario, plant), in parallel too.
-        outputs = list(
-            mapper(
-                _render_group,
-                [
-                    (
-                        [r for r in group if "variant" not in r.metadata],
-                        os.path.join(out, scenario.name, plant),
-                        f"{scenario.name} scenario, {plant} plant",
-                        replay,
-                    )
-                    for scenario, plant, group in groups
-                ],
-            )
-        )
     finally:
-        if pool is not None:
-            pool.shutdown()
+        pool.shutdown()
 
     runs, verdicts, ablations = [], {}, []
     for (scenario, plant, mine), files in zip(groups, outputs, strict=True):
@@ -214,6 +217,27 @@ def run_study(
     )
     report = write_report(runs, verdicts, loaded, out, wall, ablations)
     return StudyResult(runs, verdicts, out, report, wall, ablations)
+
+
+class _InlinePool:
+    """The part of an executor run_study uses, running each call at once."""
+
+    class _Done:
+        def __init__(self, value):
+            self._value = value
+
+        def result(self):
+            return self._value
+
+    def submit(self, function, argument):
+        return self._Done(function(argument))
+
+    def shutdown(self):
+        pass
+
+
+def _task_in_group(task, scenario: Scenario, plant: str) -> bool:
+    return task[0].name == scenario.name and task[0].robot.plant == plant
 
 
 def _in_group(result: SimulationResult, scenario: Scenario, plant: str) -> bool:
