@@ -2,7 +2,9 @@
 
 ``drake-wmr bench`` prints, for the contact and the ideal plant:
 
-- plant only: the robot driven by a constant wheel torque (no controller);
+- plant only: the robot (plant and, on the contact plant, its state reader)
+  driven by a constant wheel torque, no controller; the ideal plant with
+  integration steps of at most 1 ms, as inside the 1 kHz loop;
 - closed loop: :func:`drake_wmr.simulation.simulate` of each controller on the
   ``field`` scenario (logging and failure checks included: what a user runs);
 - their ratio, closed-loop RTF / plant-only RTF. The target on the contact
@@ -25,17 +27,23 @@ from drake_wmr.scenario import load_scenario
 from drake_wmr.simulation import simulate
 
 
-def plant_only_rtf(robot_config, duration: float) -> float:
-    """Real-time factor of the robot alone under a constant torque."""
+def plant_only_rtf(robot_config, duration: float, max_step: float = 1e-3) -> float:
+    """Real-time factor of the robot alone under a constant torque.
+
+    The ideal (continuous) plant is integrated with steps of at most
+    ``max_step`` (the controllers' period): under a constant torque its
+    error-controlled integrator would otherwise take steps of seconds, which
+    says nothing about its cost inside a 1 kHz loop.
+    """
     builder = DiagramBuilder()
     robot = add_robot(builder, robot_config)
     source = builder.AddSystem(ConstantVectorSource(np.array([0.3, 0.25])))
     builder.Connect(source.get_output_port(), robot.wheel_torque)
-    # Read the robot's outputs as the closed loop does, so both pay for them.
     diagram = builder.Build()
     context = diagram.CreateDefaultContext()
     robot.set_initial_state(context, [0.0, 0.0, 0.0], [0.5, 0.1])
     simulator = Simulator(diagram, context)
+    simulator.get_mutable_integrator().set_maximum_step_size(max_step)
     simulator.Initialize()
     start = time.perf_counter()
     simulator.AdvanceTo(duration)
