@@ -187,6 +187,12 @@ def add_wmr_plant(
                 discrete_contact_approximation=config.contact_approximation,
                 penetration_allowance=config.penetration_allowance,
                 stiction_tolerance=config.stiction_tolerance,
+                # Sampled output ports report the state of the previous step:
+                # a controller sampling at the plant's instants would then see
+                # the pose one step late (measured: a steady along-track lag
+                # of v_r h, 2 mm at 2 m/s and 1 ms). Unsampled ports give it
+                # the state at the sample instant.
+                use_sampled_output_ports=False,
             ),
             builder,
         )

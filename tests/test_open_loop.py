@@ -87,3 +87,18 @@ def test_contact_rolls_without_slip_and_stays_down(runs):
 def test_ideal_plant_has_no_slip(runs):
     _, ideal = runs
     np.testing.assert_array_equal(ideal["slip"], 0.0)
+
+
+def test_controller_sees_the_current_state_not_the_last_sample():
+    # With sampled plant output ports the controller would see the previous
+    # step's state and track v_r h = 2 mm behind the reference at 2 m/s and
+    # 1 ms (measured before the fix); with the current state the along-track
+    # error e1 settles two orders of magnitude lower.
+    from drake_wmr.scenario import load_scenario
+    from drake_wmr.simulation import simulate
+
+    result = simulate(load_scenario("field"), "bel_tsmc", duration=3.0)
+    steady = result.t >= 2.5
+    assert abs(np.mean(result.pose_error[steady, 0])) < 2e-4
+    # And what the log shows is what the controller acted on: V_d − V ≈ 0.
+    assert np.all(np.abs(np.mean((result.V_d - result.V)[steady], axis=0)) < 1e-3)
