@@ -172,9 +172,10 @@ def _study(scenarios, plants, args) -> int:
             print(f"  {CLAIM_TEXT[claim]}: {mark} ({verdict['why']})")
     failed = [r for r in study.runs if r.status != "ok"]
     print()
+    extra = f" (+{len(study.ablations)} ablation runs)" if study.ablations else ""
     print(
-        f"{len(study.runs)} runs, {len(failed)} failed, in {study.wall_time_s:.1f} s. "
-        f"Report: {study.report}"
+        f"{len(study.runs)} runs{extra}, {len(failed)} failed, in "
+        f"{study.wall_time_s:.1f} s. Report: {study.report}"
     )
     return 0
 

@@ -478,7 +478,8 @@ def write_report(runs, verdicts, scenarios, out, wall, ablations=()) -> str:
     lines = [
         "# drake-wmr study report",
         "",
-        f"{len(runs)} runs in {wall:.1f} s. Every number below was measured in "
+        f"{len(runs)} runs (+{len(ablations)} ablation runs) in {wall:.1f} s. "
+        "Every number below was measured in "
         "this run; `metrics.json` has them all.",
         "",
     ]
