@@ -203,12 +203,10 @@ def add_wmr_plant(
     if model_name != plant.GetModelInstanceName(model_instance):
         plant.RenameModelInstance(model_instance, model_name)
     _set_wheel_friction(plant, scene_graph, model_instance, config.friction)
-    for joint_name in WHEEL_JOINTS:
-        joint = plant.GetJointByName(joint_name, model_instance)
-        for actuator_index in plant.GetJointActuatorIndices(model_instance):
-            actuator = plant.get_joint_actuator(actuator_index)
-            if actuator.joint().index() == joint.index():
-                actuator.set_effort_limit(config.actuator_effort_limit)
+    for actuator_index in _wheel_actuator_indices(plant, model_instance):
+        plant.get_joint_actuator(actuator_index).set_effort_limit(
+            config.actuator_effort_limit
+        )
     if add_floor:
         _add_floor(plant, config.friction)
     if finalize:

@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from drake_wmr.metrics import compute_metrics
+from drake_wmr.metrics import compute_metrics, peak_abs
 from drake_wmr.results import SimulationResult, atomic_write
 from drake_wmr.scenario import Scenario, load_scenario
 from drake_wmr.simulation import simulate
@@ -308,7 +308,9 @@ def _summarize(result: SimulationResult, folder: str, gains: dict, variant):
     metrics = compute_metrics(result.as_mapping(), **gains[result.controller])
     metrics["traction_limit_Nm"] = result.metadata.get("traction_limit_Nm")
     metrics["torque_limit_Nm"] = result.metadata.get("torque_limit")
-    metrics["peak_torque_demand_Nm"] = _peak(result.signals["wheel_torque_demand"])
+    metrics["peak_torque_demand_Nm"] = _max(
+        peak_abs(result.signals["wheel_torque_demand"])
+    )
     metrics["real_time_factor"] = result.metadata.get("real_time_factor")
     metrics["bel_rms_ec"] = _rms_after(
         result.t, result.signals["ec"], metrics.get("steady_from_s")
@@ -692,14 +694,10 @@ def _surface_gains(scenario: Scenario) -> dict:
     }
 
 
-def _peak(values) -> float | None:
-    return float(np.max(np.abs(values))) if len(values) else None
-
-
 def _max(values):
     if values is None:
         return None
-    values = [v for v in values if v is not None]
+    values = [v for v in values if v is not None and not math.isnan(v)]
     return max(values) if values else None
 
 

@@ -100,11 +100,9 @@ class ChassisDisturbance(LeafSystem):
     generalized forces are the torque and force at the body origin, in world),
     a plain vector: much cheaper per step than a list of spatial forces.
 
-    τ̄_d(t) comes from ``config`` (computed here, one callback per step) or,
-    with ``config=None``, from the ``tau_d`` input port.
+    τ̄_d(t) is computed here from ``config`` (one callback per step).
 
     Input ports:
-        tau_d (2): [F_d, M_d] [N, N m]; only when ``config`` is None.
         q (3): the robot pose [x, y, θ] (for the heading).
 
     Output ports:
@@ -112,26 +110,19 @@ class ChassisDisturbance(LeafSystem):
             ``applied_generalized_force`` input.
     """
 
-    def __init__(self, plant, model_instance, config: DisturbanceConfig | None = None):
+    def __init__(self, plant, model_instance, config: DisturbanceConfig):
         super().__init__()
         from drake_wmr.robot import BASE_LINK
 
         base = plant.GetBodyByName(BASE_LINK, model_instance)
         self._start = base.floating_velocities_start_in_v()
         self._force = np.zeros(plant.num_velocities())
+        config.validate()
         self._config = config
-        if config is not None:
-            config.validate()
-            self.tau_d_input = None
-        else:
-            self.tau_d_input = self.DeclareVectorInputPort("tau_d", 2)
         self.q_input = self.DeclareVectorInputPort("q", 3)
         self.generalized_force_output = self.DeclareVectorOutputPort(
             "generalized_force", plant.num_velocities(), self._calc
         )
-
-    def get_tau_d_input_port(self):
-        return self.tau_d_input
 
     def get_q_input_port(self):
         return self.q_input
@@ -140,10 +131,7 @@ class ChassisDisturbance(LeafSystem):
         return self.generalized_force_output
 
     def _calc(self, context, output):
-        if self._config is None:
-            F_d, M_d = self.tau_d_input.Eval(context)
-        else:
-            F_d, M_d = disturbance_force(context.get_time(), self._config)
+        F_d, M_d = disturbance_force(context.get_time(), self._config)
         theta = self.q_input.Eval(context)[2]
         force, i = self._force, self._start
         force[i + 2] = -M_d

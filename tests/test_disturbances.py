@@ -34,19 +34,17 @@ def test_constant_push_decelerates_both_plants_alike(kind):
     F_d, theta, T = 3.0, 0.6, 0.5
     builder = DiagramBuilder()
     robot = add_robot(builder, RobotConfig(plant=kind, ideal=IdealPlantParameters()))
-    source = builder.AddSystem(
-        DisturbanceSource(DisturbanceConfig(kind="constant", magnitude=[F_d, 0.0]))
-    )
+    push = DisturbanceConfig(kind="constant", magnitude=[F_d, 0.0])
     if kind == "ideal":
+        source = builder.AddSystem(DisturbanceSource(push))
         builder.Connect(
             source.get_tau_d_output_port(),
             robot.ideal_plant.get_disturbance_input_port(),
         )
     else:
         applier = builder.AddSystem(
-            ChassisDisturbance(robot.plant, robot.model_instance)
+            ChassisDisturbance(robot.plant, robot.model_instance, push)
         )
-        builder.Connect(source.get_tau_d_output_port(), applier.get_tau_d_input_port())
         builder.Connect(robot.q, applier.get_q_input_port())
         builder.Connect(
             applier.get_generalized_force_output_port(),
