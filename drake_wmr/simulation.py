@@ -32,8 +32,6 @@ from drake_wmr.systems.tracking import CONTROLLER_KINDS, TrackingController
 from drake_wmr.systems.trajectories import make_trajectory_shape
 from drake_wmr.validation import require_choice
 
-GRAVITY = 9.81
-
 
 class SimulationFailure(RuntimeError):
     """A run blew up; ``time``, ``signal`` and the partial ``result`` say how."""
@@ -213,7 +211,7 @@ def simulate(
     context = diagram.CreateDefaultContext()
     loop.set_initial_state(context)
     simulator = Simulator(diagram, context)
-    checker = _FailureChecker(scenario, loop, diagram, context)
+    checker = _FailureChecker(scenario, loop, context)
     wall_start = time.perf_counter()
     simulator.Initialize()
     failure = checker.check()
@@ -246,7 +244,7 @@ def simulate(
 class _FailureChecker:
     """Checks the latest state of a running loop against the failure limits."""
 
-    def __init__(self, scenario, loop, diagram, context):
+    def __init__(self, scenario, loop, context):
         self.limits = scenario.failure
         self.loop = loop
         self.context = context
@@ -371,9 +369,11 @@ def _collect(scenario, controller, loop, log, context, failure):
         "B": np.asarray(loop.robot.B).tolist(),
     }
     if loop.robot.kind == "contact":
-        # Wheel-floor traction per wheel with the weight on the two wheels.
+        # Wheel-floor traction per wheel with the weight on the two wheels,
+        # with the plant's own gravity.
+        g = -float(loop.robot.plant.gravity_field().gravity_vector()[2])
         metadata["traction_limit_Nm"] = (
-            contact.friction * geometry.mass * GRAVITY / 2.0 * geometry.wheel_radius
+            contact.friction * geometry.mass * g / 2.0 * geometry.wheel_radius
         )
         metadata["friction"] = contact.friction
     result = SimulationResult(

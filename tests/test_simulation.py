@@ -79,6 +79,8 @@ def test_contact_plant_paper_scenario_fails_clearly():
         assert np.all(np.isfinite(value))
     # The demanded wheel torque is far beyond the traction of 2.45 N m.
     assert np.max(np.abs(result.wheel_torque_demand)) > 10 * 2.45
+    # Traction per wheel, μ m g r / 2, by hand: 1 · 10 · 9.81 · 0.05 / 2.
+    assert result.metadata["traction_limit_Nm"] == pytest.approx(2.4525)
 
 
 def test_failure_limits_stop_at_first_check():
