@@ -14,7 +14,6 @@ Ratios measured in the same run are what hold on a noisy shared machine; the
 absolute figures depend on the machine and its load.
 """
 
-import dataclasses
 import time
 
 import numpy as np
@@ -65,8 +64,7 @@ def run_bench(*, duration: float = 5.0, scenario: str = "field", out=print) -> d
     out(f"drake-wmr bench: {duration:g} s simulated per run, scenario {scenario}")
     for plant in ("contact", "ideal"):
         sc = base.with_plant(plant)
-        robot_config = dataclasses.replace(sc.robot)
-        plant_rtf = plant_only_rtf(robot_config, duration)
+        plant_rtf = plant_only_rtf(sc.robot, duration)
         row = {"plant_only": plant_rtf}
         out(f"{plant:8s} plant only               RTF {plant_rtf:7.2f}")
         for controller in ("smc", "tsmc", "bel_tsmc"):
