@@ -13,7 +13,7 @@ import argparse
 import os
 import sys
 
-from drake_wmr.validation import ConfigError
+from drake_wmr.systems.validation import ConfigError
 
 PLANT_CHOICES = {
     "contact": ["contact"],

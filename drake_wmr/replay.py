@@ -40,7 +40,7 @@ from pydrake.systems.framework import DiagramBuilder
 
 from drake_wmr.results import SimulationResult, atomic_write
 from drake_wmr.robot import BASE_LINK, add_wmr_plant, robot_geometry
-from drake_wmr.validation import fail, require, require_positive
+from drake_wmr.systems.validation import fail, require, require_positive
 
 #: Chassis colour (r, g, b) per controller kind.
 REPLAY_COLORS: dict[str, tuple[float, float, float]] = {

@@ -38,7 +38,7 @@ from pydrake.multibody.tree import ModelInstanceIndex
 from pydrake.systems.framework import DiagramBuilder
 
 from drake_wmr.systems.ideal_plant import IdealPlantParameters
-from drake_wmr.validation import (
+from drake_wmr.systems.validation import (
     fail,
     require,
     require_choice,

@@ -29,7 +29,7 @@ from drake_wmr.robot import RobotConfig
 from drake_wmr.systems.disturbances import DisturbanceConfig
 from drake_wmr.systems.tracking import CONTROLLER_KINDS, ControllerConfig
 from drake_wmr.systems.trajectories import TrajectoryConfig
-from drake_wmr.validation import (
+from drake_wmr.systems.validation import (
     ConfigError,
     fail,
     require,

@@ -30,7 +30,7 @@ from drake_wmr.systems.actuation import wheel_torques
 from drake_wmr.systems.disturbances import ChassisDisturbance, DisturbanceSource
 from drake_wmr.systems.tracking import CONTROLLER_KINDS, TrackingController
 from drake_wmr.systems.trajectories import make_trajectory_shape
-from drake_wmr.validation import require_choice
+from drake_wmr.systems.validation import require_choice
 
 
 class SimulationFailure(RuntimeError):

@@ -22,7 +22,7 @@ import dataclasses
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
-from drake_wmr.validation import fail, require, require_choice, require_positive
+from drake_wmr.systems.validation import fail, require, require_choice, require_positive
 
 SATURATION_MODES = ("clip", "scale")
 

@@ -69,7 +69,7 @@ from pydrake.systems.framework import (
 )
 
 from drake_wmr.systems.sliding_mode import TerminalSlidingModeController, TsmcGains
-from drake_wmr.validation import (
+from drake_wmr.systems.validation import (
     fail,
     require,
     require_in_open_interval,

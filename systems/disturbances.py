@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
-from drake_wmr.validation import (
+from drake_wmr.systems.validation import (
     require_choice,
     require_nonnegative,
     require_vector,

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from drake_wmr.validation import (
+from drake_wmr.systems.validation import (
     require_finite,
     require_nonnegative,
     require_positive,

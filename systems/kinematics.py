@@ -27,7 +27,7 @@ import math
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
-from drake_wmr.validation import require_positive
+from drake_wmr.systems.validation import require_positive
 
 _TWO_PI = 2.0 * math.pi
 

@@ -70,7 +70,7 @@ from dataclasses import field
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
-from drake_wmr.validation import (
+from drake_wmr.systems.validation import (
     fail,
     require,
     require_choice,

@@ -26,7 +26,7 @@ from drake_wmr.systems.sliding_mode import (
     TsmcGains,
 )
 from drake_wmr.systems.trajectories import ReferenceTrajectory
-from drake_wmr.validation import require_choice, require_positive
+from drake_wmr.systems.validation import require_choice, require_positive
 
 CONTROLLER_KINDS = ("smc", "tsmc", "bel_tsmc")
 

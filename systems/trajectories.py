@@ -47,7 +47,7 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
-from drake_wmr.validation import (
+from drake_wmr.systems.validation import (
     fail,
     require,
     require_choice,

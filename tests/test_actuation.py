@@ -13,7 +13,7 @@ from drake_wmr.systems.actuation import (
     saturate,
     wheel_torques,
 )
-from drake_wmr.validation import ConfigError, validate_tree
+from drake_wmr.systems.validation import ConfigError, validate_tree
 
 r, R = 0.05, 0.25  # the paper's wheel radius and half track, m
 B_PAPER = np.array([[20.0, 20.0], [5.0, -5.0]])  # (1/r) [[1, 1], [R, -R]]

@@ -25,7 +25,7 @@ from drake_wmr.systems.bel import (
     sensory_input,
 )
 from drake_wmr.systems.sliding_mode import TerminalSlidingModeController, TsmcGains
-from drake_wmr.validation import ConfigError, validate_tree
+from drake_wmr.systems.validation import ConfigError, validate_tree
 
 GAMMA = 0.15
 UPSILON = 0.03

@@ -7,7 +7,7 @@ import pytest
 
 from drake_wmr.systems.disturbances import DisturbanceConfig, disturbance_force
 from drake_wmr.systems.ideal_plant import IdealPlantParameters, IdealWmrPlant
-from drake_wmr.validation import ConfigError
+from drake_wmr.systems.validation import ConfigError
 
 R, r = 0.25, 0.05
 M_BAR = 10.0 + 2 * 6.25e-4 / r**2  # 10.5 kg

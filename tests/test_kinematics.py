@@ -20,7 +20,7 @@ from drake_wmr.systems.trajectories import (
     FigureEightTrajectory,
     WaypointTrajectory,
 )
-from drake_wmr.validation import ConfigError
+from drake_wmr.systems.validation import ConfigError
 
 GAINS = KinematicGains()
 UNIT_GAINS = KinematicGains(k1=1.0, k2=1.0, k3=1.0)

@@ -27,7 +27,7 @@ from pydrake.geometry import Meshcat, MeshcatParams, Sphere
 import drake_wmr.replay as replay
 from drake_wmr.replay import FAILED_COLOR, REPLAY_COLORS, REPLAY_PATH, write_replay
 from drake_wmr.results import make_synthetic_result
-from drake_wmr.validation import ConfigError
+from drake_wmr.systems.validation import ConfigError
 
 CONTROLLERS = ("smc", "tsmc", "bel_tsmc")
 FPS = 30

@@ -6,7 +6,7 @@ import math
 import pytest
 
 from drake_wmr.scenario import Scenario, load_scenario, validated
-from drake_wmr.validation import ConfigError
+from drake_wmr.systems.validation import ConfigError
 
 
 def test_paper_scenario_is_section_5():

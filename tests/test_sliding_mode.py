@@ -30,7 +30,7 @@ from drake_wmr.systems.sliding_mode import (
     terminal_singular_term,
     terminal_surface,
 )
-from drake_wmr.validation import ConfigError, validate_tree
+from drake_wmr.systems.validation import ConfigError, validate_tree
 
 M0_PAPER = np.diag([10.0, 5.0])  # m = 10 kg, I = 5 kg m^2
 M0_COUPLED = np.array([[10.0, 1.5], [1.5, 5.0]])

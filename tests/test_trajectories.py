@@ -17,7 +17,7 @@ from drake_wmr.systems.trajectories import (
     make_trajectory_shape,
     velocity_along_curve,
 )
-from drake_wmr.validation import ConfigError, validate_tree
+from drake_wmr.systems.validation import ConfigError, validate_tree
 
 SQRT2 = math.sqrt(2.0)
 
