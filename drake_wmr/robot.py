@@ -1,21 +1,28 @@
-"""The paper's robot on a contact MultibodyPlant.
+"""The paper's robot: its description, the plants that simulate it, the Robot interface.
 
-The robot is ``urdf/wmr.urdf`` (shipped as ``package://drake_wmr/wmr.urdf``: the
-package ``drake_wmr`` of ``urdf/package.xml`` is the folder ``urdf/``):
-two driven wheels, right then left, and two frictionless caster spheres that
-act as tip stops 1 mm above the floor. :func:`add_wmr_plant` puts it, and a
-floor, into a user's ``DiagramBuilder``; :func:`nominal_model` reads the
-paper's nominal model M̄0, B̄ (eq. 8-10) off the plant, so controllers always
-use the robot that is simulated; :func:`set_initial_state` places the robot at
-q(0) = [x, y, θ] with V(0) = [v, w], its wheels spinning at the rolling rates.
+Three things are kept apart, as they are on a real robot:
 
-Every setting comes from one :class:`PlantConfig`.
+- the **true robot** (:class:`RobotModel`): the URDF (``urdf/wmr.urdf``, shipped
+  as ``package://drake_wmr/wmr.urdf``) and the model error applied to it
+  (mass and inertia scale, centre-of-mass offset, viscous drag);
+- the **plant** that simulates it: :class:`ContactPlant` (a MultibodyPlant with
+  wheel-ground contact, Drake's own :class:`MultibodyPlantConfig` for its
+  settings) or :class:`IdealPlant` (the paper's reduced model, eq. 8-9, with
+  the same true parameters);
+- the **nominal model** the controllers are told (:class:`NominalModel`,
+  M̄0 and B̄ read off the unmodified URDF by :func:`read_nominal_model`).
+
+:func:`add_robot` adds either plant to a user's ``DiagramBuilder`` and returns
+a :class:`Robot`: the same ports (wheel torque in; q, V, wheel slip, chassis
+height and tilt out) and the same nominal model, whichever plant it is.
 """
 
+import copyreg
+import functools
 import math
 import os
 from dataclasses import dataclass, field
-from typing import NamedTuple
+from typing import ClassVar, NamedTuple, Union
 
 import numpy as np
 from pydrake.geometry import (
@@ -34,16 +41,26 @@ from pydrake.multibody.plant import (
     MultibodyPlant,
     MultibodyPlantConfig,
 )
-from pydrake.multibody.tree import ModelInstanceIndex
+from pydrake.multibody.tree import ModelInstanceIndex, RotationalInertia, SpatialInertia
+from pydrake.systems.analysis import SimulatorConfig
 from pydrake.systems.framework import DiagramBuilder
 
-from drake_wmr.systems.ideal_plant import IdealPlantParameters
+from drake_wmr.systems.disturbances import (
+    ChassisDisturbance,
+    Disturbance,
+    DisturbanceSource,
+    NoDisturbance,
+)
+from drake_wmr.systems.ideal_plant import IdealPlantParameters, IdealWmrPlant
+from drake_wmr.systems.robot_state import RobotStateReader
 from drake_wmr.systems.validation import (
     fail,
     require,
     require_choice,
+    require_finite,
     require_nonnegative,
     require_positive,
+    require_vector,
 )
 
 #: The robot's URDF, as a ``package://`` URL (resolved by :func:`configure_parser`).
@@ -55,60 +72,192 @@ WHEEL_JOINTS = ("wheel_right_joint", "wheel_left_joint")  # order of τ = [τ_R,
 WHEEL_LINKS = ("wheel_right", "wheel_left")
 
 CONTACT_APPROXIMATIONS = ("lagged", "similar", "sap", "tamsi")
+CONTACT_MODELS = ("point", "hydroelastic", "hydroelastic_with_fallback")
 
 _PACKAGE_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "urdf")
 
 
-@dataclass
-class PlantConfig:
-    """Robot model and contact-plant settings (one place for all of them).
+def _config_from_fields(cls, fields: dict):
+    return cls(**fields)
 
-    Rubber on concrete is μ ≈ 1 (dry). The ``lagged`` discrete contact
-    approximation at 1 ms slides correctly under wheel slip; SAP makes a
-    spinning wheel hop (measured, see DESIGN.md).
+
+def _reduce_config(config):
+    fields = {f.name: getattr(config, f.name) for f in type(config).__fields__}
+    return _config_from_fields, (type(config), fields)
+
+
+# Drake's config structs do not pickle (nor deepcopy) on their own; scenarios
+# holding them go to worker processes, so teach pickle their fields.
+for _cls in (MultibodyPlantConfig, SimulatorConfig):
+    copyreg.pickle(_cls, _reduce_config)
+
+
+def _require_urdf(name: str, urdf) -> None:
+    require(
+        isinstance(urdf, str) and bool(urdf),
+        name,
+        urdf,
+        "be a non-empty path or package:// URL",
+    )
+    path = resolve_model_path(urdf)
+    require(
+        os.path.isfile(path), name, urdf, f"name an existing file (resolved to {path})"
+    )
+
+
+@dataclass
+class RobotModel:
+    """The true robot: its URDF and the model error applied to it (either plant).
+
+    The model error is the same on both plants. With m̄ = m + 2 I_w/r² and
+    Ī = I + 2 I_w R²/r² the inertia of the rolling robot (eq. 8, I about the
+    axle midpoint, wheels included), the true robot has
+    ``mass_scale × m̄``, ``inertia_scale × Ī``, its centre of mass
+    ``com_offset`` ahead of the axle and viscous drag b_v v, b_w w. On the
+    contact plant the change of mass and inertia is carried by the chassis
+    (a payload, as on a real robot), see :func:`apply_true_model`.
     """
 
-    # URDF of the robot: a package://drake_wmr/... URL or a file path.
+    # URDF of the simulated robot: a package://drake_wmr/... URL or a file path.
     urdf: str = DEFAULT_URDF
-    # Plant time step [s]; 0 gives a continuous plant (about 100x slower).
-    time_step: float = 1e-3
-    # Discrete contact approximation: lagged, similar, sap or tamsi.
-    contact_approximation: str = "lagged"
-    # Wheel-floor Coulomb friction coefficient μ (static = dynamic) [-].
-    friction: float = 1.0
-    # Point-contact penetration allowance [m] (sets contact stiffness).
-    penetration_allowance: float = 1e-3
-    # Stiction tolerance of the regularised friction [m/s].
-    stiction_tolerance: float = 1e-4
-    # Hardware clip of each wheel motor [N m]; Drake clips here silently, so it
-    # stays above any limit a scenario applies visibly in WheelTorqueMap.
-    actuator_effort_limit: float = 1000.0
+    # True m̄ = mass_scale × the URDF's m̄ [-].
+    mass_scale: float = 1.0
+    # True Ī = inertia_scale × the URDF's Ī [-].
+    inertia_scale: float = 1.0
+    # Centre of mass ahead of the axle, d [m].
+    com_offset: float = 0.0
+    # Viscous drag [b_v in N s/m, b_w in N m s/rad].
+    viscous_friction: list[float] = field(default_factory=lambda: [0.0, 0.0])
 
     def __post_init__(self):
         self.validate()
 
     def validate(self):
-        require(
-            isinstance(self.urdf, str) and bool(self.urdf),
-            "urdf",
-            self.urdf,
-            "be a non-empty path or package:// URL",
+        _require_urdf("urdf", self.urdf)
+        require_positive("mass_scale", self.mass_scale)
+        require_positive("inertia_scale", self.inertia_scale)
+        require_finite("com_offset", self.com_offset)
+        require_vector("viscous_friction", self.viscous_friction, 2)
+        for value in self.viscous_friction:
+            require_nonnegative("viscous_friction", value)
+
+    def has_model_error(self) -> bool:
+        """True unless the robot is exactly its URDF (no scale, offset or drag)."""
+        return (
+            self.mass_scale != 1.0
+            or self.inertia_scale != 1.0
+            or self.com_offset != 0.0
+            or any(b != 0.0 for b in self.viscous_friction)
         )
-        path = resolve_model_path(self.urdf)
-        require(
-            os.path.isfile(path),
-            "urdf",
-            self.urdf,
-            f"name an existing file (resolved to {path})",
-        )
-        require_nonnegative("time_step", self.time_step)
-        require_choice(
-            "contact_approximation", self.contact_approximation, CONTACT_APPROXIMATIONS
-        )
+
+
+@dataclass
+class NominalModelConfig:
+    """What the controllers are told: the nominal model read off a URDF."""
+
+    # URDF the nominal M̄0, B̄ are read from (default: the shipped robot, unmodified).
+    urdf: str = DEFAULT_URDF
+
+    def __post_init__(self):
+        self.validate()
+
+    def validate(self):
+        _require_urdf("urdf", self.urdf)
+
+
+def default_multibody_config() -> MultibodyPlantConfig:
+    """The contact plant's Drake settings, each measured here (DESIGN.md).
+
+    A discrete plant at 1 ms with point contact and the ``lagged`` discrete
+    approximation (slides correctly under wheel slip; SAP makes a spinning
+    wheel hop), and unsampled output ports: sampled ports report the state of
+    the previous step, so a controller sampling at the plant's instants would
+    see the pose one step late (measured: a steady along-track lag of v_r h,
+    2 mm at 2 m/s and 1 ms).
+    """
+    return MultibodyPlantConfig(
+        time_step=1e-3,
+        contact_model="point",
+        discrete_contact_approximation="lagged",
+        penetration_allowance=1e-3,
+        stiction_tolerance=1e-4,
+        use_sampled_output_ports=False,
+    )
+
+
+@dataclass
+class ContactPlant:
+    """The URDF robot on a MultibodyPlant with wheel-ground contact (the real thing).
+
+    Rubber on concrete is μ ≈ 1 (dry). ``multibody`` is Drake's own
+    ``MultibodyPlantConfig`` (time step, contact model and approximation,
+    penetration allowance, stiction tolerance), with the defaults of
+    :func:`default_multibody_config`.
+    """
+
+    # Wheel-floor Coulomb friction coefficient μ (static = dynamic) [-].
+    friction: float = 1.0
+    # Drake's plant settings (time_step 0 gives a continuous plant, ~100x slower).
+    multibody: MultibodyPlantConfig = field(default_factory=default_multibody_config)
+    # Hardware clip of each wheel motor [N m]; Drake clips here silently, so it
+    # stays above any limit a scenario applies visibly in WheelTorqueMap.
+    actuator_effort_limit: float = 1000.0
+
+    name: ClassVar[str] = "contact"
+
+    def __post_init__(self):
+        self.validate()
+
+    def validate(self):
         require_positive("friction", self.friction)
-        require_positive("penetration_allowance", self.penetration_allowance)
-        require_positive("stiction_tolerance", self.stiction_tolerance)
+        m = self.multibody
+        require(
+            isinstance(m, MultibodyPlantConfig),
+            "multibody",
+            m,
+            "be a MultibodyPlantConfig",
+        )
+        require_nonnegative("multibody.time_step", m.time_step)
+        require_choice("multibody.contact_model", m.contact_model, CONTACT_MODELS)
+        require_choice(
+            "multibody.discrete_contact_approximation",
+            m.discrete_contact_approximation,
+            CONTACT_APPROXIMATIONS,
+        )
+        require_positive("multibody.penetration_allowance", m.penetration_allowance)
+        require_positive("multibody.stiction_tolerance", m.stiction_tolerance)
         require_positive("actuator_effort_limit", self.actuator_effort_limit)
+
+
+@dataclass
+class IdealPlant:
+    """The paper's reduced model, eq. (8)-(9): rolling enforced, any torque available.
+
+    It has no settings of its own: its parameters are the true robot's
+    (:class:`RobotModel`), read off the same URDF.
+    """
+
+    name: ClassVar[str] = "ideal"
+
+    def validate(self):
+        pass
+
+
+#: The plants a scenario may choose (YAML tags ``!ContactPlant``, ``!IdealPlant``).
+PLANT_TYPES = (ContactPlant, IdealPlant)
+Plant = Union[ContactPlant, IdealPlant]  # noqa: UP007 (pydrake's YAML reads typing.Union)
+#: Plant names, as used in file paths and on the command line.
+PLANT_NAMES = tuple(cls.name for cls in PLANT_TYPES)
+
+
+def plant_from_name(name: str) -> Plant:
+    """The plant type called ``name`` ("contact" or "ideal") with its defaults.
+
+    Args:
+        name: a plant name of :data:`PLANT_NAMES`.
+    """
+    require_choice("plant", name, PLANT_NAMES)
+    return {cls.name: cls for cls in PLANT_TYPES}[name]()
 
 
 class WmrPlant(NamedTuple):
@@ -154,54 +303,56 @@ def resolve_model_path(url: str) -> str:
 
 def add_wmr_plant(
     builder: DiagramBuilder,
-    config: PlantConfig | None = None,
+    config: ContactPlant | None = None,
     *,
+    urdf: str = DEFAULT_URDF,
     plant: MultibodyPlant | None = None,
     scene_graph: SceneGraph | None = None,
     model_name: str = "wmr",
     add_floor: bool = True,
     finalize: bool = True,
-) -> WmrPlant:
+) -> "WmrPlant":
     """Add the robot (and a floor) to ``builder``; return plant, scene graph, model.
 
     Args:
         builder: the user's builder.
-        config: plant settings; defaults to :class:`PlantConfig`.
-        plant, scene_graph: an existing plant (not finalized) to add the robot
-            to, composing it with other models; both or neither. When given,
-            the plant's own time step and contact settings are kept.
-        model_name: model instance name, distinct for several robots.
+        config: contact plant settings; defaults to :class:`ContactPlant`.
+        urdf: the robot's URDF (package:// URL or path).
+        plant: an existing plant (not finalized) to add the robot to,
+            composing it with other models; give ``scene_graph`` with it.
+            Its own time step and contact settings are kept.
+        scene_graph: the scene graph of ``plant``.
+        model_name: model instance name, distinct for several robots; a plant
+            made here is named ``<model_name>_plant`` and its scene graph
+            ``<model_name>_scene_graph``, so several coexist in one diagram.
         add_floor: register the floor (a box whose top face is z = 0, with
             the config's μ); pass False for a second robot in one plant.
         finalize: finalize the plant; pass False to add more models first.
     """
-    config = config or PlantConfig()
+    config = config or ContactPlant()
     config.validate()
+    _require_urdf("urdf", urdf)
     if (plant is None) != (scene_graph is None):
         fail("plant", plant, "be given together with scene_graph")
     if plant is None:
-        plant, scene_graph = AddMultibodyPlant(
-            MultibodyPlantConfig(
-                time_step=config.time_step,
-                contact_model="point",
-                discrete_contact_approximation=config.contact_approximation,
-                penetration_allowance=config.penetration_allowance,
-                stiction_tolerance=config.stiction_tolerance,
-                # Sampled output ports report the state of the previous step:
-                # a controller sampling at the plant's instants would then see
-                # the pose one step late (measured: a steady along-track lag
-                # of v_r h, 2 mm at 2 m/s and 1 ms). Unsampled ports give it
-                # the state at the sample instant.
-                use_sampled_output_ports=False,
-            ),
-            builder,
-        )
+        plant, scene_graph = AddMultibodyPlant(config.multibody, builder)
+        plant.set_name(f"{model_name}_plant")
+        scene_graph.set_name(f"{model_name}_scene_graph")
     parser = configure_parser(Parser(plant))
     parser.SetAutoRenaming(True)
-    path = resolve_model_path(config.urdf)
-    (model_instance,) = parser.AddModels(path)
+    try:
+        (model_instance,) = parser.AddModels(resolve_model_path(urdf))
+    except (RuntimeError, ValueError) as error:
+        fail("urdf", urdf, f"be a URDF Drake can parse ({error})")
     if model_name != plant.GetModelInstanceName(model_instance):
         plant.RenameModelInstance(model_instance, model_name)
+    for name in (BASE_LINK, *WHEEL_LINKS):
+        require(
+            plant.HasBodyNamed(name, model_instance),
+            "urdf",
+            urdf,
+            f"have a link named {name!r}",
+        )
     _set_wheel_friction(plant, scene_graph, model_instance, config.friction)
     for actuator_index in _wheel_actuator_indices(plant, model_instance):
         plant.get_joint_actuator(actuator_index).set_effort_limit(
@@ -255,8 +406,10 @@ def robot_geometry(wmr: WmrPlant) -> WmrGeometry:
     )
 
 
-def nominal_model(wmr: WmrPlant) -> tuple[np.ndarray, np.ndarray]:
-    """Nominal M̄0 and B̄ (eq. 8-10) of the robot, computed from the plant.
+def nominal_model(
+    wmr: WmrPlant, context=None, geometry: WmrGeometry | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """M̄ and B̄ (eq. 8-10) of the robot, computed from the plant.
 
     The plant's mass matrix M (nv × nv) and actuation matrix B_u (nv × 2) are
     projected on the rolling velocities: with S (nv × 2) the generalized
@@ -265,12 +418,18 @@ def nominal_model(wmr: WmrPlant) -> tuple[np.ndarray, np.ndarray]:
     paper's robot this is M̄0 = diag(m + 2 I_w/r², I + 2 I_w R²/r²) and
     B̄ = (1/r) [[1, 1], [R, −R]] (wheel spin inertia I_w included).
 
+    Args:
+        wmr: the robot's plant (finalized).
+        context: a plant context whose parameters to use (its state is
+            overwritten); default: a new default context (the URDF as is).
+        geometry: the robot's geometry, if already read.
+
     Returns:
         (M0, B): two 2×2 arrays.
     """
     plant, model_instance = wmr.plant, wmr.model_instance
-    context = plant.CreateDefaultContext()
-    geometry = robot_geometry(wmr)
+    context = plant.CreateDefaultContext() if context is None else context
+    geometry = robot_geometry(wmr) if geometry is None else geometry
     columns = []
     for V in ([1.0, 0.0], [0.0, 1.0]):
         set_initial_state(wmr, context, [0, 0, 0], V, geometry)
@@ -387,154 +546,400 @@ def _add_floor(plant: MultibodyPlant, friction: float) -> None:
     )
 
 
-PLANT_KINDS = ("contact", "ideal")
+# ---------------------------------------------------------------------------
+# The nominal model and the true model
+# ---------------------------------------------------------------------------
 
 
-@dataclass
-class RobotConfig:
-    """Which robot to simulate and its settings.
+class NominalModel(NamedTuple):
+    """What the controllers know of the robot (eq. 8-10).
 
-    ``contact`` is the URDF robot on a MultibodyPlant with wheel-ground
-    contact (the real thing); ``ideal`` the paper's eq. (8)-(9) with rolling
-    enforced (:class:`drake_wmr.systems.ideal_plant.IdealWmrPlant`).
+    ``M0`` nominal inertia M̄0 (2x2) [kg, kg m²], ``B`` the input matrix B̄
+    (2x2, τ̄ = B̄ τ), ``geometry`` the :class:`WmrGeometry` it was read from.
     """
 
-    # Plant kind: contact or ideal.
-    plant: str = "contact"
-    # Settings of the contact plant.
-    contact: PlantConfig = field(default_factory=PlantConfig)
-    # True parameters of the ideal plant (its model error).
-    ideal: IdealPlantParameters = field(default_factory=IdealPlantParameters)
+    M0: np.ndarray
+    B: np.ndarray
+    geometry: WmrGeometry
 
-    def __post_init__(self):
-        self.validate()
 
-    def validate(self):
-        require_choice("plant", self.plant, PLANT_KINDS)
+def read_nominal_model(urdf: str = DEFAULT_URDF) -> NominalModel:
+    """M̄0, B̄ and the geometry of the robot in ``urdf``, read off a plant of it.
+
+    The URDF is parsed into a plant of its own (nothing is simulated), so the
+    model is the robot as described, whatever a scenario does to the robot
+    it simulates. Parsed once per URDF; each call returns fresh arrays.
+
+    Args:
+        urdf: a ``package://drake_wmr/...`` URL or a file path.
+    """
+    _require_urdf("urdf", urdf)
+    M0, B, geometry = _read_nominal(urdf)
+    return NominalModel(np.array(M0), np.array(B), geometry)
+
+
+@functools.lru_cache(maxsize=8)
+def _read_nominal(urdf: str):
+    wmr = add_wmr_plant(DiagramBuilder(), urdf=urdf)
+    M0, B = nominal_model(wmr)
+    return tuple(map(tuple, M0)), tuple(map(tuple, B)), robot_geometry(wmr)
+
+
+def apply_true_model(wmr: WmrPlant, plant_context, model: RobotModel, geometry) -> None:
+    """Give the chassis of the robot in ``plant_context`` the model error of ``model``.
+
+    The chassis (``base_link``) carries the change, as a payload would: its
+    mass grows by (mass_scale − 1) m̄, its centre of mass moves so that the
+    robot's lies ``com_offset`` ahead of the axle, and its inertia about its
+    centre of mass grows by the (ΔI/2, ΔI/2, ΔI) that brings the rolling yaw
+    inertia to inertia_scale × Ī (the principal moments stay a valid
+    inertia). Then M̄ of the plant, projected as in :func:`nominal_model`, is
+    diag(mass_scale m̄, inertia_scale Ī). Viscous drag is applied by
+    :class:`~drake_wmr.systems.disturbances.ChassisDisturbance`.
+
+    Args:
+        wmr: the robot's plant (finalized).
+        plant_context: its context (the parameters are set there).
+        model: the true robot.
+        geometry: the robot's :class:`WmrGeometry`.
+    """
+    if (model.mass_scale, model.inertia_scale, model.com_offset) == (1.0, 1.0, 0.0):
+        return
+    plant, model_instance = wmr.plant, wmr.model_instance
+    base = plant.GetBodyByName(BASE_LINK, model_instance)
+    M0, _ = nominal_model(wmr, plant.CreateDefaultContext(), geometry)
+    m_bar, I_bar = float(M0[0, 0]), float(M0[1, 1])
+    total = sum(
+        plant.get_body(b).default_mass() for b in plant.GetBodyIndices(model_instance)
+    )
+    M_BBo_B = base.default_spatial_inertia()
+    m_base = M_BBo_B.get_mass()
+    p_BoBcm = np.array(M_BBo_B.get_com())
+    G_cm = M_BBo_B.Shift(p_BoBcm).CalcRotationalInertia().CopyToFullMatrix3()
+    new_mass = m_base + (model.mass_scale - 1.0) * m_bar
+    require(
+        new_mass > 0.0,
+        "robot.mass_scale",
+        model.mass_scale,
+        f"leave the chassis a positive mass (it has {m_base:g} kg)",
+    )
+    new_total = total + (new_mass - m_base)
+    # The robot's centre of mass (the wheels sit on the axle) at com_offset ahead.
+    new_com = p_BoBcm.copy()
+    new_com[0] = model.com_offset * new_total / new_mass
+    shift = new_mass * (new_com[0] ** 2 + new_com[1] ** 2) - m_base * (
+        p_BoBcm[0] ** 2 + p_BoBcm[1] ** 2
+    )
+    delta = (model.inertia_scale - 1.0) * I_bar - shift
+    moments = np.diag(G_cm) + np.array([0.5 * delta, 0.5 * delta, delta])
+    try:
+        inertia = RotationalInertia(*moments, *G_cm[[0, 0, 1], [1, 2, 2]])
+        M_new = SpatialInertia.MakeFromCentralInertia(new_mass, new_com, inertia)
+    except RuntimeError as error:
+        fail(
+            "robot.inertia_scale",
+            model.inertia_scale,
+            f"leave the chassis a physically valid inertia ({error})",
+        )
+    base.SetSpatialInertiaInBodyFrame(plant_context, M_new)
+
+
+# ---------------------------------------------------------------------------
+# The Robot interface
+# ---------------------------------------------------------------------------
 
 
 class Robot:
-    """A robot added to a builder by :func:`add_robot`: the same ports either way.
+    """A robot added to a builder by :func:`add_robot`: the same ports on either plant.
 
     Attributes:
+        name: the robot's name (its systems are named after it).
+        plant_name: "contact" or "ideal".
         wheel_torque: input port, [τ_R, τ_L] [N m].
         q, V, wheel_slip: output ports ([x, y, θ]; [v, w]; slip per wheel).
-        M0, B: the nominal model of eq. (8)-(10) (2×2 arrays), τ̄ = B τ.
-        geometry: :class:`WmrGeometry` (r, R, mass, inertia).
-        kind: "contact" or "ideal".
-        plant, scene_graph, model_instance, reader: the contact plant's parts
-            (None for the ideal plant); ideal_plant: the IdealWmrPlant (or None).
+        chassis_height, chassis_tilt: output ports (axle height [m], tilt
+            from vertical [rad]).
+        nominal: the :class:`NominalModel` the controllers use (M0, B).
+        geometry: the true robot's :class:`WmrGeometry` (r, R, mass, inertia).
+        model: the true robot (:class:`RobotModel`).
     """
 
-    def __init__(self, kind, wheel_torque, q, V, wheel_slip, M0, B, geometry):
-        self.kind = kind
-        self.wheel_torque = wheel_torque
-        self.q = q
-        self.V = V
-        self.wheel_slip = wheel_slip
-        self.M0 = M0
-        self.B = B
+    plant_name: ClassVar[str] = ""
+
+    def __init__(self, name, ports, nominal: NominalModel, geometry, model):
+        self.name = name
+        (
+            self.wheel_torque,
+            self.q,
+            self.V,
+            self.wheel_slip,
+            self.chassis_height,
+            self.chassis_tilt,
+        ) = ports
+        self.nominal = nominal
         self.geometry = geometry
-        self.plant = None
-        self.scene_graph = None
-        self.model_instance = None
-        self.reader = None
-        self.ideal_plant = None
+        self.model = model
+
+    @property
+    def M0(self) -> np.ndarray:
+        """Nominal inertia M̄0 (2x2) the controllers use."""
+        return self.nominal.M0
+
+    @property
+    def B(self) -> np.ndarray:
+        """Nominal input matrix B̄ (2x2), τ̄ = B̄ τ."""
+        return self.nominal.B
+
+    def output_ports(self) -> dict:
+        """The robot's output ports by signal name."""
+        return {
+            "q": self.q,
+            "V": self.V,
+            "wheel_slip": self.wheel_slip,
+            "chassis_height": self.chassis_height,
+            "chassis_tilt": self.chassis_tilt,
+        }
 
     def set_initial_state(self, root_context, q0, V0) -> None:
         """Start the robot at ``q0`` = [x, y, θ] with ``V0`` = [v, w].
 
-        ``root_context`` is the context of the diagram that holds the robot.
+        Args:
+            root_context: the context of the diagram that holds the robot.
+            q0: pose [x, y, θ] [m, m, rad].
+            V0: velocity [v, w] [m/s, rad/s].
         """
-        if self.kind == "ideal":
-            context = self.ideal_plant.GetMyMutableContextFromRoot(root_context)
-            self.ideal_plant.set_initial_state(context, q0, V0)
-            return
+        raise NotImplementedError
+
+    def traction_limit(self) -> float | None:
+        """Wheel-floor traction per wheel, μ m g r / 2 [N m]; None without contact."""
+        return None
+
+
+class ContactRobot(Robot):
+    """The URDF robot on a contact MultibodyPlant (see :class:`Robot`).
+
+    More attributes: ``plant``, ``scene_graph``, ``model_instance``,
+    ``reader`` (its :class:`RobotStateReader`) and ``base_body``.
+    """
+
+    plant_name = "contact"
+
+    def __init__(self, name, ports, nominal, geometry, model, wmr, reader, friction):
+        super().__init__(name, ports, nominal, geometry, model)
+        self.plant, self.scene_graph, self.model_instance = wmr
+        self.reader = reader
+        self.base_body = self.plant.GetBodyByName(BASE_LINK, self.model_instance)
+        self.friction = friction
+
+    def set_initial_state(self, root_context, q0, V0) -> None:
+        """Apply the true model, place the robot, pick the heading branch.
+
+        Args:
+            root_context: the context of the diagram that holds the robot.
+            q0: pose [x, y, θ] [m, m, rad].
+            V0: velocity [v, w] [m/s, rad/s].
+        """
         plant_context = self.plant.GetMyMutableContextFromRoot(root_context)
         wmr = WmrPlant(self.plant, self.scene_graph, self.model_instance)
+        apply_true_model(wmr, plant_context, self.model, self.geometry)
         set_initial_state(wmr, plant_context, q0, V0, self.geometry)
         reader_context = self.reader.GetMyMutableContextFromRoot(root_context)
         self.reader.set_heading(reader_context, float(q0[2]))
 
+    def traction_limit(self) -> float | None:
+        """μ m g r / 2 per wheel with the weight on the two wheels, the plant's g."""
+        g = -float(self.plant.gravity_field().gravity_vector()[2])
+        mass = self.geometry.mass + (self.model.mass_scale - 1.0) * float(
+            self.nominal.M0[0, 0]
+        )
+        return self.friction * mass * g / 2.0 * self.geometry.wheel_radius
+
+
+class IdealRobot(Robot):
+    """The paper's reduced model (see :class:`Robot`); ``ideal_plant`` is the system."""
+
+    plant_name = "ideal"
+
+    def __init__(self, name, ports, nominal, geometry, model, ideal_plant):
+        super().__init__(name, ports, nominal, geometry, model)
+        self.ideal_plant = ideal_plant
+
+    def set_initial_state(self, root_context, q0, V0) -> None:
+        """Set the plant's continuous state [q0, V0].
+
+        Args:
+            root_context: the context of the diagram that holds the robot.
+            q0: pose [x, y, θ] [m, m, rad].
+            V0: velocity [v, w] [m/s, rad/s].
+        """
+        context = self.ideal_plant.GetMyMutableContextFromRoot(root_context)
+        self.ideal_plant.set_initial_state(context, q0, V0)
+
 
 def add_robot(
-    builder: DiagramBuilder, config: RobotConfig | None = None, name: str = "wmr"
+    builder: DiagramBuilder,
+    plant: Plant | None = None,
+    model: RobotModel | None = None,
+    *,
+    name: str = "wmr",
+    nominal: NominalModel | None = None,
+    disturbance: Disturbance | None = None,
+    multibody_plant: MultibodyPlant | None = None,
+    scene_graph: SceneGraph | None = None,
 ) -> Robot:
-    """Add the chosen robot to ``builder``; its systems are named after ``name``.
+    """Add the true robot on the chosen plant to ``builder``; return its :class:`Robot`.
 
-    The contact plant comes with its :class:`RobotStateReader`
-    (``<name>_state``); the ideal plant is one system (``<name>``). Either way
-    the returned :class:`Robot` exposes the ports ``wheel_torque``, ``q``,
-    ``V``, ``wheel_slip`` and the nominal model M0, B that controllers use.
+    Systems are named after ``name``: on the contact plant ``<name>_plant``,
+    ``<name>_scene_graph``, ``<name>_state`` (the state reader) and
+    ``<name>_disturbance``; the ideal plant is ``<name>`` (with
+    ``<name>_disturbance``). So several robots, of either plant, coexist.
+
+    Args:
+        builder: the user's builder.
+        plant: :class:`ContactPlant` (default) or :class:`IdealPlant`.
+        model: the true robot (default: the shipped URDF, no model error).
+        name: the robot's name.
+        nominal: the model the controllers are told (default: read off the
+            shipped, unmodified URDF).
+        disturbance: an external τ̄_d(t) acting on the chassis (default none).
+        multibody_plant: with a contact plant, an existing (not finalized)
+            MultibodyPlant to add the robot to; it is finalized here.
+        scene_graph: the scene graph of ``multibody_plant``.
     """
-    from drake_wmr.systems.ideal_plant import IdealWmrPlant
-    from drake_wmr.systems.robot_state import RobotStateReader
+    plant = ContactPlant() if plant is None else plant
+    model = RobotModel() if model is None else model
+    disturbance = NoDisturbance() if disturbance is None else disturbance
+    nominal = read_nominal_model() if nominal is None else nominal
+    plant.validate()
+    model.validate()
+    if isinstance(plant, IdealPlant):
+        if multibody_plant is not None:
+            fail("multibody_plant", multibody_plant, "be None for the ideal plant")
+        return _add_ideal_robot(builder, model, name, nominal, disturbance)
+    return _add_contact_robot(
+        builder, plant, model, name, nominal, disturbance, multibody_plant, scene_graph
+    )
 
-    config = config or RobotConfig()
-    config.validate()
-    if config.plant == "ideal":
-        p = config.ideal
-        plant = builder.AddNamedSystem(name, IdealWmrPlant(p))
-        nominal = IdealPlantParameters(
-            mass=p.mass,
-            yaw_inertia=p.yaw_inertia,
-            half_axle=p.half_axle,
-            wheel_radius=p.wheel_radius,
-            wheel_spin_inertia=p.wheel_spin_inertia,
-        )
-        m_bar, I_bar = nominal.inertia()
-        r, R = p.wheel_radius, p.half_axle
-        geometry = WmrGeometry(r, R, p.mass, p.yaw_inertia, p.wheel_spin_inertia)
-        robot = Robot(
-            "ideal",
-            plant.get_wheel_torque_input_port(),
-            plant.get_q_output_port(),
-            plant.get_V_output_port(),
-            plant.get_wheel_slip_output_port(),
-            np.diag([m_bar, I_bar]),
-            np.array([[1.0, 1.0], [R, -R]]) / r,
-            geometry,
-        )
-        robot.ideal_plant = plant
-        return robot
-    wmr = add_wmr_plant(builder, config.contact, model_name=name)
+
+def _add_contact_robot(
+    builder, plant, model, name, nominal, disturbance, multibody_plant, scene_graph
+):
+    shared = multibody_plant is not None
+    wmr = add_wmr_plant(
+        builder,
+        plant,
+        urdf=model.urdf,
+        plant=multibody_plant,
+        scene_graph=scene_graph,
+        model_name=name,
+        add_floor=not shared or not multibody_plant.HasBodyNamed("floor_body"),
+    )
     geometry = robot_geometry(wmr)
-    M0, B = nominal_model(wmr)
-    period = config.contact.time_step or 1e-3
+    mb = wmr.plant
     reader = builder.AddNamedSystem(
         f"{name}_state",
-        RobotStateReader(wmr.plant, wmr.model_instance, geometry, period),
+        RobotStateReader(
+            mb,
+            mb.GetBodyByName(BASE_LINK, wmr.model_instance),
+            [mb.GetJointByName(j, wmr.model_instance) for j in WHEEL_JOINTS],
+            geometry.wheel_radius,
+            geometry.half_axle,
+            mb.time_step() or 1e-3,
+        ),
     )
-    builder.Connect(
-        wmr.plant.get_state_output_port(), reader.get_plant_state_input_port()
-    )
-    robot = Robot(
-        "contact",
-        wmr.plant.get_actuation_input_port(wmr.model_instance),
+    builder.Connect(mb.get_state_output_port(), reader.get_plant_state_input_port())
+    ports = (
+        mb.get_actuation_input_port(wmr.model_instance),
         reader.get_q_output_port(),
         reader.get_V_output_port(),
         reader.get_wheel_slip_output_port(),
-        M0,
-        B,
-        geometry,
+        reader.get_chassis_height_output_port(),
+        reader.get_chassis_tilt_output_port(),
     )
-    robot.plant, robot.scene_graph = wmr.plant, wmr.scene_graph
-    robot.model_instance, robot.reader = wmr.model_instance, reader
+    robot = ContactRobot(
+        name, ports, nominal, geometry, model, wmr, reader, plant.friction
+    )
+    drag = [float(b) for b in model.viscous_friction]
+    if not isinstance(disturbance, NoDisturbance) or any(drag):
+        if shared:
+            fail(
+                "disturbance",
+                disturbance,
+                "be NoDisturbance, with no viscous drag, for a robot added to "
+                "a shared plant (its generalized-force input is the plant's)",
+            )
+        applier = builder.AddNamedSystem(
+            f"{name}_disturbance",
+            ChassisDisturbance(mb, robot.base_body, disturbance, drag),
+        )
+        builder.Connect(robot.q, applier.get_q_input_port())
+        builder.Connect(robot.V, applier.get_V_input_port())
+        builder.Connect(
+            applier.get_generalized_force_output_port(),
+            mb.get_applied_generalized_force_input_port(),
+        )
     return robot
 
 
+def _add_ideal_robot(builder, model, name, nominal, disturbance):
+    geometry = _read_nominal(model.urdf)[2]
+    parameters = IdealPlantParameters(
+        mass=geometry.mass,
+        yaw_inertia=geometry.yaw_inertia,
+        half_axle=geometry.half_axle,
+        wheel_radius=geometry.wheel_radius,
+        wheel_spin_inertia=geometry.wheel_spin_inertia,
+        mass_scale=model.mass_scale,
+        inertia_scale=model.inertia_scale,
+        com_offset=model.com_offset,
+        viscous_friction=list(model.viscous_friction),
+    )
+    plant = builder.AddNamedSystem(name, IdealWmrPlant(parameters))
+    ports = (
+        plant.get_wheel_torque_input_port(),
+        plant.get_q_output_port(),
+        plant.get_V_output_port(),
+        plant.get_wheel_slip_output_port(),
+        plant.get_chassis_height_output_port(),
+        plant.get_chassis_tilt_output_port(),
+    )
+    if not isinstance(disturbance, NoDisturbance):
+        source = builder.AddNamedSystem(
+            f"{name}_disturbance", DisturbanceSource(disturbance)
+        )
+        builder.Connect(
+            source.get_tau_d_output_port(), plant.get_disturbance_input_port()
+        )
+    return IdealRobot(name, ports, nominal, geometry, model, plant)
+
+
 __all__ = [
-    "PLANT_KINDS",
-    "Robot",
-    "RobotConfig",
-    "add_robot",
+    "BASE_LINK",
+    "CONTACT_APPROXIMATIONS",
+    "ContactPlant",
+    "ContactRobot",
     "DEFAULT_URDF",
-    "PlantConfig",
+    "IdealPlant",
+    "IdealRobot",
+    "NominalModel",
+    "NominalModelConfig",
+    "PLANT_NAMES",
+    "PLANT_TYPES",
+    "Plant",
+    "Robot",
+    "RobotModel",
+    "WHEEL_JOINTS",
+    "WHEEL_LINKS",
     "WmrGeometry",
     "WmrPlant",
+    "add_robot",
     "add_wmr_plant",
+    "apply_true_model",
     "configure_parser",
+    "default_multibody_config",
     "nominal_model",
+    "plant_from_name",
+    "read_nominal_model",
     "resolve_model_path",
     "robot_geometry",
     "set_initial_state",

@@ -1,12 +1,26 @@
-"""Scenarios: one tree of dataclasses that says everything about a study run.
+"""Scenarios: one tree of typed dataclasses that says everything about a run.
 
-A :class:`Scenario` holds the robot (which plant, its settings and true
-parameters), the reference trajectory, the initial state, the controllers
-and their gains (with the motor limit), the disturbance, the run length and
-the limits that declare a run failed. It loads from YAML with
-``pydrake.common.yaml.yaml_load_typed`` (unknown keys are rejected) and is
-validated again after loading, field by field, with errors that name the
-dotted path (``scenario.controllers.tsmc.alpha must be ...``).
+A :class:`Scenario` holds the true robot and the plant that simulates it, the
+nominal model the controllers are told, the reference trajectory, the initial
+state, the one sample period of the digital controllers, the kinematic law,
+the motor limit, the named controller entries to compare (and the ablation
+variants), the disturbance, the run length, Drake's simulator settings, the
+random seed and the limits that declare a run failed.
+
+Parts are chosen by type with YAML tags, as Drake's ``hardware_sim`` does::
+
+    plant: !IdealPlant {}
+    trajectory: !FigureEightTrajectory {size: 3.0}
+    disturbance: !SinusoidDisturbance {magnitude: [2.0, 0.5], frequency: 0.5}
+    controllers:
+      SMC: !Smc {K_r: [6.0, 6.0]}
+      BEL-TSMC: !BelTsmc {rho: [5.0, 5.0]}
+
+It loads with ``pydrake.common.yaml.yaml_load_typed`` (unknown keys and tags
+are rejected) and is validated again after loading, field by field, with
+errors that name the dotted path (``scenario.controllers.TSMC.alpha must be
+...``). :func:`apply_overrides` sets dotted paths (``--set initial.q=[1,1,0]``)
+and :func:`dump_scenario` prints the fully resolved tree.
 
 Two scenarios ship with the package (``drake_wmr/scenarios/*.yaml``):
 
@@ -18,17 +32,28 @@ Two scenarios ship with the package (``drake_wmr/scenarios/*.yaml``):
     The same comparison made physically feasible on the 10 kg contact robot.
 """
 
+import copy
 import dataclasses
 import math
 import os
+import typing
 from dataclasses import field
 
-from pydrake.common.yaml import yaml_load_typed
+from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
+from pydrake.systems.analysis import SimulatorConfig
 
-from drake_wmr.robot import RobotConfig
-from drake_wmr.systems.disturbances import DisturbanceConfig
-from drake_wmr.systems.tracking import CONTROLLER_KINDS, ControllerConfig
-from drake_wmr.systems.trajectories import TrajectoryConfig
+from drake_wmr.controllers import ControllerEntry, controller_types
+from drake_wmr.robot import (
+    ContactPlant,
+    NominalModelConfig,
+    Plant,
+    RobotModel,
+    plant_from_name,
+)
+from drake_wmr.systems.actuation import TorqueLimitConfig
+from drake_wmr.systems.disturbances import Disturbance, NoDisturbance
+from drake_wmr.systems.kinematics import KinematicGains
+from drake_wmr.systems.trajectories import CircleTrajectory, Trajectory
 from drake_wmr.systems.validation import (
     ConfigError,
     fail,
@@ -40,6 +65,16 @@ from drake_wmr.systems.validation import (
 
 SCENARIO_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "scenarios")
 BUILT_IN = ("paper", "field")
+
+#: Every controller entry type, chosen in YAML by its tag (``!Smc``, ``!Tsmc``, ...).
+CONTROLLER_TYPES = controller_types()
+Controller = typing.Union[CONTROLLER_TYPES]  # noqa: UP007 (pydrake's YAML reads Union)
+
+
+def default_controllers() -> dict:
+    """The paper's three controllers with the paper's gains: SMC, TSMC, BEL-TSMC."""
+    by_label = {cls.label: cls for cls in CONTROLLER_TYPES}
+    return {label: by_label[label]() for label in ("SMC", "TSMC", "BEL-TSMC")}
 
 
 @dataclasses.dataclass
@@ -63,7 +98,7 @@ class InitialState:
 class FailureLimits:
     """When a run counts as failed (checked every ``check_period``).
 
-    Non-finite values in any logged signal always fail the run.
+    Non-finite values in any checked signal always fail the run.
     """
 
     # Position error beyond which the run has run away [m].
@@ -94,6 +129,20 @@ class FailureLimits:
             require_positive(name, getattr(self, name))
 
 
+def default_simulator_config() -> SimulatorConfig:
+    """Drake's simulator settings: RK3 with error control, steps of at most 1 ms.
+
+    The contact plant is discrete (its own 1 ms step); the ideal plant is
+    continuous and integrated by this integrator.
+    """
+    return SimulatorConfig(
+        integration_scheme="runge_kutta3",
+        max_step_size=1e-3,
+        accuracy=1e-4,
+        use_error_control=True,
+    )
+
+
 @dataclasses.dataclass
 class Scenario:
     """Everything one study run needs, as plain data (picklable)."""
@@ -102,22 +151,37 @@ class Scenario:
     name: str = "custom"
     # One paragraph: what this scenario is and how it differs from the paper.
     description: str = ""
-    # Robot: which plant (contact or ideal), its settings and true parameters.
-    robot: RobotConfig = field(default_factory=RobotConfig)
-    # Reference trajectory.
-    trajectory: TrajectoryConfig = field(default_factory=TrajectoryConfig)
+    # Seed of everything random in a run (sensor noise, sampled parameters).
+    random_seed: int = 0
+    # The one sample period of the digital controllers (kinematic law, the
+    # controller, BEL's per-sample learning) [s].
+    control_period: float = 1e-3
+    # The true robot: its URDF and model error (the same on either plant).
+    robot: RobotModel = field(default_factory=RobotModel)
+    # The plant that simulates it: !ContactPlant {...} or !IdealPlant {}.
+    plant: Plant = field(default_factory=ContactPlant)
+    # What the controllers are told: the nominal model's URDF.
+    nominal: NominalModelConfig = field(default_factory=NominalModelConfig)
+    # Reference trajectory (!CircleTrajectory, !FigureEightTrajectory, ...).
+    trajectory: Trajectory = field(default_factory=CircleTrajectory)
     # Robot state at t = 0.
     initial: InitialState = field(default_factory=InitialState)
-    # Controllers, their gains and the motor limit; `kind` is overridden per run.
-    controllers: ControllerConfig = field(default_factory=ControllerConfig)
-    # Which controllers a study compares.
-    compare: list[str] = field(default_factory=lambda: list(CONTROLLER_KINDS))
-    # External disturbance τ̄_d(t) acting on the robot (either plant).
-    disturbance: DisturbanceConfig = field(default_factory=DisturbanceConfig)
+    # Kinematic law gains k1, k2, k3, eq. (16) (every controller's).
+    kinematic: KinematicGains = field(default_factory=KinematicGains)
+    # Per-wheel motor limit and how it saturates (default: unlimited).
+    torque_limit: TorqueLimitConfig = field(default_factory=TorqueLimitConfig)
+    # The controllers a study compares, by name (the name labels them).
+    controllers: dict[str, Controller] = field(default_factory=default_controllers)
+    # Variants run beside them on the scenario's own plant, tabled apart.
+    ablation: dict[str, Controller] = field(default_factory=dict)
+    # External disturbance τ̄_d(t) on the chassis (!SinusoidDisturbance, ...).
+    disturbance: Disturbance = field(default_factory=NoDisturbance)
     # Run length [s].
     duration: float = 10.0
-    # Logging period [s]; the controllers' period gives every sample.
+    # Logging period [s].
     log_period: float = 1e-3
+    # Drake's simulator settings (the integrator of the ideal plant).
+    simulator: SimulatorConfig = field(default_factory=default_simulator_config)
     # When a run counts as failed.
     failure: FailureLimits = field(default_factory=FailureLimits)
 
@@ -134,62 +198,234 @@ class Scenario:
             "be a non-empty word of letters, digits, '_' or '-'",
         )
         require(
-            isinstance(self.compare, list) and len(self.compare) > 0,
-            "compare",
-            self.compare,
-            "list at least one controller",
+            isinstance(self.random_seed, int)
+            and not isinstance(self.random_seed, bool)
+            and 0 <= self.random_seed < 2**32,
+            "random_seed",
+            self.random_seed,
+            "be an integer in [0, 2**32)",
         )
-        for kind in self.compare:
-            require(
-                kind in CONTROLLER_KINDS,
-                "compare",
-                self.compare,
-                f"contain only {', '.join(CONTROLLER_KINDS)}",
-            )
+        require_positive("control_period", self.control_period)
+        require(
+            isinstance(self.controllers, dict) and len(self.controllers) > 0,
+            "controllers",
+            self.controllers,
+            "name at least one controller",
+        )
+        for group in ("controllers", "ablation"):
+            entries = getattr(self, group)
+            for name, entry in entries.items():
+                require(
+                    isinstance(name, str)
+                    and bool(name)
+                    and all(c.isalnum() or c in "_-+" for c in name),
+                    group,
+                    name,
+                    "have names of letters, digits, '_', '-' or '+'",
+                )
+                require(
+                    isinstance(entry, ControllerEntry),
+                    f"{group}.{name}",
+                    entry,
+                    "be a controller entry (!Smc, !Tsmc, !BelTsmc, ...)",
+                )
+        both = set(self.controllers) & set(self.ablation)
+        require(not both, "ablation", sorted(both), "not repeat a controllers name")
         require_positive("duration", self.duration)
         require_positive("log_period", self.log_period)
+        require(
+            isinstance(self.simulator, SimulatorConfig),
+            "simulator",
+            self.simulator,
+            "be a SimulatorConfig",
+        )
+        require_positive("simulator.max_step_size", self.simulator.max_step_size)
+        require_positive("simulator.accuracy", self.simulator.accuracy)
+
+    @property
+    def plant_name(self) -> str:
+        """ "contact" or "ideal"."""
+        return self.plant.name
 
     def with_plant(self, plant: str) -> "Scenario":
-        """A copy of this scenario on another plant ("contact" or "ideal")."""
-        robot = dataclasses.replace(self.robot, plant=plant)
-        return validated(dataclasses.replace(self, robot=robot))
+        """This scenario on another plant ("contact" or "ideal").
+
+        The true robot, its model error and everything else are kept; the
+        plant's own settings are the new plant's defaults unless the plant
+        is the scenario's own.
+
+        Args:
+            plant: "contact" or "ideal".
+        """
+        if plant == self.plant.name:
+            return self
+        return validated(dataclasses.replace(self, plant=plant_from_name(plant)))
+
+    def all_controllers(self) -> dict:
+        """``controllers`` then ``ablation``, by name."""
+        return {**self.controllers, **self.ablation}
 
 
 def validated(scenario: Scenario) -> Scenario:
-    """Validate every field of ``scenario`` (errors name the dotted path)."""
-    return validate_tree(scenario, "scenario")
+    """Validate every field of ``scenario`` (errors name the dotted path).
 
-
-def load_scenario(source: str) -> Scenario:
-    """A built-in scenario by name (``paper``, ``field``) or a YAML file path.
-
-    Keys missing from the file keep their defaults (the paper's values);
-    unknown keys are an error.
+    Args:
+        scenario: the scenario.
     """
-    if source in BUILT_IN:
-        path = os.path.join(SCENARIO_DIR, f"{source}.yaml")
-    else:
-        path = source
+    if not isinstance(scenario, Scenario):
+        fail("scenario", scenario, "be a Scenario")
+    validate_tree(scenario, "scenario")
+    for group in ("controllers", "ablation"):
+        for name, entry in getattr(scenario, group).items():
+            validate_tree(entry, f"scenario.{group}.{name}")
+    return scenario
+
+
+def scenario_path(source: str) -> str:
+    """The YAML file of a built-in scenario name, or ``source`` if it is a file.
+
+    Args:
+        source: a built-in name (``paper``, ``field``) or a YAML file path.
+    """
+    path = (
+        os.path.join(SCENARIO_DIR, f"{source}.yaml") if source in BUILT_IN else source
+    )
     if not os.path.isfile(path):
         fail(
             "scenario",
             source,
             f"be one of {', '.join(BUILT_IN)} or an existing YAML file",
         )
+    return path
+
+
+def load_scenario(source: str, overrides=()) -> Scenario:
+    """A built-in scenario by name (``paper``, ``field``) or a YAML file path.
+
+    Keys missing from the file keep their defaults (the paper's values);
+    unknown keys and tags are an error. A ``controllers`` or ``ablation``
+    map in the file replaces the default one (it is not merged).
+
+    Args:
+        source: a built-in name or a YAML file path.
+        overrides: ``"dotted.path=value"`` strings applied after loading
+            (see :func:`apply_overrides`).
+    """
+    path = scenario_path(source)
     try:
-        scenario = yaml_load_typed(schema=Scenario, filename=path, defaults=Scenario())
+        scenario = yaml_load_typed(
+            schema=Scenario,
+            filename=path,
+            defaults=Scenario(),
+            retain_map_defaults=False,
+        )
     except ConfigError:
         raise
     except (RuntimeError, KeyError, TypeError, ValueError, AssertionError) as error:
         raise ConfigError(f"scenario file {path}: {error}") from None
+    return apply_overrides(validated(scenario), overrides)
+
+
+def dump_scenario(scenario: Scenario) -> str:
+    """The fully resolved ``scenario`` as YAML that :func:`load_scenario` reads back.
+
+    Args:
+        scenario: the scenario.
+    """
+    return yaml_dump_typed(scenario)
+
+
+def apply_overrides(scenario: Scenario, overrides) -> Scenario:
+    """A copy of ``scenario`` with each ``"dotted.path=value"`` of ``overrides`` set.
+
+    The path walks fields and map keys (``initial.q``,
+    ``controllers.TSMC.rho``, ``plant.multibody.time_step``); the value is
+    YAML (``[1, 1, 0.5236]``, ``0.5``, ``!IdealPlant {}``) and is read with
+    the type of the field it sets, so the result is validated like a file.
+    Unknown paths are errors that name the path.
+
+    Args:
+        scenario: the scenario to start from (not modified).
+        overrides: an iterable of ``"path=value"`` strings.
+    """
+    overrides = list(overrides)
+    if not overrides:
+        return scenario
+    scenario = copy.deepcopy(scenario)
+    for override in overrides:
+        path, sep, text = str(override).partition("=")
+        path = path.strip()
+        if not sep or not path:
+            fail("--set", override, "have the form dotted.path=value")
+        parent, key, schema = _walk(scenario, path)
+        document = f"value: {text}\n" if text.strip() else "value: null\n"
+        holder = dataclasses.make_dataclass("Override", [("value", schema)])
+        try:
+            value = yaml_load_typed(
+                schema=holder, data=document, allow_schema_with_no_yaml=False
+            ).value
+        except (RuntimeError, KeyError, TypeError, ValueError) as error:
+            raise ConfigError(f"--set {path}: {error}") from None
+        if isinstance(parent, dict):
+            parent[key] = value
+        else:
+            setattr(parent, key, value)
     return validated(scenario)
+
+
+def _walk(scenario, path: str):
+    """(parent object, key, the key's type) for a dotted ``path`` into ``scenario``."""
+    node, schema = scenario, Scenario
+    parts = path.split(".")
+    for depth, part in enumerate(parts):
+        here = ".".join(parts[: depth + 1])
+        if isinstance(node, dict):
+            value_type = typing.get_args(schema)[1] if typing.get_args(schema) else None
+            if part not in node and depth < len(parts) - 1:
+                fail("--set", path, f"name an existing key ({here!r} is not one)")
+            parent, key, field_type = node, part, value_type
+        else:
+            hints = _field_types(type(node))
+            if part not in hints:
+                fail(
+                    "--set",
+                    path,
+                    f"name a field ({here!r} is not one; "
+                    f"fields here: {', '.join(sorted(hints))})",
+                )
+            parent, key, field_type = node, part, hints[part]
+        if depth == len(parts) - 1:
+            return parent, key, field_type
+        node = node[part] if isinstance(node, dict) else getattr(node, part)
+        schema = field_type
+        if not (isinstance(node, dict) or _field_types(type(node))):
+            fail("--set", path, f"stop at a value ({here!r} has no fields)")
+    raise AssertionError("unreachable")
+
+
+def _field_types(cls) -> dict:
+    """Field name -> type of a dataclass or a pydrake config class ({} otherwise)."""
+    if dataclasses.is_dataclass(cls):
+        hints = typing.get_type_hints(cls)
+        return {f.name: hints[f.name] for f in dataclasses.fields(cls)}
+    fields = getattr(cls, "__fields__", None)
+    if fields:
+        return {f.name: f.type for f in fields}
+    return {}
 
 
 __all__ = [
     "BUILT_IN",
+    "CONTROLLER_TYPES",
+    "Controller",
     "FailureLimits",
     "InitialState",
     "Scenario",
+    "apply_overrides",
+    "default_controllers",
+    "default_simulator_config",
+    "dump_scenario",
     "load_scenario",
+    "scenario_path",
     "validated",
 ]

@@ -9,9 +9,10 @@ pure function of plain, picklable configuration (no global state, no open
 Meshcat), so runs can go to parallel processes.
 
 A run that blows up (non-finite values, runaway state, the robot tipping over
-or leaving the floor) stops at the first check that sees it, with a
-:class:`SimulationFailure` naming the time and the signal; the result up to
-that point is kept (``error.result``).
+or leaving the floor) is stopped by a :class:`FailureMonitor`, a Drake
+``Simulator`` monitor that a user can also set on a simulator of their own;
+:func:`simulate` then raises :class:`SimulationFailure` naming the time and
+the signal, with the result up to that point (``error.result``).
 """
 
 import dataclasses
@@ -19,18 +20,18 @@ import math
 import time
 
 import numpy as np
-from pydrake.systems.analysis import Simulator
-from pydrake.systems.framework import DiagramBuilder
+from pydrake.common import RandomGenerator
+from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
+from pydrake.systems.framework import DiagramBuilder, EventStatus
 from pydrake.systems.primitives import LogVectorOutput, Multiplexer
+from pydrake.visualization import AddDefaultVisualization
 
+from drake_wmr.controllers import ControllerEntry, controller_styles
 from drake_wmr.results import SIGNALS, SimulationResult
-from drake_wmr.robot import Robot, add_robot
-from drake_wmr.scenario import Scenario, validated
-from drake_wmr.systems.actuation import wheel_torques
-from drake_wmr.systems.disturbances import ChassisDisturbance, DisturbanceSource
-from drake_wmr.systems.tracking import CONTROLLER_KINDS, TrackingController
-from drake_wmr.systems.trajectories import make_trajectory_shape
-from drake_wmr.systems.validation import require_choice
+from drake_wmr.robot import Robot, add_robot, read_nominal_model
+from drake_wmr.scenario import FailureLimits, Scenario, validated
+from drake_wmr.systems.tracking import TrackingController
+from drake_wmr.systems.validation import fail
 
 
 class SimulationFailure(RuntimeError):
@@ -48,20 +49,46 @@ class TrackingLoop:
     """One robot and its controller inside a builder (see :func:`add_tracking_loop`).
 
     ``signals`` maps the names of :data:`drake_wmr.results.SIGNALS` that the
-    diagram produces to their output ports; ``plant_state`` is the contact
-    plant's state port (None for the ideal plant).
+    diagram produces to their output ports; ``name`` is the controller entry's
+    name and ``entry`` the entry.
     """
 
     robot: Robot
     controller: TrackingController
     scenario: Scenario
     signals: dict
-    plant_state: object = None
+    name: str
+    entry: ControllerEntry
 
     def set_initial_state(self, root_context) -> None:
-        """Put the robot at the scenario's q(0), V(0)."""
+        """Put the robot at the scenario's q(0), V(0).
+
+        Args:
+            root_context: the context of the diagram that holds the loop.
+        """
         initial = self.scenario.initial
         self.robot.set_initial_state(root_context, initial.q, initial.V)
+
+
+def controller_entry(
+    scenario: Scenario, controller: str
+) -> tuple[str, ControllerEntry]:
+    """(name, entry) of the entry ``controller`` in the scenario's controllers or ablation.
+
+    Names match case-insensitively; an unknown name is an error listing the
+    scenario's names.
+
+    Args:
+        scenario: the scenario.
+        controller: an entry name (``"TSMC"``, ``"bel-tsmc"``, ...).
+    """
+    entries = scenario.all_controllers()
+    if controller in entries:
+        return controller, entries[controller]
+    matches = [name for name in entries if name.lower() == str(controller).lower()]
+    if len(matches) != 1:
+        fail("controller", controller, f"be one of {', '.join(entries)}")
+    return matches[0], entries[matches[0]]
 
 
 def add_tracking_loop(
@@ -73,80 +100,69 @@ def add_tracking_loop(
 ) -> TrackingLoop:
     """Add robot + reference + tracking controller + disturbance to ``builder``.
 
-    Systems are named ``<name>`` (robot), ``<name>_state`` (its state reader
-    on the contact plant), ``<name>_controller`` (a :class:`TrackingController`
-    with its internal reference) and ``<name>_disturbance``.
+    Systems are named after ``name``: the robot's (see
+    :func:`drake_wmr.robot.add_robot`) and ``<name>_controller`` (a
+    :class:`TrackingController` with its internal reference).
+
+    Args:
+        builder: the user's builder.
+        scenario: the scenario.
+        controller: the name of one of the scenario's controller entries.
+        name: the robot's name (distinct for several loops in one diagram).
     """
     scenario = validated(scenario)
-    require_choice("controller", controller, CONTROLLER_KINDS)
-    robot = add_robot(builder, scenario.robot, name=name)
-    config = scenario.controllers.with_kind(controller)
-    shape = make_trajectory_shape(scenario.trajectory, "scenario.trajectory")
+    entry_name, entry = controller_entry(scenario, controller)
+    robot = add_robot(
+        builder,
+        scenario.plant,
+        scenario.robot,
+        name=name,
+        nominal=read_nominal_model(scenario.nominal.urdf),
+        disturbance=scenario.disturbance,
+    )
     tracking = builder.AddNamedSystem(
-        f"{name}_controller", TrackingController(config, robot.M0, robot.B, shape)
+        f"{name}_controller",
+        TrackingController(
+            entry.build(robot.M0, control_period=scenario.control_period),
+            robot.B,
+            kinematic=scenario.kinematic,
+            torque_limit=scenario.torque_limit,
+            reference=scenario.trajectory,
+        ),
     )
     builder.Connect(robot.q, tracking.get_q_input_port())
     builder.Connect(robot.V, tracking.get_V_input_port())
     builder.Connect(tracking.get_wheel_torque_output_port(), robot.wheel_torque)
-    if scenario.disturbance.kind != "none":
-        if robot.kind == "ideal":
-            source = builder.AddNamedSystem(
-                f"{name}_disturbance", DisturbanceSource(scenario.disturbance)
-            )
-            builder.Connect(
-                source.get_tau_d_output_port(),
-                robot.ideal_plant.get_disturbance_input_port(),
-            )
-        else:
-            applier = builder.AddNamedSystem(
-                f"{name}_disturbance",
-                ChassisDisturbance(
-                    robot.plant, robot.model_instance, scenario.disturbance
-                ),
-            )
-            builder.Connect(robot.q, applier.get_q_input_port())
-            builder.Connect(
-                applier.get_generalized_force_output_port(),
-                robot.plant.get_applied_generalized_force_input_port(),
-            )
-    signals = {"q": robot.q, "V": robot.V, "wheel_slip": robot.wheel_slip}
+    signals = dict(robot.output_ports())
     outputs = tracking.output_names()
     for signal in SIGNALS:
         if signal in outputs:
             signals[signal] = tracking.GetOutputPort(signal)
-    plant_state = None
-    if robot.kind == "contact":
-        plant_state = robot.plant.get_state_output_port()
-    return TrackingLoop(robot, tracking, scenario, signals, plant_state)
+    return TrackingLoop(robot, tracking, scenario, signals, entry_name, entry)
 
 
 def build_tracking_diagram(scenario: Scenario, controller: str, meshcat=None):
-    """Build the diagram of one closed loop, with loggers on every signal.
+    """Build the diagram of one closed loop, with one logger of every signal.
 
     Args:
         scenario: the scenario.
-        controller: "smc", "tsmc" or "bel_tsmc".
+        controller: the name of one of the scenario's controller entries.
         meshcat: an optional ``pydrake.geometry.Meshcat`` to draw the contact
             plant's scene in while simulating (the ideal plant has no
             geometry: use :mod:`drake_wmr.replay` on its result instead).
 
     Returns:
         (diagram, loop, log): the built Diagram, the :class:`TrackingLoop` and
-        a :class:`SignalLog` of every signal (plus ``plant_state`` on the
-        contact plant).
+        a :class:`SignalLog` of every signal.
     """
     builder = DiagramBuilder()
     loop = add_tracking_loop(builder, scenario, controller)
-    ports = dict(loop.signals)
-    if loop.plant_state is not None:
-        ports["plant_state"] = loop.plant_state
-    log = SignalLog(builder, ports, scenario.log_period)
-    if meshcat is not None and loop.robot.kind == "contact":
-        from pydrake.visualization import AddDefaultVisualization
-
+    log = SignalLog(builder, loop.signals, scenario.log_period)
+    scene_graph = getattr(loop.robot, "scene_graph", None)
+    if meshcat is not None and scene_graph is not None:
         AddDefaultVisualization(builder, meshcat)
     diagram = builder.Build()
-    diagram.set_name(f"{scenario.name}_{loop.robot.kind}_{controller}")
+    diagram.set_name(f"{scenario.name}_{scenario.plant_name}_{loop.name}")
     return diagram, loop, log
 
 
@@ -155,6 +171,11 @@ class SignalLog:
 
     One VectorLogSink instead of one per signal: a single publish event per
     sample, which costs much less per step than twenty.
+
+    Args:
+        builder: the builder holding the ports.
+        ports: ``{name: output port}`` to log.
+        period: logging period [s].
     """
 
     def __init__(self, builder, ports: dict, period: float):
@@ -174,7 +195,11 @@ class SignalLog:
         }
 
     def read(self, root_context) -> tuple[np.ndarray, dict]:
-        """(sample times, {name: array (N, size)}) logged so far."""
+        """(sample times, {name: array (N, size)}) logged so far.
+
+        Args:
+            root_context: the diagram's context.
+        """
         log = self.logger.FindLog(root_context)
         data = log.data()
         return log.sample_times().copy(), {
@@ -182,97 +207,66 @@ class SignalLog:
         }
 
 
-def simulate(
-    scenario: Scenario,
-    controller: str,
-    *,
-    duration: float | None = None,
-    raise_on_failure: bool = True,
-    meshcat=None,
-) -> SimulationResult:
-    """Run ``controller`` on ``scenario``; return the logged result.
+class FailureMonitor:
+    """A ``Simulator`` monitor that stops a run once it breaks its limits.
+
+    Every ``limits.check_period`` of simulated time (on the grid k ·
+    check_period) it reads the loop's signals and stops the simulation
+    (``EventStatus.ReachedTermination``) when one is non-finite, the position
+    error or the speed runs away, the integrated error winds up, or the robot
+    tips over or leaves the floor. ``failure`` then holds
+    ``(time, signal, message)``. Set it with ``simulator.set_monitor(monitor)``.
 
     Args:
-        scenario: the scenario (its robot's plant kind is the plant used).
-        controller: "smc", "tsmc" or "bel_tsmc".
-        duration: run length [s]; default ``scenario.duration``.
-        raise_on_failure: raise :class:`SimulationFailure` (with the partial
-            result attached) when the run blows up; otherwise return the
-            result with ``status == "failed"``.
-        meshcat: optional live visualization (see build_tracking_diagram).
-
-    Every ``scenario.failure.check_period`` the latest state is checked
-    against the failure limits; the result holds the samples up to the first
-    failing check (and never a non-finite sample).
+        system: the diagram being simulated (named in the termination status).
+        signals: output ports of the diagram by signal name; ``q``, ``q_r``,
+            ``V``, ``chassis_height`` and ``chassis_tilt`` are required,
+            ``e``, ``tau_bar``, ``G_A`` and ``G_OC`` are checked if present.
+        limits: the :class:`~drake_wmr.scenario.FailureLimits`.
+        rest_height: the axle height at rest (the wheel radius) [m].
     """
-    scenario = validated(scenario)
-    duration = scenario.duration if duration is None else float(duration)
-    diagram, loop, log = build_tracking_diagram(scenario, controller, meshcat)
-    context = diagram.CreateDefaultContext()
-    loop.set_initial_state(context)
-    simulator = Simulator(diagram, context)
-    checker = _FailureChecker(scenario, loop, context)
-    wall_start = time.perf_counter()
-    simulator.Initialize()
-    failure = checker.check()
-    t = 0.0
-    step = scenario.failure.check_period
-    while failure is None and t < duration - 1e-12:
-        t = min(duration, t + step)
-        try:
-            simulator.AdvanceTo(t)
-        except RuntimeError as error:  # Drake refuses to go on (e.g. a NaN)
-            now = context.get_time()
-            failure = (
-                now,
-                "simulator",
-                f"the simulator stopped at t = {now:.3f} s: {error}",
-            )
-            break
-        failure = checker.check()
-    wall = time.perf_counter() - wall_start
-    result = _collect(scenario, controller, loop, log, context, failure)
-    result.metadata["wall_time_s"] = wall
-    result.metadata["real_time_factor"] = (
-        float(result.t[-1]) / wall if len(result.t) and wall > 0 else math.nan
-    )
-    if failure is not None and raise_on_failure:
-        raise SimulationFailure(result.failure, failure[0], failure[1], result)
-    return result
 
+    REQUIRED = ("q", "q_r", "V", "chassis_height", "chassis_tilt")
+    OPTIONAL = ("e", "tau_bar", "G_A", "G_OC")
 
-class _FailureChecker:
-    """Checks the latest state of a running loop against the failure limits."""
-
-    def __init__(self, scenario, loop, context):
-        self.limits = scenario.failure
-        self.loop = loop
-        self.context = context
-        # (port, its system's context) pairs: a port evaluates in its own context.
+    def __init__(self, system, signals: dict, limits: FailureLimits, rest_height):
+        limits.validate()
+        for name in self.REQUIRED:
+            if name not in signals:
+                fail("signals", sorted(signals), f"include {name!r}")
+        self.system = system
+        self.limits = limits
+        self.rest_height = float(rest_height)
         self.ports = {
-            name: self._bind(loop.signals[name], context)
-            for name in ("q", "q_r", "V", "e", "tau_bar", "G_A", "G_OC")
-            if name in loop.signals
+            name: signals[name]
+            for name in (*self.REQUIRED, *self.OPTIONAL)
+            if name in signals
         }
-        self.rest_height = loop.robot.geometry.wheel_radius
-        if loop.robot.kind == "contact":
-            plant = loop.robot.plant
-            self.plant = plant
-            self.plant_context = plant.GetMyContextFromRoot(context)
-            self.base = plant.GetBodyByName("base_link", loop.robot.model_instance)
-        else:
-            self.plant = None
+        self.failure = None
+        self._next = 0
 
-    @staticmethod
-    def _bind(port, root_context):
-        return port, port.get_system().GetMyContextFromRoot(root_context)
+    def __call__(self, root_context) -> EventStatus:
+        """Check the limits if a check is due at this time; Drake calls this."""
+        now = root_context.get_time()
+        period = self.limits.check_period
+        if now < self._next * period - 1e-9 * period:
+            return EventStatus.DidNothing()
+        self._next = math.floor(now / period + 1e-9) + 1
+        self.failure = self.check(root_context)
+        if self.failure is None:
+            return EventStatus.Succeeded()
+        return EventStatus.ReachedTermination(self.system, self.failure[2])
 
-    def check(self):
-        """None, or (time, signal, message) for the first limit broken."""
-        now = self.context.get_time()
+    def check(self, root_context):
+        """None, or (time, signal, message) for the first limit broken now.
+
+        Args:
+            root_context: the simulated diagram's context.
+        """
+        now = root_context.get_time()
         values = {}
-        for name, (port, context) in self.ports.items():
-            value = port.Eval(context)
+        for name, port in self.ports.items():
+            value = port.Eval(port.get_system().GetMyContextFromRoot(root_context))
             if not np.all(np.isfinite(value)):
                 return now, name, f"{name} became non-finite at t = {now:.3f} s"
             values[name] = value
@@ -283,56 +277,103 @@ class _FailureChecker:
             return (
                 now,
                 "q",
-                (
-                    f"position error {error:.1f} m exceeded "
-                    f"{limits.max_position_error:g} m at t = {now:.3f} s (runaway)"
-                ),
+                f"position error {error:.1f} m exceeded "
+                f"{limits.max_position_error:g} m at t = {now:.3f} s (runaway)",
             )
         if abs(V[0]) > limits.max_speed:
             return (
                 now,
                 "V",
-                (
-                    f"speed |v| = {abs(V[0]):.1f} m/s exceeded "
-                    f"{limits.max_speed:g} m/s at t = {now:.3f} s (runaway)"
-                ),
+                f"speed |v| = {abs(V[0]):.1f} m/s exceeded "
+                f"{limits.max_speed:g} m/s at t = {now:.3f} s (runaway)",
             )
         e = values.get("e")
         if e is not None and max(abs(e[0]), abs(e[1])) > limits.max_integrated_error:
             return (
                 now,
                 "e",
-                (
-                    f"integrated error |e| = {max(abs(e[0]), abs(e[1])):.3g} exceeded "
-                    f"{limits.max_integrated_error:g} at t = {now:.3f} s (wind-up)"
-                ),
+                f"integrated error |e| = {max(abs(e[0]), abs(e[1])):.3g} exceeded "
+                f"{limits.max_integrated_error:g} at t = {now:.3f} s (wind-up)",
             )
-        if self.plant is not None:
-            X = self.plant.EvalBodyPoseInWorld(self.plant_context, self.base)
-            tilt = math.acos(max(-1.0, min(1.0, X.rotation().matrix()[2, 2])))
-            if tilt > limits.max_tilt:
-                return (
-                    now,
-                    "chassis_tilt",
-                    (
-                        f"the robot tipped over: tilt {math.degrees(tilt):.0f}° at "
-                        f"t = {now:.3f} s"
-                    ),
-                )
-            lift = X.translation()[2] - self.rest_height
-            if lift > limits.max_lift:
-                return (
-                    now,
-                    "chassis_height",
-                    (
-                        f"the robot left the floor: axle {lift * 100:.1f} cm "
-                        f"above rest at t = {now:.3f} s"
-                    ),
-                )
+        tilt = float(values["chassis_tilt"][0])
+        if tilt > limits.max_tilt:
+            return (
+                now,
+                "chassis_tilt",
+                f"the robot tipped over: tilt {math.degrees(tilt):.0f}° at "
+                f"t = {now:.3f} s",
+            )
+        lift = float(values["chassis_height"][0]) - self.rest_height
+        if lift > limits.max_lift:
+            return (
+                now,
+                "chassis_height",
+                f"the robot left the floor: axle {lift * 100:.1f} cm "
+                f"above rest at t = {now:.3f} s",
+            )
         return None
 
 
-def _collect(scenario, controller, loop, log, context, failure):
+def simulate(
+    scenario: Scenario,
+    controller: str,
+    *,
+    duration: float | None = None,
+    raise_on_failure: bool = True,
+    meshcat=None,
+) -> SimulationResult:
+    """Run the controller entry ``controller`` on ``scenario``; return the logged result.
+
+    Args:
+        scenario: the scenario (its ``plant`` is the plant used).
+        controller: the name of one of the scenario's controller entries
+            (``controllers`` or ``ablation``), matched case-insensitively.
+        duration: run length [s]; default ``scenario.duration``.
+        raise_on_failure: raise :class:`SimulationFailure` (with the partial
+            result attached) when the run blows up; otherwise return the
+            result with ``status == "failed"``.
+        meshcat: optional live visualization (see build_tracking_diagram).
+
+    A :class:`FailureMonitor` checks the limits every
+    ``scenario.failure.check_period``; the result holds the samples up to the
+    first failing check (and never a non-finite sample).
+    """
+    scenario = validated(scenario)
+    duration = scenario.duration if duration is None else float(duration)
+    diagram, loop, log = build_tracking_diagram(scenario, controller, meshcat)
+    context = diagram.CreateDefaultContext()
+    diagram.SetRandomContext(context, RandomGenerator(scenario.random_seed))
+    loop.set_initial_state(context)
+    simulator = Simulator(diagram, context)
+    ApplySimulatorConfig(scenario.simulator, simulator)
+    monitor = FailureMonitor(
+        diagram, loop.signals, scenario.failure, loop.robot.geometry.wheel_radius
+    )
+    simulator.set_monitor(monitor)
+    wall_start = time.perf_counter()
+    failure = None
+    try:
+        simulator.AdvanceTo(duration)
+        failure = monitor.failure
+    except RuntimeError as error:  # Drake refuses to go on (e.g. a NaN)
+        now = context.get_time()
+        failure = (
+            now,
+            "simulator",
+            f"the simulator stopped at t = {now:.3f} s: {error}",
+        )
+    wall = time.perf_counter() - wall_start
+    result = _collect(scenario, loop, log, context, failure)
+    result.metadata["wall_time_s"] = wall
+    result.metadata["real_time_factor"] = (
+        float(result.t[-1]) / wall if len(result.t) and wall > 0 else math.nan
+    )
+    if failure is not None and raise_on_failure:
+        raise SimulationFailure(result.failure, failure[0], failure[1], result)
+    return result
+
+
+def _collect(scenario, loop, log, context, failure):
     """Turn the logged data into a SimulationResult on one time base."""
     t, logs = log.read(context)
     n = len(t)
@@ -340,16 +381,6 @@ def _collect(scenario, controller, loop, log, context, failure):
     for name, (width, _, _) in SIGNALS.items():
         data = logs[name] if name in logs else np.zeros((n, width))
         signals[name] = data[:, 0] if width == 1 else data
-    geometry = loop.robot.geometry
-    signals["wheel_torque_demand"] = wheel_torques(
-        signals["tau_bar"], geometry.wheel_radius, geometry.half_axle
-    ).reshape(n, 2)
-    if "plant_state" in logs:
-        height, tilt = _chassis_height_and_tilt(logs["plant_state"], loop)
-        signals["chassis_height"], signals["chassis_tilt"] = height, tilt
-    else:
-        signals["chassis_height"] = np.full(n, geometry.wheel_radius)
-        signals["chassis_tilt"] = np.zeros(n)
     # Never keep a non-finite sample; never keep samples past the failure.
     finite = np.ones(n, dtype=bool)
     for value in signals.values():
@@ -359,27 +390,26 @@ def _collect(scenario, controller, loop, log, context, failure):
         keep = min(keep, int(np.searchsorted(t, failure[0], side="right")))
     t = t[:keep]
     signals = {name: value[:keep] for name, value in signals.items()}
-    limit = scenario.controllers.torque_limit
-    contact = scenario.robot.contact
+    limit = scenario.torque_limit
+    style = controller_styles(scenario.all_controllers())[loop.name]
     metadata = {
         "duration_requested_s": scenario.duration,
+        "controller_type": type(loop.entry).__name__,
+        "color": style.color,
+        "random_seed": scenario.random_seed,
         "torque_limit": limit.limit,
         "saturation_mode": limit.mode,
         "M0": np.asarray(loop.robot.M0).tolist(),
         "B": np.asarray(loop.robot.B).tolist(),
     }
-    if loop.robot.kind == "contact":
-        # Wheel-floor traction per wheel with the weight on the two wheels,
-        # with the plant's own gravity.
-        g = -float(loop.robot.plant.gravity_field().gravity_vector()[2])
-        metadata["traction_limit_Nm"] = (
-            contact.friction * geometry.mass * g / 2.0 * geometry.wheel_radius
-        )
-        metadata["friction"] = contact.friction
+    traction = loop.robot.traction_limit()
+    if traction is not None:
+        metadata["traction_limit_Nm"] = traction
+        metadata["friction"] = scenario.plant.friction
     result = SimulationResult(
         scenario=scenario.name,
-        plant=loop.robot.kind,
-        controller=controller,
+        plant=scenario.plant_name,
+        controller=loop.name,
         t=t,
         signals=signals,
         metadata=metadata,
@@ -392,23 +422,13 @@ def _collect(scenario, controller, loop, log, context, failure):
     return result
 
 
-def _chassis_height_and_tilt(states: np.ndarray, loop: TrackingLoop):
-    """Axle height and chassis tilt from logged plant states (quaternion, xyz)."""
-    base = loop.robot.plant.GetBodyByName("base_link", loop.robot.model_instance)
-    i = base.floating_positions_start()
-    quaternion = states[:, i : i + 4]
-    norm = np.linalg.norm(quaternion, axis=1, keepdims=True)
-    qw, qx, qy, qz = (quaternion / np.where(norm > 0, norm, 1.0)).T
-    # R[2, 2] of the rotation matrix of a unit quaternion.
-    cos_tilt = 1.0 - 2.0 * (qx * qx + qy * qy)
-    tilt = np.arccos(np.clip(cos_tilt, -1.0, 1.0))
-    return states[:, i + 6].copy(), tilt
-
-
 __all__ = [
+    "FailureMonitor",
+    "SignalLog",
     "SimulationFailure",
     "TrackingLoop",
     "add_tracking_loop",
     "build_tracking_diagram",
+    "controller_entry",
     "simulate",
 ]

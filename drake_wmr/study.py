@@ -1,17 +1,24 @@
 """The paper's study: run each controller on each scenario and plant, measure,
 plot, replay, and say plainly which of the paper's claims held.
 
-:func:`run_study` writes, under ``out``::
+This module runs the study; :mod:`drake_wmr.claims` judges the claims and
+:mod:`drake_wmr.report` writes the report. :func:`run_study` writes, under
+``out``::
 
     <scenario>/<plant>/<controller>.npz, .csv   results (atomic writes)
     <scenario>/<plant>/figures/*.png            Figures 4-10 and more
     <scenario>/<plant>/replay_<controller>.html one Meshcat replay per run
-    <scenario>/<plant>/replay_all.html          the three robots side by side
+    <scenario>/<plant>/replay_all.html          the robots overlaid
+    <scenario>/<plant>/ablation/                the scenario's ablation entries
     metrics.json                                every metric of every run
     report.md                                   tables, figures, verdicts
+
+The controllers compared are the scenario's named ``controllers`` entries;
+its ``ablation`` entries run on the scenario's own plant and are tabled
+apart.
 """
 
-import dataclasses
+import gc
 import json
 import math
 import os
@@ -21,76 +28,17 @@ from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 
 import numpy as np
+from pydrake.geometry import Meshcat, MeshcatParams
 
+from drake_wmr.claims import judge_claims
 from drake_wmr.metrics import compute_metrics, peak_abs
+from drake_wmr.plots import plot_overview, plot_study
+from drake_wmr.replay import write_replay
+from drake_wmr.report import write_report
 from drake_wmr.results import SimulationResult, atomic_write
+from drake_wmr.runs import RunSummary, max_of
 from drake_wmr.scenario import Scenario, load_scenario
 from drake_wmr.simulation import simulate
-
-CONTROLLER_LABELS = {"smc": "SMC", "tsmc": "TSMC", "bel_tsmc": "BEL-TSMC"}
-
-#: Two values count as "about equal" when they differ by less than this share.
-SIMILAR = 0.25
-
-#: MO "approximates f" when RMS(EC − MO) is below this share of RMS(EC).
-APPROXIMATES = 0.5
-
-
-def _tsmc_smoothed(c):
-    return dataclasses.replace(
-        c, tsmc=dataclasses.replace(c.tsmc, switching="smoothed")
-    )
-
-
-def _bel_off(c):
-    # BEL-TSMC's own TSMC part (ρ0, eq. 41) with no learner: BelTsmcGains is
-    # a TsmcGains, so it drives the plain TSMC.
-    return dataclasses.replace(c, tsmc=c.bel_tsmc)
-
-
-def _bel_sign(c):
-    return dataclasses.replace(
-        c, bel_tsmc=dataclasses.replace(c.bel_tsmc, switching="sign")
-    )
-
-
-#: Ablation variants: name -> (controller kind, change of the controllers'
-#: config, what it isolates). Together with TSMC and BEL-TSMC they separate
-#: the effect of BEL from that of the smoothed switching (41) and of ρ0 < ρ.
-ABLATIONS = {
-    "tsmc_smoothed": (
-        "tsmc",
-        _tsmc_smoothed,
-        "TSMC with the smoothed switching (41) at its own ρ: the effect of (41)",
-    ),
-    "bel_off": (
-        "tsmc",
-        _bel_off,
-        "BEL-TSMC with BEL switched off (ρ0, eq. 41, no MO): the effect of BEL",
-    ),
-    "bel_tsmc_sign": (
-        "bel_tsmc",
-        _bel_sign,
-        "BEL-TSMC with the sign switching (30) at ρ0: BEL without (41)",
-    ),
-}
-
-
-@dataclass
-class RunSummary:
-    """One run of the study: where its files are and what it measured."""
-
-    scenario: str
-    plant: str
-    controller: str
-    status: str
-    failure: str | None
-    failure_time: float | None
-    metrics: dict
-    files: dict = field(default_factory=dict)
-    wall_time_s: float = math.nan
-    # Ablation variant (a key of ABLATIONS), or None for the paper's controller.
-    variant: str | None = None
 
 
 @dataclass
@@ -102,7 +50,7 @@ class StudyResult:
     out: str
     report: str
     wall_time_s: float
-    # Runs of the ABLATIONS variants (empty when the study ran without them).
+    # Runs of the scenarios' ablation entries (empty without them).
     ablations: list[RunSummary] = field(default_factory=list)
 
 
@@ -125,74 +73,64 @@ def run_study(
         out: output directory (created).
         duration: override every scenario's run length [s].
         replay: write Meshcat HTML replays.
-        ablation: also run the variants of :data:`ABLATIONS` (results under
-            ``<scenario>/<plant>/ablation/``, a table in the report).
+        ablation: also run each scenario's ``ablation`` entries, on the
+            scenario's own plant (results under ``<scenario>/<plant>/ablation/``,
+            a table in the report).
         jobs: simulations run in this many processes at once.
         progress: called with one line per finished run (None: silent).
     """
     start = time.perf_counter()
     loaded = [s if isinstance(s, Scenario) else load_scenario(s) for s in scenarios]
     tasks = [
-        (scenario.with_plant(plant), controller, duration, None)
+        (scenario.with_plant(plant), name, duration, False)
         for scenario in loaded
         for plant in plants
-        for controller in scenario.compare
+        for name in scenario.controllers
     ]
     if ablation:
         # On each scenario's own plant (paper: ideal, field: contact), where
         # its comparison is meant to be made.
         tasks += [
-            (_variant(scenario, change), kind, duration, name)
+            (scenario, name, duration, True)
             for scenario in loaded
-            if scenario.robot.plant in plants
-            for name, (kind, change, _) in ABLATIONS.items()
+            if scenario.plant_name in plants
+            for name in scenario.ablation
         ]
     say = progress or (lambda line: None)
-    results: list[SimulationResult] = []
     groups = [(scenario, plant) for scenario in loaded for plant in plants]
+    members = [
+        [i for i, task in enumerate(tasks) if _in_group(task, scenario, plant)]
+        for scenario, plant in groups
+    ]
     pool = ProcessPoolExecutor(max_workers=jobs) if jobs > 1 else _InlinePool()
+    done: dict[int, SimulationResult] = {}
     try:
         futures = [pool.submit(_run_task, task) for task in tasks]
-        # Scenarios are dataclasses (unhashable): groups are known by position.
-        members = [
-            [i for i, task in enumerate(tasks) if _task_in_group(task, *group)]
-            for group in groups
-        ]
-        done: dict[int, SimulationResult] = {}
         renders = []
         # Render each (scenario, plant) as soon as its runs are in, while the
         # other groups still simulate.
         for (scenario, plant), indices in zip(groups, members, strict=True):
             for index in indices:
-                if index not in done:
-                    done[index] = futures[index].result()
-                    results.append(done[index])
-                    say(_progress_line(done[index], len(results), len(tasks)))
-            group = [done[i] for i in indices if "variant" not in done[i].metadata]
+                done[index] = futures[index].result()
+                say(_progress_line(done[index], tasks[index][3], len(done), len(tasks)))
+            group = [done[i] for i in indices if not tasks[i][3]]
             folder = os.path.join(out, scenario.name, plant)
             title = f"{scenario.name} scenario, {plant} plant"
             renders.append(pool.submit(_render_group, (group, folder, title, replay)))
         outputs = [render.result() for render in renders]
-        groups = [
-            (scenario, plant, [r for r in results if _in_group(r, scenario, plant)])
-            for scenario, plant in groups
-        ]
     finally:
         pool.shutdown()
 
     runs, verdicts, ablations = [], {}, []
-    for (scenario, plant, mine), files in zip(groups, outputs, strict=True):
+    for (scenario, plant), indices, files in zip(groups, members, outputs, strict=True):
         folder = os.path.join(out, scenario.name, plant)
-        gains = _surface_gains(scenario)
-        group = [r for r in mine if "variant" not in r.metadata]
-        group_runs = [_summarize(r, folder, gains, None) for r in group]
-        ablations += [
-            _summarize(
-                r, os.path.join(folder, "ablation"), gains, r.metadata["variant"]
-            )
-            for r in mine
-            if "variant" in r.metadata
-        ]
+        entries = scenario.all_controllers()
+        group_runs = []
+        for index in indices:
+            result, variant = done[index], tasks[index][3]
+            where = os.path.join(folder, "ablation") if variant else folder
+            summary = _summarize(result, where, entries[result.controller], variant)
+            (ablations if variant else group_runs).append(summary)
         for run in group_runs:
             run.files["figures"] = files["figures"]
             if replay:
@@ -204,10 +142,7 @@ def run_study(
     wall = time.perf_counter() - start
     payload = {
         "runs": [_run_record(r) for r in runs],
-        "ablations": [
-            {**_run_record(r), "variant": r.variant, "meaning": ABLATIONS[r.variant][2]}
-            for r in ablations
-        ],
+        "ablations": [{**_run_record(r), "meaning": r.description} for r in ablations],
         "verdicts": verdicts,
     }
     atomic_write(
@@ -236,18 +171,13 @@ class _InlinePool:
         pass
 
 
-def _task_in_group(task, scenario: Scenario, plant: str) -> bool:
-    return task[0].name == scenario.name and task[0].robot.plant == plant
-
-
-def _in_group(result: SimulationResult, scenario: Scenario, plant: str) -> bool:
-    return result.scenario == scenario.name and result.plant == plant
+def _in_group(task, scenario: Scenario, plant: str) -> bool:
+    # Scenarios are dataclasses (unhashable): groups are known by name.
+    return task[0].name == scenario.name and task[0].plant_name == plant
 
 
 def _render_group(task) -> dict:
     """Figures (and replays) of one (scenario, plant) group; returns the paths."""
-    from drake_wmr.plots import plot_overview, plot_study
-
     group, folder, title, replay = task
     figures = plot_study(group, os.path.join(folder, "figures"), title_prefix=title)
     figures["overview"] = plot_overview(
@@ -255,12 +185,6 @@ def _render_group(task) -> dict:
     )
     files = {"figures": figures}
     if replay:
-        import gc
-
-        from pydrake.geometry import Meshcat, MeshcatParams
-
-        from drake_wmr.replay import write_replay
-
         # One Meshcat for the group's replays: starting one costs ~0.6 s.
         meshcat = Meshcat(MeshcatParams(host="localhost", port=0))
         try:
@@ -281,11 +205,12 @@ def _render_group(task) -> dict:
     return files
 
 
-def _run_record(run: "RunSummary") -> dict:
+def _run_record(run: RunSummary) -> dict:
     return {
         "scenario": run.scenario,
         "plant": run.plant,
         "controller": run.controller,
+        "controller_type": run.controller_type,
         "status": run.status,
         "failure": run.failure,
         "failure_time_s": run.failure_time,
@@ -294,21 +219,22 @@ def _run_record(run: "RunSummary") -> dict:
     }
 
 
-def _variant(scenario: Scenario, change) -> Scenario:
-    return dataclasses.replace(scenario, controllers=change(scenario.controllers))
-
-
-def _summarize(result: SimulationResult, folder: str, gains: dict, variant):
+def _summarize(result: SimulationResult, folder: str, entry, variant: bool):
     """Save one result, compute its metrics, return its RunSummary."""
-    stem = result.controller if variant is None else variant
     files = {
-        "npz": result.save(os.path.join(folder, f"{stem}.npz")),
-        "csv": result.save_csv(os.path.join(folder, f"{stem}.csv")),
+        "npz": result.save(os.path.join(folder, f"{result.controller}.npz")),
+        "csv": result.save_csv(os.path.join(folder, f"{result.controller}.csv")),
     }
-    metrics = compute_metrics(result.as_mapping(), **gains[result.controller])
+    surface = entry.terminal_surface()
+    metrics = compute_metrics(result.as_mapping(), **(surface or {}))
+    if surface is None:  # eq. (34) is about terminal surfaces only
+        metrics["finite_time"] = None
+    if result.metadata.get("controller_type") != "BelTsmc":
+        metrics["bel_rms_approx_error"] = None
+        metrics["bel_rms_approx_error_full"] = None
     metrics["traction_limit_Nm"] = result.metadata.get("traction_limit_Nm")
     metrics["torque_limit_Nm"] = result.metadata.get("torque_limit")
-    metrics["peak_torque_demand_Nm"] = _max(
+    metrics["peak_torque_demand_Nm"] = max_of(
         peak_abs(result.signals["wheel_torque_demand"])
     )
     metrics["real_time_factor"] = result.metadata.get("real_time_factor")
@@ -316,16 +242,18 @@ def _summarize(result: SimulationResult, folder: str, gains: dict, variant):
         result.t, result.signals["ec"], metrics.get("steady_from_s")
     )
     return RunSummary(
-        result.scenario,
-        result.plant,
-        result.controller,
-        result.status,
-        result.failure,
-        result.failure_time,
-        metrics,
-        files,
-        result.metadata.get("wall_time_s", math.nan),
-        variant,
+        scenario=result.scenario,
+        plant=result.plant,
+        controller=result.controller,
+        controller_type=result.metadata.get("controller_type", ""),
+        status=result.status,
+        failure=result.failure,
+        failure_time=result.failure_time,
+        metrics=metrics,
+        files=files,
+        wall_time_s=result.metadata.get("wall_time_s", math.nan),
+        variant=variant,
+        description=entry.description,
     )
 
 
@@ -339,335 +267,14 @@ def _rms_after(t, values, t0) -> float | None:
     return float(np.sqrt(np.mean(np.sum(rows.reshape(len(rows), -1) ** 2, axis=1))))
 
 
-def judge_claims(runs: list[RunSummary]) -> dict:
-    """The paper's claims checked on one (scenario, plant) group of runs.
-
-    Returns claim -> {"held": True | False | None, "why": text with numbers}.
-    ``None`` means the claim could not be judged (a run is missing or failed).
-
-    Claims (section 5 and the abstract):
-      finite_time: TSMC and BEL-TSMC bring the position error into the band
-          and keep it there (settling time exists) before the run ends.
-      chattering_order: chattering (total variation of the wheel torques per
-          second, over the steady part) is BEL-TSMC < TSMC < SMC.
-      bel_as_fast_as_tsmc: BEL-TSMC settles within 25 % of TSMC's time.
-      faster_than_smc: both terminal controllers settle before SMC.
-      bel_learns_f: MO approximates f (Remark 4.2): over the steady part,
-          RMS(EC − MO) < 50 % of RMS(EC), EC being the estimate of f (33).
-    """
-    by = {r.controller: r for r in runs}
-    verdicts = {}
-    failed = [r for r in runs if r.status != "ok"]
-    failed_note = (
-        (
-            "cannot compare: "
-            + ", ".join(
-                f"{CONTROLLER_LABELS.get(r.controller, r.controller)} failed at "
-                f"t = {r.failure_time:.2f} s"
-                for r in failed
-            )
-        )
-        if failed
-        else None
-    )
-
-    def settle(kind):
-        run = by.get(kind)
-        if run is None or run.status != "ok":
-            return None
-        return run.metrics.get("settling_time_s")
-
-    def chatter(kind):
-        run = by.get(kind)
-        if run is None or run.status != "ok":
-            return None
-        values = run.metrics.get("tv_rate_Nm_per_s")
-        return None if values is None else sum(values) / len(values)
-
-    terminal = [k for k in ("tsmc", "bel_tsmc") if k in by]
-    if not terminal:
-        verdicts["finite_time"] = {"held": None, "why": "no terminal controller ran"}
-    else:
-        parts, held = [], True
-        for kind in terminal:
-            run = by[kind]
-            t_settle = settle(kind)
-            label = CONTROLLER_LABELS[kind]
-            if run.status != "ok":
-                held = False
-                parts.append(f"{label} failed at t = {run.failure_time:.2f} s")
-            elif t_settle is None:
-                held = False
-                final = run.metrics.get("final_error_m")
-                parts.append(
-                    f"{label} never stayed within the band (final {final:.3g} m)"
-                )
-            else:
-                parts.append(f"{label} within the band from t = {t_settle:.2f} s")
-        verdicts["finite_time"] = {"held": held, "why": "; ".join(parts)}
-
-    values = {k: chatter(k) for k in ("smc", "tsmc", "bel_tsmc")}
-    if any(v is None for v in values.values()):
-        verdicts["chattering_order"] = {
-            "held": None,
-            "why": failed_note or "a run is missing: cannot compare chattering",
-        }
-    else:
-        held = values["bel_tsmc"] < values["tsmc"] < values["smc"]
-        verdicts["chattering_order"] = {
-            "held": held,
-            "why": "torque total variation per second (mean of both wheels): "
-            + ", ".join(
-                f"{CONTROLLER_LABELS[k]} {v:.1f} N m/s" for k, v in values.items()
-            ),
-        }
-
-    t_bel, t_tsmc, t_smc = settle("bel_tsmc"), settle("tsmc"), settle("smc")
-    if t_bel is None or t_tsmc is None:
-        verdicts["bel_as_fast_as_tsmc"] = {
-            "held": None if failed_note else False,
-            "why": failed_note
-            or f"settling times: BEL-TSMC {_fmt(t_bel)}, TSMC {_fmt(t_tsmc)}",
-        }
-    else:
-        held = abs(t_bel - t_tsmc) <= SIMILAR * max(t_tsmc, 1e-9)
-        verdicts["bel_as_fast_as_tsmc"] = {
-            "held": held,
-            "why": f"settling times: BEL-TSMC {t_bel:.2f} s, TSMC {t_tsmc:.2f} s",
-        }
-    if t_bel is None or t_tsmc is None:
-        verdicts["faster_than_smc"] = {
-            "held": None if failed_note else False,
-            "why": failed_note or "a terminal controller did not settle",
-        }
-    else:
-        held = t_smc is None or (t_bel < t_smc and t_tsmc < t_smc)
-        verdicts["faster_than_smc"] = {
-            "held": held,
-            "why": f"settling times: SMC {_fmt(t_smc)}, TSMC {t_tsmc:.2f} s, "
-            f"BEL-TSMC {t_bel:.2f} s",
-        }
-    bel = by.get("bel_tsmc")
-    error = size = None
-    if bel is not None and bel.status == "ok":
-        error = bel.metrics.get("bel_rms_approx_error")
-        size = bel.metrics.get("bel_rms_ec")
-    if error is None or size is None:
-        verdicts["bel_learns_f"] = {
-            "held": None,
-            "why": failed_note or "no BEL-TSMC run with a non-zero EC",
-        }
-    else:
-        verdicts["bel_learns_f"] = {
-            "held": error < APPROXIMATES * size,
-            "why": f"steady part: RMS(EC − MO) = {error:.3g} against "
-            f"RMS(EC) = {size:.3g} (N, N m)",
-        }
-    return verdicts
-
-
-CLAIM_TEXT = {
-    "finite_time": "TSMC and BEL-TSMC converge in finite time",
-    "chattering_order": "BEL-TSMC chatters less than TSMC, both less than SMC",
-    "bel_as_fast_as_tsmc": "BEL-TSMC converges about as fast as TSMC",
-    "faster_than_smc": "TSMC and BEL-TSMC converge faster than SMC",
-    "bel_learns_f": "BEL's output MO approximates the lumped uncertainty f",
-}
-
-
-def write_report(runs, verdicts, scenarios, out, wall, ablations=()) -> str:
-    """Write ``out/report.md``: metrics tables, verdicts, figures, failures."""
-    lines = [
-        "# drake-wmr study report",
-        "",
-        f"{len(runs)} runs (+{len(ablations)} ablation runs) in {wall:.1f} s. "
-        "Every number below was measured in "
-        "this run; `metrics.json` has them all.",
-        "",
-    ]
-    descriptions = {s.name: s.description for s in scenarios}
-    groups = list(dict.fromkeys((r.scenario, r.plant) for r in runs))
-    for scenario, plant in groups:
-        group = [r for r in runs if r.scenario == scenario and r.plant == plant]
-        lines += [f"## {scenario} scenario on the {plant} plant", ""]
-        if descriptions.get(scenario):
-            lines += [descriptions[scenario], ""]
-        lines += [summary_table(group, markdown=True), ""]
-        lines += [finite_time_table(group), ""]
-        mine = [a for a in ablations if a.scenario == scenario and a.plant == plant]
-        if mine:
-            lines += [ablation_table(group, mine), ""]
-        lines += ["Claims of the paper:", ""]
-        for claim, verdict in verdicts[f"{scenario}/{plant}"].items():
-            mark = {True: "held", False: "did NOT hold", None: "not judged"}[
-                verdict["held"]
-            ]
-            lines.append(f"- **{CLAIM_TEXT[claim]}**: {mark}. {verdict['why']}.")
-        lines.append("")
-        failed = [r for r in group if r.status != "ok"]
-        for run in failed:
-            lines.append(f"- {failure_story(run)}")
-        if failed:
-            lines.append("")
-        figures = group[0].files.get("figures", {})
-        for name, path in figures.items():
-            rel = os.path.relpath(path, out)
-            lines.append(f"![{name}]({rel})")
-        if group[0].files.get("replay_all"):
-            rel = os.path.relpath(group[0].files["replay_all"], out)
-            lines += ["", f"Replay of the three robots side by side: [{rel}]({rel})"]
-        lines.append("")
-    path = os.path.join(out, "report.md")
-    atomic_write(path, lambda h: h.write("\n".join(lines) + "\n"), binary=False)
-    return path
-
-
-def finite_time_table(runs: list[RunSummary]) -> str:
-    """Eq. (34) per channel: time from reaching |s| ≤ band to |e| ≤ tol."""
-    lines = [
-        "Finite-time check, eq. (34): once the sliding variable is in its band "
-        "(t_reach), |e| should reach zero within t_s = β/(l(β−α)) "
-        "|e(t_reach)|^(1−α/β); the last column is the time eq. (34) gives to the "
-        "tolerance the measurement stops at.",
-        "",
-        "| controller | channel | t_reach [s] | e(t_reach) | measured [s] "
-        "| eq. (34) t_s [s] | eq. (34) to tolerance [s] |",
-        "|---|---|---|---|---|---|---|",
-    ]
-    for run in runs:
-        if run.controller == "smc" or run.status != "ok":
-            continue
-        checks = run.metrics.get("finite_time") or []
-        for channel, check in zip(("v", "w"), checks, strict=False):
-            lines.append(
-                f"| {CONTROLLER_LABELS[run.controller]} | {channel} "
-                f"| {_fmt(check.get('t_reach_s'), '{:.3f}')} "
-                f"| {_fmt(check.get('e_at_reach'), '{:.3g}')} "
-                f"| {_fmt(check.get('measured_s'), '{:.3f}')} "
-                f"| {_fmt(check.get('predicted_s'), '{:.3f}')} "
-                f"| {_fmt(check.get('predicted_to_tol_s'), '{:.3f}')} |"
-            )
-    return "\n".join(lines)
-
-
-def ablation_table(runs: list[RunSummary], ablations: list[RunSummary]) -> str:
-    """TSMC, BEL-TSMC and their variants side by side (what causes what)."""
-    lines = [
-        "Ablation: where the chattering reduction and the speed come from.",
-        "",
-        "| run | what it isolates | status | settle 1 cm [s] | TV [N m/s] "
-        "| HF share | final err [m] |",
-        "|---|---|---|---|---|---|---|",
-    ]
-    rows = [
-        (CONTROLLER_LABELS[r.controller], "the paper's controller", r)
-        for r in runs
-        if r.controller != "smc"
-    ]
-    rows += [(a.variant, ABLATIONS[a.variant][2], a) for a in ablations]
-    for name, meaning, run in rows:
-        m = run.metrics
-        status = (
-            run.status if run.status == "ok" else f"failed {run.failure_time:.2f} s"
-        )
-        lines.append(
-            f"| {name} | {meaning} | {status} | {_fmt(m.get('settling_time_s'))} "
-            f"| {_fmt(_mean(m.get('tv_rate_Nm_per_s')), '{:.3g}')} "
-            f"| {_fmt(_mean(m.get('hf_power_share')), '{:.2f}')} "
-            f"| {_fmt(m.get('final_error_m'), '{:.3g}')} |"
-        )
-    return "\n".join(lines)
-
-
-def failure_story(run: RunSummary) -> str:
-    """What happened to a failed run, with the traction numbers of the contact plant."""
-    m = run.metrics
-    text = (
-        f"{CONTROLLER_LABELS.get(run.controller, run.controller)} **failed** at "
-        f"t = {run.failure_time:.3f} s: {run.failure}."
-    )
-    traction = m.get("traction_limit_Nm")
-    demand = m.get("peak_torque_demand_Nm")
-    if traction is not None and demand is not None:
-        text += (
-            f" It demanded up to {demand:.3g} N m per wheel against a traction limit "
-            f"of {traction:.3g} N m"
-        )
-        onset = m.get("slip_onset_s")
-        peak_slip = _max(m.get("peak_slip_m_s"))
-        if onset is not None:
-            text += (
-                f"; the wheels lost traction at t = {onset:.3f} s (slip up to "
-                f"{peak_slip:.3g} m/s)"
-            )
-        text += "."
-    return text + " Its plots show only the valid part, marked."
-
-
-def summary_table(runs: list[RunSummary], *, markdown: bool = False) -> str:
-    """The metrics that matter, one row per run (Markdown or plain text)."""
-    header = [
-        "scenario",
-        "plant",
-        "controller",
-        "status",
-        "settle 1 cm [s]",
-        "RMS err [m]",
-        "final err [m]",
-        "peak τ [N m]",
-        "peak demand [N m]",
-        "TV [N m/s]",
-        "HF share",
-        "sat [s]",
-        "peak slip [m/s]",
-    ]
-    rows = []
-    for run in runs:
-        m = run.metrics
-        status = (
-            run.status if run.status == "ok" else f"failed {run.failure_time:.2f} s"
-        )
-        rows.append(
-            [
-                run.scenario,
-                run.plant,
-                CONTROLLER_LABELS.get(run.controller, run.controller),
-                status,
-                _fmt(m.get("settling_time_s")),
-                _fmt(m.get("rms_error_m"), "{:.3g}"),
-                _fmt(m.get("final_error_m"), "{:.3g}"),
-                _fmt(_max(m.get("peak_torque_Nm")), "{:.3g}"),
-                _fmt(m.get("peak_torque_demand_Nm"), "{:.3g}"),
-                _fmt(_mean(m.get("tv_rate_Nm_per_s")), "{:.3g}"),
-                _fmt(_mean(m.get("hf_power_share")), "{:.2f}"),
-                _fmt(m.get("time_saturated_s"), "{:.2f}"),
-                _fmt(_max(m.get("peak_slip_m_s")), "{:.3g}"),
-            ]
-        )
-    if markdown:
-        out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-        out += ["| " + " | ".join(row) + " |" for row in rows]
-        return "\n".join(out)
-    widths = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(header)]
-    out = ["  ".join(h.ljust(w) for h, w in zip(header, widths, strict=True))]
-    out += [
-        "  ".join(c.ljust(w) for c, w in zip(row, widths, strict=True)) for row in rows
-    ]
-    return "\n".join(out)
-
-
 def _run_task(task) -> SimulationResult:
-    scenario, controller, duration, variant = task
-    result = simulate(scenario, controller, duration=duration, raise_on_failure=False)
-    if variant is not None:
-        result.metadata["variant"] = variant
-    return result
+    scenario, controller, duration, _ = task
+    return simulate(scenario, controller, duration=duration, raise_on_failure=False)
 
 
-def _progress_line(result: SimulationResult, index: int, total: int) -> str:
+def _progress_line(result: SimulationResult, variant: bool, index: int, total: int):
     end = result.t[-1] if len(result.t) else 0.0
-    variant = result.metadata.get("variant")
-    label = result.label if variant is None else f"{result.label} [{variant}]"
+    label = f"{result.label} [ablation]" if variant else result.label
     status = (
         "ok"
         if result.ok
@@ -678,40 +285,6 @@ def _progress_line(result: SimulationResult, index: int, total: int) -> str:
         f"[{index}/{total}] {label}: {end:.2f} s simulated, "
         f"{rtf:.1f}x real time, {status}"
     )
-
-
-def _surface_gains(scenario: Scenario) -> dict:
-    """Per controller, the surface parameters the finite-time check needs."""
-    c = scenario.controllers
-    return {
-        "smc": {"l": list(c.smc.l), "alpha": 3, "beta": 5},
-        "tsmc": {"l": list(c.tsmc.l), "alpha": c.tsmc.alpha, "beta": c.tsmc.beta},
-        "bel_tsmc": {
-            "l": list(c.bel_tsmc.l),
-            "alpha": c.bel_tsmc.alpha,
-            "beta": c.bel_tsmc.beta,
-        },
-    }
-
-
-def _max(values):
-    if values is None:
-        return None
-    values = [v for v in values if v is not None and not math.isnan(v)]
-    return max(values) if values else None
-
-
-def _mean(values):
-    if values is None:
-        return None
-    values = [v for v in values if v is not None and not math.isnan(v)]
-    return sum(values) / len(values) if values else None
-
-
-def _fmt(value, pattern: str = "{:.2f}") -> str:
-    if value is None or (isinstance(value, float) and math.isnan(value)):
-        return "–"
-    return pattern.format(value)
 
 
 def _jsonable(value):
@@ -727,3 +300,6 @@ def _jsonable(value):
     if isinstance(value, np.integer):
         return int(value)
     return value
+
+
+__all__ = ["StudyResult", "run_study"]

@@ -97,6 +97,7 @@ class WheelTorqueMap(LeafSystem):
             ``saturated`` input for anti-windup.
         applied_tau_bar (2): B̄ τ_applied, the generalized force the robot
             actually gets, [N, N·m] (for anti-windup and BEL's EC, eq. 33).
+        wheel_torque_demand (2): B̄⁻¹ τ̄ before the limit [τ_R, τ_L], N·m.
     Parameters:
         B: the 2x2 input matrix B̄ (from the plant's nominal model, e.g.
             :func:`input_matrix`), invertible.
@@ -128,7 +129,7 @@ class WheelTorqueMap(LeafSystem):
         self._limit = config.limit
         self._mode = config.mode
         self._tau_bar = self.DeclareVectorInputPort(name="tau_bar", size=2)
-        wheel_torque, saturated, applied_tau_bar = _make_calcs(
+        wheel_torque, saturated, applied_tau_bar, demand = _make_calcs(
             B, config.limit, config.mode, self._tau_bar.Eval
         )
         # The outputs are functions of tau_bar alone: declaring just that keeps
@@ -143,6 +144,9 @@ class WheelTorqueMap(LeafSystem):
         self._applied_tau_bar_out = self.DeclareVectorOutputPort(
             "applied_tau_bar", 2, applied_tau_bar, prerequisites_of_calc=tau_bar_only
         )
+        self._demand_out = self.DeclareVectorOutputPort(
+            "wheel_torque_demand", 2, demand, prerequisites_of_calc=tau_bar_only
+        )
 
     def get_tau_bar_input_port(self):
         return self._tau_bar
@@ -155,6 +159,9 @@ class WheelTorqueMap(LeafSystem):
 
     def get_applied_tau_bar_output_port(self):
         return self._applied_tau_bar_out
+
+    def get_wheel_torque_demand_output_port(self):
+        return self._demand_out
 
     def input_matrix(self):
         """A copy of B̄."""
@@ -206,4 +213,10 @@ def _make_calcs(B, limit, mode, eval_tau_bar):
         x[0] = b00 * t0 + b01 * t1
         x[1] = b10 * t0 + b11 * t1
 
-    return wheel_torque, saturated, applied_tau_bar
+    def demand(context, output):
+        f, m = eval_tau_bar(context).tolist()
+        x = output.get_mutable_value()
+        x[0] = i00 * f + i01 * m
+        x[1] = i10 * f + i11 * m
+
+    return wheel_torque, saturated, applied_tau_bar, demand

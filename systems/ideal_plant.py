@@ -96,6 +96,8 @@ class IdealWmrPlant(LeafSystem):
         V (2): [v, w] [m/s, rad/s].
         wheel_slip (2): always zero (rolling is enforced); present so that
             both robots expose the same ports.
+        chassis_height (1): always the wheel radius r [m] (flat floor).
+        chassis_tilt (1): always zero [rad] (the model is planar).
 
     Continuous state: [x, y, θ, v, w].
     """
@@ -126,6 +128,19 @@ class IdealWmrPlant(LeafSystem):
             lambda context, output: output.SetZero(),
             prerequisites_of_calc={self.nothing_ticket()},
         )
+        radius = self._r
+        self.chassis_height_output = self.DeclareVectorOutputPort(
+            "chassis_height",
+            1,
+            lambda context, output: output.SetAtIndex(0, radius),
+            prerequisites_of_calc={self.nothing_ticket()},
+        )
+        self.chassis_tilt_output = self.DeclareVectorOutputPort(
+            "chassis_tilt",
+            1,
+            lambda context, output: output.SetZero(),
+            prerequisites_of_calc={self.nothing_ticket()},
+        )
         self._derivatives = _make_derivatives(self)
 
     def get_wheel_torque_input_port(self):
@@ -139,6 +154,12 @@ class IdealWmrPlant(LeafSystem):
 
     def get_wheel_slip_output_port(self):
         return self.wheel_slip_output
+
+    def get_chassis_height_output_port(self):
+        return self.chassis_height_output
+
+    def get_chassis_tilt_output_port(self):
+        return self.chassis_tilt_output
 
     def get_disturbance_input_port(self):
         return self.disturbance_input

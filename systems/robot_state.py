@@ -25,6 +25,9 @@ class RobotStateReader(LeafSystem):
             [rad/s].
         wheel_slip (2): per wheel [right, left], rim speed minus ground speed
             at the contact point, ω_i r − (v ± R w) [m/s]; zero while rolling.
+        chassis_height (1): height of the base frame origin (the axle
+            midpoint) above z = 0 [m]; the wheel radius while resting.
+        chassis_tilt (1): angle between the chassis z axis and vertical [rad].
 
     State:
         one discrete variable, the continuous heading of the last sample, used
@@ -36,43 +39,48 @@ class RobotStateReader(LeafSystem):
     read.
     """
 
-    def __init__(self, plant, model_instance, geometry, period: float = 1e-3):
+    def __init__(
+        self,
+        plant,
+        base_body,
+        wheel_joints,
+        wheel_radius: float,
+        half_axle: float,
+        period: float = 1e-3,
+    ):
         """
         Args:
             plant: the finalized MultibodyPlant holding the robot.
-            model_instance: the robot's model instance.
-            geometry: the robot's :class:`drake_wmr.robot.WmrGeometry`
-                (r and R for the slip).
+            base_body: the chassis (a floating RigidBody of ``plant``).
+            wheel_joints: the (right, left) wheel joints of ``plant``.
+            wheel_radius: r [m], for the slip.
+            half_axle: R, half the wheel separation [m], for the slip.
             period: how often the heading branch is updated [s].
         """
         super().__init__()
-        from drake_wmr.robot import BASE_LINK, WHEEL_JOINTS
-
         if not period > 0:
             raise ValueError(f"period must be positive, got period={period!r}")
-        base = plant.GetBodyByName(BASE_LINK, model_instance)
         nq = plant.num_positions()
-        self._quaternion = base.floating_positions_start()
-        self._velocity = nq + base.floating_velocities_start_in_v()
-        self._wheel_rates = tuple(
-            nq + plant.GetJointByName(name, model_instance).velocity_start()
-            for name in WHEEL_JOINTS
-        )
-        self._r = float(geometry.wheel_radius)
-        self._R = float(geometry.half_axle)
+        self._quaternion = base_body.floating_positions_start()
+        self._velocity = nq + base_body.floating_velocities_start_in_v()
+        self._wheel_rates = tuple(nq + joint.velocity_start() for joint in wheel_joints)
+        self._r = float(wheel_radius)
+        self._R = float(half_axle)
 
         self.plant_state_input = self.DeclareVectorInputPort(
             "plant_state", plant.num_multibody_states()
         )
         self._heading = self.DeclareDiscreteState(1)
-        calc_q, calc_V, calc_slip, update_heading = _make_callbacks(
-            self.plant_state_input,
-            self._heading,
-            self._quaternion,
-            self._velocity,
-            self._wheel_rates,
-            self._r,
-            self._R,
+        calc_q, calc_V, calc_slip, calc_height, calc_tilt, update_heading = (
+            _make_callbacks(
+                self.plant_state_input,
+                self._heading,
+                self._quaternion,
+                self._velocity,
+                self._wheel_rates,
+                self._r,
+                self._R,
+            )
         )
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, update_heading)
         # q depends on the plant state and the heading branch only (not on
@@ -93,6 +101,12 @@ class RobotStateReader(LeafSystem):
         self.wheel_slip_output = self.DeclareVectorOutputPort(
             "wheel_slip", 2, calc_slip, prerequisites_of_calc=state_only
         )
+        self.chassis_height_output = self.DeclareVectorOutputPort(
+            "chassis_height", 1, calc_height, prerequisites_of_calc=state_only
+        )
+        self.chassis_tilt_output = self.DeclareVectorOutputPort(
+            "chassis_tilt", 1, calc_tilt, prerequisites_of_calc=state_only
+        )
 
     def get_plant_state_input_port(self):
         return self.plant_state_input
@@ -105,6 +119,12 @@ class RobotStateReader(LeafSystem):
 
     def get_wheel_slip_output_port(self):
         return self.wheel_slip_output
+
+    def get_chassis_height_output_port(self):
+        return self.chassis_height_output
+
+    def get_chassis_tilt_output_port(self):
+        return self.chassis_tilt_output
 
     def set_heading(self, context, theta: float) -> None:
         """Choose the branch of θ: the next output is the yaw nearest ``theta``."""
@@ -122,7 +142,7 @@ def _yaw(qw, qx, qy, qz) -> float:
 
 
 def _make_callbacks(port, heading, quaternion, velocity, wheel_rates, r, R):
-    """(calc_q, calc_V, calc_slip, update_heading) of :class:`RobotStateReader`.
+    """(calc_q, calc_V, calc_slip, calc_height, calc_tilt, update_heading).
 
     Closures over plain ints and floats: the per-step path reads the plant
     state once per callback as a list (indexing a list of floats is cheaper
@@ -173,4 +193,15 @@ def _make_callbacks(port, heading, quaternion, velocity, wheel_rates, r, R):
         value[0] = x[right] * r - (v + Rw)
         value[1] = x[left] * r - (v - Rw)
 
-    return calc_q, calc_V, calc_slip, update_heading
+    def calc_height(context, output: BasicVector):
+        output.get_mutable_value()[0] = eval_state(context)[i + 6]
+
+    def calc_tilt(context, output: BasicVector):
+        qw, qx, qy, qz = eval_state(context)[i : i + 4].tolist()
+        # R[2, 2] of the rotation of the (normalized) quaternion.
+        cos_tilt = 1.0 - 2.0 * (qx * qx + qy * qy) / (
+            qw * qw + qx * qx + qy * qy + qz * qz
+        )
+        output.get_mutable_value()[0] = math.acos(max(-1.0, min(1.0, cos_tilt)))
+
+    return calc_q, calc_V, calc_slip, calc_height, calc_tilt, update_heading

@@ -3,90 +3,31 @@
     q, V ──► TrackingController ──► wheel_torque
 
 Inside (each part named): an optional ``reference`` (ReferenceTrajectory),
-the ``kinematic_law`` (eq. 15-16), the ``controller`` (SMC, TSMC or BEL-TSMC,
-chosen by :attr:`ControllerConfig.kind`) and the ``torque_map``
-(τ = B̄⁻¹ τ̄ with the motor limit). The torque map's ``saturated`` output is
-fed back to the controller (used only with anti-windup) and, for BEL-TSMC, its
-``applied_tau_bar`` is the τ̄ that EC (eq. 33) subtracts M̄0 V̇ from.
+the ``kinematic_law`` (eq. 15-16), the dynamic ``controller`` (any system with
+the ports of the sliding-mode controllers: SMC, TSMC, BEL-TSMC or one of your
+own, e.g. built by a controller entry of :mod:`drake_wmr.controllers`) and
+the ``torque_map`` (τ = B̄⁻¹ τ̄ with the motor limit). The torque map's
+``saturated`` output is fed back to the controller (used only with
+anti-windup); if the controller has a ``tau_applied`` input (BEL-TSMC) it
+gets the torque map's ``applied_tau_bar``, the τ̄ that EC (eq. 33) subtracts
+M̄0 V̇ from.
 """
-
-import dataclasses
-from dataclasses import field
 
 import numpy as np
 from pydrake.systems.framework import Diagram, DiagramBuilder
 
 from drake_wmr.systems.actuation import TorqueLimitConfig, WheelTorqueMap
-from drake_wmr.systems.bel import BelConfig, BelTsmcController, BelTsmcGains
 from drake_wmr.systems.kinematics import KinematicGains, KinematicLaw
-from drake_wmr.systems.sliding_mode import (
-    SlidingModeController,
-    SmcGains,
-    TerminalSlidingModeController,
-    TsmcGains,
-)
-from drake_wmr.systems.trajectories import ReferenceTrajectory
-from drake_wmr.systems.validation import require_choice, require_positive
+from drake_wmr.systems.validation import fail
 
-CONTROLLER_KINDS = ("smc", "tsmc", "bel_tsmc")
-
-#: Output ports every TrackingController has (BEL-TSMC adds BEL_PORTS).
-COMMON_PORTS = (
-    "wheel_torque",
-    "saturated",
-    "applied_tau_bar",
-    "V_d",
-    "V_d_dot",
-    "pose_error",
-    "tau_bar",
-    "s",
-    "e",
-    "e_dot",
-)
-BEL_PORTS = ("mo", "ec", "G_A", "G_OC")
-
-
-@dataclasses.dataclass
-class ControllerConfig:
-    """Which controller, with all its gains; defaults are the paper's section 5.
-
-    ``control_period`` is the one sample period of the digital controller: it
-    replaces the ``control_period`` of ``smc``, ``tsmc``, ``bel_tsmc`` and
-    ``bel`` when the controller is built, so the parts can never disagree.
-    """
-
-    # Controller: smc, tsmc or bel_tsmc.
-    kind: str = "bel_tsmc"
-    # Sample period of the controller (and of BEL's per-sample learning) [s].
-    control_period: float = 1e-3
-    # Kinematic law gains k1, k2, k3, eq. (16).
-    kinematic: KinematicGains = field(default_factory=KinematicGains)
-    # SMC baseline gains (linear surface, K_r).
-    smc: SmcGains = field(default_factory=SmcGains)
-    # TSMC baseline gains, eq. (18)-(21).
-    tsmc: TsmcGains = field(default_factory=TsmcGains)
-    # TSMC part of BEL-TSMC, eq. (28)-(30), (41): ρ0 = 50, smoothed switching.
-    bel_tsmc: BelTsmcGains = field(default_factory=BelTsmcGains)
-    # BEL part of BEL-TSMC, eq. (1)-(5), (31)-(33).
-    bel: BelConfig = field(default_factory=BelConfig)
-    # Per-wheel motor limit and how it saturates (default: unlimited).
-    torque_limit: TorqueLimitConfig = field(default_factory=TorqueLimitConfig)
-
-    def __post_init__(self):
-        self.validate()
-
-    def validate(self):
-        require_choice("kind", self.kind, CONTROLLER_KINDS)
-        require_positive("control_period", self.control_period)
-
-    def with_kind(self, kind: str) -> "ControllerConfig":
-        """A copy of this configuration for another controller kind."""
-        require_choice("kind", kind, CONTROLLER_KINDS)
-        return dataclasses.replace(self, kind=kind)
+#: Inputs every dynamic controller has (``tau_applied`` is optional).
+CONTROLLER_INPUTS = ("V_d", "V_d_dot", "V", "saturated")
+#: Outputs every dynamic controller has (it may have more: all are exported).
+CONTROLLER_OUTPUTS = ("tau_bar", "s", "e", "e_dot")
 
 
 class TrackingController(Diagram):
-    """Kinematic law + SMC | TSMC | BEL-TSMC + wheel-torque map.
+    """Kinematic law + a dynamic controller + wheel-torque map.
 
     Input ports:
         q (3), V (2): the robot's pose [x, y, θ] and velocity [v, w].
@@ -95,43 +36,50 @@ class TrackingController(Diagram):
 
     Output ports:
         wheel_torque (2): [τ_R, τ_L] to the robot [N m], after the limit.
-        saturated (1), applied_tau_bar (2): from the torque map.
+        saturated (1), applied_tau_bar (2), wheel_torque_demand (2): from the
+            torque map.
         V_d, V_d_dot, pose_error: from the kinematic law.
-        tau_bar, s, e, e_dot: from the controller (held between samples).
-        mo, ec, G_A, G_OC: BEL-TSMC only.
+        tau_bar, s, e, e_dot and any other output of the controller (BEL-TSMC:
+            mo, ec, si, G_A, G_OC), held between samples.
         q_r, V_r, V_r_dot: only with an internal reference.
 
     Parameters:
-        config: :class:`ControllerConfig`.
-        M0: nominal inertia M̄0 (2×2), e.g. ``Robot.M0`` read off the plant.
+        controller: the dynamic controller system (inputs V_d, V_d_dot, V,
+            saturated and optionally tau_applied; outputs tau_bar, s, e,
+            e_dot), e.g. ``Tsmc().build(robot.M0, control_period=1e-3)``.
         B: input matrix B̄ (2×2, τ̄ = B̄ τ), e.g. ``Robot.B``.
-        reference: a trajectory shape (``TrajectoryShape``) for an internal
-            :class:`ReferenceTrajectory`, or None to take the reference from
-            input ports.
+        kinematic: kinematic law gains (default: the paper's).
+        torque_limit: motor limit (default: none).
+        reference: a trajectory shape (``CircleTrajectory()``, ...) for an
+            internal :class:`ReferenceTrajectory`, or None to take the
+            reference from input ports.
     """
 
-    def __init__(self, config: ControllerConfig, M0, B, reference=None):
+    def __init__(
+        self,
+        controller,
+        B,
+        *,
+        kinematic: KinematicGains | None = None,
+        torque_limit: TorqueLimitConfig | None = None,
+        reference=None,
+    ):
         super().__init__()
-        config.validate()
-        self.config = config
-        self.kind = config.kind
-        h = config.control_period
+        kinematic = KinematicGains() if kinematic is None else kinematic
+        limit = TorqueLimitConfig() if torque_limit is None else torque_limit
+        kinematic.validate()
+        limit.validate()
+        for name in CONTROLLER_INPUTS:
+            if not controller.HasInputPort(name):
+                fail("controller", controller.get_name(), f"have an input {name!r}")
+        for name in CONTROLLER_OUTPUTS:
+            if not controller.HasOutputPort(name):
+                fail("controller", controller.get_name(), f"have an output {name!r}")
         builder = DiagramBuilder()
-        law = builder.AddNamedSystem("kinematic_law", KinematicLaw(config.kinematic))
-        limit = config.torque_limit
+        law = builder.AddNamedSystem("kinematic_law", KinematicLaw(kinematic))
         torque_map = builder.AddNamedSystem(
             "torque_map", WheelTorqueMap(np.asarray(B), limit.limit, limit.mode)
         )
-        if config.kind == "smc":
-            gains = dataclasses.replace(config.smc, control_period=h)
-            controller = SlidingModeController(M0, gains)
-        elif config.kind == "tsmc":
-            gains = dataclasses.replace(config.tsmc, control_period=h)
-            controller = TerminalSlidingModeController(M0, gains)
-        else:
-            gains = dataclasses.replace(config.bel_tsmc, control_period=h)
-            bel = dataclasses.replace(config.bel, control_period=h)
-            controller = BelTsmcController(M0, gains, bel)
         controller = builder.AddNamedSystem("controller", controller)
 
         builder.Connect(law.GetOutputPort("V_d"), controller.GetInputPort("V_d"))
@@ -145,7 +93,7 @@ class TrackingController(Diagram):
             torque_map.get_saturated_output_port(),
             controller.GetInputPort("saturated"),
         )
-        if config.kind == "bel_tsmc":
+        if controller.HasInputPort("tau_applied"):
             builder.Connect(
                 torque_map.get_applied_tau_bar_output_port(),
                 controller.GetInputPort("tau_applied"),
@@ -159,9 +107,7 @@ class TrackingController(Diagram):
             for name in reference_names:
                 builder.ExportInput(law.GetInputPort(name), name)
         else:
-            trajectory = builder.AddNamedSystem(
-                "reference", ReferenceTrajectory(reference)
-            )
+            trajectory = builder.AddNamedSystem("reference", reference.make_system())
             for name in reference_names:
                 builder.Connect(trajectory.GetOutputPort(name), law.GetInputPort(name))
                 builder.ExportOutput(trajectory.GetOutputPort(name), name)
@@ -171,13 +117,14 @@ class TrackingController(Diagram):
         builder.ExportOutput(
             torque_map.get_applied_tau_bar_output_port(), "applied_tau_bar"
         )
+        builder.ExportOutput(
+            torque_map.get_wheel_torque_demand_output_port(), "wheel_torque_demand"
+        )
         for name in ("V_d", "V_d_dot", "pose_error"):
             builder.ExportOutput(law.GetOutputPort(name), name)
-        for name in ("tau_bar", "s", "e", "e_dot"):
-            builder.ExportOutput(controller.GetOutputPort(name), name)
-        if config.kind == "bel_tsmc":
-            for name in BEL_PORTS:
-                builder.ExportOutput(controller.GetOutputPort(name), name)
+        for index in range(controller.num_output_ports()):
+            port = controller.get_output_port(index)
+            builder.ExportOutput(port, port.get_name())
         builder.BuildInto(self)
         self.has_internal_reference = reference is not None
 
@@ -191,7 +138,7 @@ class TrackingController(Diagram):
         return self.GetOutputPort("wheel_torque")
 
     def controller(self):
-        """The SMC / TSMC LeafSystem or the BelTsmcController Diagram."""
+        """The dynamic controller system (named ``controller``)."""
         return self.GetSubsystemByName("controller")
 
     def output_names(self) -> tuple[str, ...]:

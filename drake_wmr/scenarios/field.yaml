@@ -20,44 +20,68 @@
 #   the paper's raw LMS step diverges once |SI| grows past sqrt(2 / Gamma).
 # - EC uses the force held over the previous sample (ec_force_delay 1): the
 #   discrete contact plant steps at the controller's instants.
+#
+# The model error and the disturbance are the paper scenario's, on either
+# plant. The ablation runs on the contact plant.
 name: field
 description: >-
   The comparison made feasible on the 10 kg contact robot (mu = 1): 2 N m
   motor limit (traction 2.45 N m) with direction-keeping saturation, switching
   gains / 10, a quarter of the paper's initial offset, anti-windup, the
   singular term capped at 10 m/s^2, BEL with a normalized, bounded step.
-  Same circle, disturbance and run length as the paper scenario.
+  Same circle, model error, disturbance and run length as the paper scenario.
 robot:
-  plant: contact
-  ideal:
-    mass_scale: 1.1
-    inertia_scale: 1.1
-    com_offset: 0.02
-    viscous_friction: [0.5, 0.1]
+  mass_scale: 1.1
+  inertia_scale: 1.1
+  com_offset: 0.02
+  viscous_friction: [0.5, 0.1]
+plant: !ContactPlant {}
 initial:
   q: [0.25, 0.25, 0.7199483164]
   V: [0.5, 0.5]
+torque_limit:
+  limit: 2.0
+  mode: scale
 controllers:
-  torque_limit:
-    limit: 2.0
-    mode: scale
-  smc:
+  SMC: !Smc
     K_r: [6.0, 6.0]
     anti_windup: true
-  tsmc:
+  TSMC: !Tsmc
     rho: [6.0, 6.0]
     anti_windup: true
     singular_term_limit: 10.0
-  bel_tsmc:
+  BEL-TSMC: !BelTsmc
     rho: [5.0, 5.0]
     anti_windup: true
     singular_term_limit: 10.0
-  bel:
-    normalized_step: true
-    weight_bound: 50.0
-    ec_force_delay: 1
-disturbance:
-  kind: sinusoid
+    bel:
+      normalized_step: true
+      weight_bound: 50.0
+      ec_force_delay: 1
+ablation:
+  tsmc_smoothed: !Tsmc
+    description: "TSMC with the smoothed switching (41) at its own rho: the effect of (41)"
+    rho: [6.0, 6.0]
+    anti_windup: true
+    singular_term_limit: 10.0
+    switching: smoothed
+  bel_off: !Tsmc
+    description: "BEL-TSMC with BEL switched off (rho0, eq. 41, no MO): the effect of BEL"
+    rho: [5.0, 5.0]
+    anti_windup: true
+    singular_term_limit: 10.0
+    switching: smoothed
+  bel_tsmc_sign: !BelTsmc
+    description: "BEL-TSMC with the sign switching (30) at rho0: BEL without (41)"
+    rho: [5.0, 5.0]
+    anti_windup: true
+    singular_term_limit: 10.0
+    switching: sign
+    bel:
+      normalized_step: true
+      weight_bound: 50.0
+      ec_force_delay: 1
+disturbance: !SinusoidDisturbance
   magnitude: [2.0, 0.5]
   frequency: 0.5
 duration: 10.0
