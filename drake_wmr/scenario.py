@@ -26,9 +26,9 @@ from dataclasses import field
 from pydrake.common.yaml import yaml_load_typed
 
 from drake_wmr.robot import RobotConfig
-from drake_wmr.systems.disturbances import DisturbanceConfig
+from drake_wmr.systems.disturbances import Disturbance, NoDisturbance
 from drake_wmr.systems.tracking import CONTROLLER_KINDS, ControllerConfig
-from drake_wmr.systems.trajectories import TrajectoryConfig
+from drake_wmr.systems.trajectories import CircleTrajectory, Trajectory
 from drake_wmr.systems.validation import (
     ConfigError,
     fail,
@@ -105,7 +105,7 @@ class Scenario:
     # Robot: which plant (contact or ideal), its settings and true parameters.
     robot: RobotConfig = field(default_factory=RobotConfig)
     # Reference trajectory.
-    trajectory: TrajectoryConfig = field(default_factory=TrajectoryConfig)
+    trajectory: Trajectory = field(default_factory=CircleTrajectory)
     # Robot state at t = 0.
     initial: InitialState = field(default_factory=InitialState)
     # Controllers, their gains and the motor limit; `kind` is overridden per run.
@@ -113,7 +113,7 @@ class Scenario:
     # Which controllers a study compares.
     compare: list[str] = field(default_factory=lambda: list(CONTROLLER_KINDS))
     # External disturbance τ̄_d(t) acting on the robot (either plant).
-    disturbance: DisturbanceConfig = field(default_factory=DisturbanceConfig)
+    disturbance: Disturbance = field(default_factory=NoDisturbance)
     # Run length [s].
     duration: float = 10.0
     # Logging period [s]; the controllers' period gives every sample.

@@ -24,12 +24,15 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput, Multiplexer
 
 from drake_wmr.results import SIGNALS, SimulationResult
-from drake_wmr.robot import Robot, add_robot
+from drake_wmr.robot import BASE_LINK, Robot, add_robot
 from drake_wmr.scenario import Scenario, validated
 from drake_wmr.systems.actuation import wheel_torques
-from drake_wmr.systems.disturbances import ChassisDisturbance, DisturbanceSource
+from drake_wmr.systems.disturbances import (
+    ChassisDisturbance,
+    DisturbanceSource,
+    NoDisturbance,
+)
 from drake_wmr.systems.tracking import CONTROLLER_KINDS, TrackingController
-from drake_wmr.systems.trajectories import make_trajectory_shape
 from drake_wmr.systems.validation import require_choice
 
 
@@ -81,14 +84,14 @@ def add_tracking_loop(
     require_choice("controller", controller, CONTROLLER_KINDS)
     robot = add_robot(builder, scenario.robot, name=name)
     config = scenario.controllers.with_kind(controller)
-    shape = make_trajectory_shape(scenario.trajectory, "scenario.trajectory")
+    shape = scenario.trajectory
     tracking = builder.AddNamedSystem(
         f"{name}_controller", TrackingController(config, robot.M0, robot.B, shape)
     )
     builder.Connect(robot.q, tracking.get_q_input_port())
     builder.Connect(robot.V, tracking.get_V_input_port())
     builder.Connect(tracking.get_wheel_torque_output_port(), robot.wheel_torque)
-    if scenario.disturbance.kind != "none":
+    if not isinstance(scenario.disturbance, NoDisturbance):
         if robot.kind == "ideal":
             source = builder.AddNamedSystem(
                 f"{name}_disturbance", DisturbanceSource(scenario.disturbance)
@@ -101,10 +104,13 @@ def add_tracking_loop(
             applier = builder.AddNamedSystem(
                 f"{name}_disturbance",
                 ChassisDisturbance(
-                    robot.plant, robot.model_instance, scenario.disturbance
+                    robot.plant,
+                    robot.plant.GetBodyByName(BASE_LINK, robot.model_instance),
+                    scenario.disturbance,
                 ),
             )
             builder.Connect(robot.q, applier.get_q_input_port())
+            builder.Connect(robot.V, applier.get_V_input_port())
             builder.Connect(
                 applier.get_generalized_force_output_port(),
                 robot.plant.get_applied_generalized_force_input_port(),

@@ -12,17 +12,14 @@ import dataclasses
 
 from drake_wmr.scenario import load_scenario
 from drake_wmr.study import run_study, summary_table
-from drake_wmr.systems.trajectories import FigureEightTrajectory, TrajectoryConfig
+from drake_wmr.systems.trajectories import FigureEightTrajectory
 
 
 def figure_eight_scenario(plant: str = "contact"):
     """The field scenario, on a figure-eight starting near its centre."""
     base = load_scenario("field").with_plant(plant)
-    trajectory = TrajectoryConfig(
-        kind="figure_eight",
-        figure_eight=FigureEightTrajectory(size=2.0, period=16.0),
-    )
-    q_r0, V_r0, _ = trajectory.figure_eight.evaluate(0.0)
+    trajectory = FigureEightTrajectory(size=2.0, period=16.0)
+    q_r0, V_r0, _ = trajectory.evaluate(0.0)
     initial = dataclasses.replace(
         base.initial, q=[q_r0[0] - 0.1, q_r0[1] + 0.1, q_r0[2]], V=[0.0, 0.0]
     )

@@ -14,8 +14,11 @@ from drake_wmr.systems.bel import (
 )
 from drake_wmr.systems.disturbances import (
     ChassisDisturbance,
-    DisturbanceConfig,
+    ConstantDisturbance,
     DisturbanceSource,
+    NoDisturbance,
+    SinusoidDisturbance,
+    StepDisturbance,
 )
 from drake_wmr.systems.ideal_plant import IdealPlantParameters, IdealWmrPlant
 from drake_wmr.systems.kinematics import KinematicGains, KinematicLaw
@@ -26,13 +29,13 @@ from drake_wmr.systems.sliding_mode import (
     TerminalSlidingModeController,
     TsmcGains,
 )
+from drake_wmr.systems.spline import SplineCurve
 from drake_wmr.systems.tracking import ControllerConfig, TrackingController
 from drake_wmr.systems.trajectories import (
     CircleTrajectory,
     FigureEightTrajectory,
     LineTrajectory,
     ReferenceTrajectory,
-    TrajectoryConfig,
     TrajectoryShape,
     WaypointTrajectory,
 )
@@ -45,8 +48,8 @@ __all__ = [
     "BrainEmotionalLearner",
     "ChassisDisturbance",
     "CircleTrajectory",
+    "ConstantDisturbance",
     "ControllerConfig",
-    "DisturbanceConfig",
     "DisturbanceSource",
     "FigureEightTrajectory",
     "IdealPlantParameters",
@@ -54,14 +57,17 @@ __all__ = [
     "KinematicGains",
     "KinematicLaw",
     "LineTrajectory",
+    "NoDisturbance",
     "ReferenceTrajectory",
     "RobotStateReader",
+    "SinusoidDisturbance",
     "SlidingModeController",
     "SmcGains",
+    "SplineCurve",
+    "StepDisturbance",
     "TerminalSlidingModeController",
     "TorqueLimitConfig",
     "TrackingController",
-    "TrajectoryConfig",
     "TrajectoryShape",
     "TsmcGains",
     "WaypointTrajectory",

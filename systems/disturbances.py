@@ -1,140 +1,346 @@
-"""External disturbance profiles τ̄_d(t) in the (v, w) coordinates of eq. (8).
+"""External disturbances τ̄_d(t) in the (v, w) coordinates of eq. (8).
 
-The paper names a disturbance τ̄_d but never gives it; a scenario picks one of
-these profiles. Each is a pure function of time: the same profile can act on
-the ideal plant (added to eq. 8) or be logged as the "true" f of eq. (26).
+The paper names a disturbance τ̄_d = [F_d, M_d] but never gives it; a scenario
+picks one of these profiles. Each is a typed configuration dataclass
+(validated, loadable from YAML) with a pure ``force(t)``, so the same profile
+can act on the ideal plant (added to eq. 8) or be logged as the "true" f of
+eq. (26):
+
+- :class:`NoDisturbance`: τ̄_d = 0 (the default).
+- :class:`ConstantDisturbance`: τ̄_d = magnitude.
+- :class:`StepDisturbance`: τ̄_d = magnitude from ``start_time`` on.
+- :class:`SinusoidDisturbance`: τ̄_d = magnitude · sin(2π frequency t) from
+  ``start_time`` on.
+
+A scenario field ``disturbance: Disturbance`` (the union of
+:data:`DISTURBANCE_TYPES`) picks one in YAML by its tag,
+``disturbance: !StepDisturbance {magnitude: [2, 0], start_time: 1}``;
+untagged, it is a :class:`NoDisturbance`.
+
+Two systems apply a profile: :class:`DisturbanceSource` outputs τ̄_d as a
+signal (for the ideal plant's ``disturbance`` input), and
+:class:`ChassisDisturbance` turns it, with viscous drag, into generalized
+forces on the contact plant's chassis.
 """
 
+import copy
+import dataclasses
 import math
-from dataclasses import dataclass, field
+import typing
+from dataclasses import field
 
 import numpy as np
-from pydrake.systems.framework import LeafSystem
+from pydrake.systems.framework import BasicVector, LeafSystem
 
 from drake_wmr.systems.validation import (
-    require_choice,
+    fail,
     require_nonnegative,
     require_vector,
+    validate_tree,
 )
 
-DISTURBANCE_KINDS = ("none", "constant", "step", "sinusoid")
+_TWO_PI = 2.0 * math.pi
 
 
-@dataclass
-class DisturbanceConfig:
-    """A generalized-force disturbance τ̄_d(t) = [F_d, M_d].
+@dataclasses.dataclass
+class NoDisturbance:
+    """No disturbance: τ̄_d = 0."""
 
-    kinds:
-        none:     τ̄_d = 0.
-        constant: τ̄_d = magnitude.
-        step:     τ̄_d = magnitude for t ≥ start_time, else 0.
-        sinusoid: τ̄_d = magnitude · sin(2π frequency t) for t ≥ start_time.
+    def validate(self) -> None:
+        """Nothing to check (no fields)."""
+
+    def force(self, t: float) -> tuple[float, float]:
+        """τ̄_d(t) = [F_d, M_d] = [0, 0] [N, N m].
+
+        Args:
+            t: time [s].
+        """
+        return 0.0, 0.0
+
+
+@dataclasses.dataclass
+class ConstantDisturbance:
+    """A constant disturbance: τ̄_d = magnitude at all times.
+
+    Args:
+        magnitude: [F_d in N, M_d in N m].
     """
 
-    # Profile: none, constant, step or sinusoid.
-    kind: str = "none"
-    # Amplitude [F_d in N, M_d in N m].
     magnitude: list[float] = field(default_factory=lambda: [0.0, 0.0])
-    # Frequency of the sinusoid [Hz].
-    frequency: float = 0.5
-    # Onset of the step and the sinusoid [s].
+
+    def __post_init__(self):
+        self.validate()
+
+    def validate(self) -> None:
+        """Raise ConfigError naming the field, value and rule of a bad field."""
+        require_vector("magnitude", self.magnitude, 2)
+
+    def force(self, t: float) -> tuple[float, float]:
+        """τ̄_d(t) = [F_d, M_d] [N, N m].
+
+        Args:
+            t: time [s].
+        """
+        F, M = self.magnitude
+        return float(F), float(M)
+
+
+@dataclasses.dataclass
+class StepDisturbance:
+    """A step: τ̄_d = magnitude for t ≥ start_time, 0 before.
+
+    Args:
+        magnitude: [F_d in N, M_d in N m] after the step.
+        start_time: time of the step [s] (>= 0).
+    """
+
+    magnitude: list[float] = field(default_factory=lambda: [0.0, 0.0])
     start_time: float = 0.0
 
     def __post_init__(self):
         self.validate()
 
-    def validate(self):
-        require_choice("kind", self.kind, DISTURBANCE_KINDS)
+    def validate(self) -> None:
+        """Raise ConfigError naming the field, value and rule of a bad field."""
+        require_vector("magnitude", self.magnitude, 2)
+        require_nonnegative("start_time", self.start_time)
+
+    def force(self, t: float) -> tuple[float, float]:
+        """τ̄_d(t) = [F_d, M_d] [N, N m].
+
+        Args:
+            t: time [s].
+        """
+        if t < self.start_time:
+            return 0.0, 0.0
+        F, M = self.magnitude
+        return float(F), float(M)
+
+
+@dataclasses.dataclass
+class SinusoidDisturbance:
+    """A sinusoid: τ̄_d = magnitude · sin(2π frequency t) for t ≥ start_time.
+
+    The phase is that of t, not of t − start_time: the sinusoid is switched on
+    at ``start_time``, not restarted there. Zero before ``start_time``.
+
+    Args:
+        magnitude: amplitude [F_d in N, M_d in N m].
+        frequency: frequency [Hz] (>= 0).
+        start_time: onset [s] (>= 0).
+    """
+
+    magnitude: list[float] = field(default_factory=lambda: [0.0, 0.0])
+    frequency: float = 0.5
+    start_time: float = 0.0
+
+    def __post_init__(self):
+        self.validate()
+
+    def validate(self) -> None:
+        """Raise ConfigError naming the field, value and rule of a bad field."""
         require_vector("magnitude", self.magnitude, 2)
         require_nonnegative("frequency", self.frequency)
         require_nonnegative("start_time", self.start_time)
 
+    def force(self, t: float) -> tuple[float, float]:
+        """τ̄_d(t) = [F_d, M_d] [N, N m].
 
-def disturbance_force(t: float, config: DisturbanceConfig) -> tuple[float, float]:
-    """τ̄_d(t) = [F_d, M_d] of eq. (8) for the profile ``config``."""
-    kind = config.kind
-    if kind == "none":
-        return 0.0, 0.0
-    F, M = config.magnitude
-    if kind == "constant":
-        return float(F), float(M)
-    if t < config.start_time:
-        return 0.0, 0.0
-    if kind == "step":
-        return float(F), float(M)
-    gain = math.sin(2.0 * math.pi * config.frequency * t)
-    return F * gain, M * gain
+        Args:
+            t: time [s].
+        """
+        if t < self.start_time:
+            return 0.0, 0.0
+        F, M = self.magnitude
+        gain = math.sin(_TWO_PI * self.frequency * t)
+        return float(F) * gain, float(M) * gain
+
+
+#: The disturbance profiles, in the order of :data:`Disturbance`.
+DISTURBANCE_TYPES = (
+    NoDisturbance,
+    ConstantDisturbance,
+    StepDisturbance,
+    SinusoidDisturbance,
+)
+
+#: A disturbance as configuration: a scenario field ``disturbance:
+#: Disturbance`` loads one with a YAML tag (``!ConstantDisturbance
+#: {magnitude: [1, 0]}``); untagged it is a NoDisturbance, the first (default)
+#: type. Spelled typing.Union so that typing.get_origin(Disturbance) is
+#: typing.Union on every supported Python.
+Disturbance = typing.Union[  # noqa: UP007
+    NoDisturbance,
+    ConstantDisturbance,
+    StepDisturbance,
+    SinusoidDisturbance,
+]
 
 
 class DisturbanceSource(LeafSystem):
-    """τ̄_d(t) of a :class:`DisturbanceConfig` as a signal.
+    """τ̄_d(t) of a disturbance profile as a signal.
+
+    Input ports: none.
 
     Output ports:
-        tau_d (2): [F_d, M_d] [N, N m].
+        tau_d (2): [F_d, M_d] [N, N m], a function of the context time only.
+
+    State: none.
+
+    Args:
+        disturbance: one of :data:`DISTURBANCE_TYPES` (or any object with a
+            ``force(t)`` returning two floats). The system keeps a validated
+            deep copy.
     """
 
-    def __init__(self, config: DisturbanceConfig):
+    def __init__(self, disturbance: Disturbance):
         super().__init__()
-        config.validate()
-        self.config = config
+        self._disturbance = _validated_copy(disturbance)
+        force = self._disturbance.force
+
+        def calc(context, output):
+            F_d, M_d = force(context.get_time())
+            value = output.get_mutable_value()
+            value[0] = F_d
+            value[1] = M_d
+
         self.tau_d_output = self.DeclareVectorOutputPort(
-            "tau_d", 2, self._calc, prerequisites_of_calc={self.time_ticket()}
+            "tau_d", 2, calc, prerequisites_of_calc={self.time_ticket()}
         )
+
+    @property
+    def disturbance(self) -> Disturbance:
+        """The system's own copy of the profile (do not modify it)."""
+        return self._disturbance
 
     def get_tau_d_output_port(self):
         return self.tau_d_output
 
-    def _calc(self, context, output):
-        F_d, M_d = disturbance_force(context.get_time(), self.config)
-        value = output.get_mutable_value()
-        value[0] = F_d
-        value[1] = M_d
-
 
 class ChassisDisturbance(LeafSystem):
-    """Apply τ̄_d = [F_d, M_d] to the contact robot's chassis, as eq. (8) does.
+    """Apply τ̄_d and viscous drag to the contact robot's chassis, as eq. (8) does.
 
-    Eq. (8) subtracts τ̄_d from the drive force, so the chassis receives the
-    force −F_d along its heading and the yaw moment −M_d, at the axle midpoint.
-    It enters the plant as generalized forces on the floating base (whose
-    generalized forces are the torque and force at the body origin, in world),
-    a plain vector: much cheaper per step than a list of spatial forces.
-
-    τ̄_d(t) is computed here from ``config`` (one callback per step).
+    Eq. (8) subtracts τ̄_d and the drag [b_v v, b_w w] from the drive force and
+    moment (the ideal plant, ``IdealWmrPlant``, applies exactly these), so the
+    chassis receives the force −(F_d + b_v v) along its heading and the yaw
+    moment −(M_d + b_w w), at the base frame's origin (the axle midpoint). They
+    enter the plant as generalized forces on the floating base (whose
+    generalized forces are the torque and the force at the body origin,
+    expressed in world), a plain vector: much cheaper per step than a list of
+    spatial forces. One callback per step, in place, on plain floats.
 
     Input ports:
-        q (3): the robot pose [x, y, θ] (for the heading).
+        q (3): the robot pose [x m, y m, θ rad] (θ for the heading).
+        V (2): the robot velocity [v m/s, w rad/s] (for the drag).
 
     Output ports:
-        generalized_force (nv): for the plant's
-            ``applied_generalized_force`` input.
+        generalized_force (nv): for the plant's ``applied_generalized_force``
+            input; zero but for the base body's yaw torque and planar force.
+
+    State: none.
+
+    Args:
+        plant: the finalized MultibodyPlant holding the robot.
+        base_body: the chassis, a floating-base RigidBody of ``plant`` (e.g.
+            ``plant.GetBodyByName("base_link", model_instance)``).
+        disturbance: one of :data:`DISTURBANCE_TYPES` (or any object with a
+            ``force(t)`` returning two floats); the system keeps a validated
+            deep copy.
+        viscous_friction: [b_v in N s/m, b_w in N m s/rad] (each >= 0).
     """
 
-    def __init__(self, plant, model_instance, config: DisturbanceConfig):
+    def __init__(
+        self,
+        plant,
+        base_body,
+        disturbance: Disturbance,
+        viscous_friction=(0.0, 0.0),
+    ):
         super().__init__()
-        from drake_wmr.robot import BASE_LINK
-
-        base = plant.GetBodyByName(BASE_LINK, model_instance)
-        self._start = base.floating_velocities_start_in_v()
-        self._force = np.zeros(plant.num_velocities())
-        config.validate()
-        self._config = config
+        if not (plant.is_finalized() and base_body.is_floating_base_body()):
+            fail(
+                "base_body",
+                base_body.name(),
+                "be the floating base body of a finalized plant",
+            )
+        require_vector("viscous_friction", viscous_friction, 2)
+        for value in viscous_friction:
+            require_nonnegative("viscous_friction", value)
+        self._disturbance = _validated_copy(disturbance)
+        self._viscous_friction = tuple(float(b) for b in viscous_friction)
+        nv = plant.num_velocities()
         self.q_input = self.DeclareVectorInputPort("q", 3)
+        self.V_input = self.DeclareVectorInputPort("V", 2)
+        # The output starts as zeros and the callback writes only the base
+        # body's three planar entries in place, so the rest stays zero.
         self.generalized_force_output = self.DeclareVectorOutputPort(
-            "generalized_force", plant.num_velocities(), self._calc
+            "generalized_force",
+            BasicVector(np.zeros(nv)),
+            _make_chassis_calc(
+                self, base_body.floating_velocities_start_in_v(), self._disturbance
+            ),
+            prerequisites_of_calc={
+                self.time_ticket(),
+                self.q_input.ticket(),
+                self.V_input.ticket(),
+            },
         )
+
+    @property
+    def disturbance(self) -> Disturbance:
+        """The system's own copy of the profile (do not modify it)."""
+        return self._disturbance
+
+    @property
+    def viscous_friction(self) -> tuple[float, float]:
+        """[b_v N s/m, b_w N m s/rad]."""
+        return self._viscous_friction
 
     def get_q_input_port(self):
         return self.q_input
 
+    def get_V_input_port(self):
+        return self.V_input
+
     def get_generalized_force_output_port(self):
         return self.generalized_force_output
 
-    def _calc(self, context, output):
-        F_d, M_d = disturbance_force(context.get_time(), self._config)
-        theta = self.q_input.Eval(context)[2]
-        force, i = self._force, self._start
-        force[i + 2] = -M_d
-        force[i + 3] = -F_d * math.cos(theta)
-        force[i + 4] = -F_d * math.sin(theta)
-        output.SetFromVector(force)
+
+def _make_chassis_calc(system: ChassisDisturbance, start: int, disturbance):
+    """The output callback of :class:`ChassisDisturbance`, on plain floats.
+
+    A floating base's generalized velocities start with the angular velocity
+    of the body in world, then its translational velocity, so its yaw torque
+    sits at ``start + 2`` and the planar force at ``start + 3``, ``start + 4``.
+    """
+    force = disturbance.force
+    eval_q = system.q_input.Eval
+    eval_V = system.V_input.Eval
+    b_v, b_w = system.viscous_friction
+    cos = math.cos
+    sin = math.sin
+    yaw, fx, fy = start + 2, start + 3, start + 4
+
+    def calc(context, output):
+        F_d, M_d = force(context.get_time())
+        theta = eval_q(context)[2]
+        v, w = eval_V(context).tolist()
+        F = -(F_d + b_v * v)
+        value = output.get_mutable_value()
+        value[yaw] = -(M_d + b_w * w)
+        value[fx] = F * cos(theta)
+        value[fy] = F * sin(theta)
+
+    return calc
+
+
+def _validated_copy(disturbance):
+    """A deep copy of ``disturbance``, validated if it is a dataclass."""
+    if not callable(getattr(disturbance, "force", None)):
+        raise TypeError(
+            f"a disturbance needs a force(t) method, got {type(disturbance).__name__}"
+        )
+    disturbance = copy.deepcopy(disturbance)
+    if dataclasses.is_dataclass(disturbance):
+        validate_tree(disturbance, type(disturbance).__name__)
+    return disturbance

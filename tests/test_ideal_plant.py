@@ -5,7 +5,11 @@ import math
 import numpy as np
 import pytest
 
-from drake_wmr.systems.disturbances import DisturbanceConfig, disturbance_force
+from drake_wmr.systems.disturbances import (
+    NoDisturbance,
+    SinusoidDisturbance,
+    StepDisturbance,
+)
 from drake_wmr.systems.ideal_plant import IdealPlantParameters, IdealWmrPlant
 from drake_wmr.systems.validation import ConfigError
 
@@ -64,18 +68,18 @@ def test_outputs_and_initial_state():
 @pytest.mark.parametrize(
     "config, t, expected",
     [
-        (DisturbanceConfig(), 1.0, (0.0, 0.0)),
-        (DisturbanceConfig(kind="step", magnitude=[1, 2], start_time=2.0), 1.9, (0, 0)),
-        (DisturbanceConfig(kind="step", magnitude=[1, 2], start_time=2.0), 2.0, (1, 2)),
+        (NoDisturbance(), 1.0, (0.0, 0.0)),
+        (StepDisturbance(magnitude=[1, 2], start_time=2.0), 1.9, (0, 0)),
+        (StepDisturbance(magnitude=[1, 2], start_time=2.0), 2.0, (1, 2)),
         (
-            DisturbanceConfig(kind="sinusoid", magnitude=[2, 4], frequency=0.25),
+            SinusoidDisturbance(magnitude=[2, 4], frequency=0.25),
             1.0,
             (2.0, 4.0),  # sin(2π · 0.25 · 1) = 1
         ),
     ],
 )
 def test_disturbance_profiles(config, t, expected):
-    np.testing.assert_allclose(disturbance_force(t, config), expected, atol=1e-12)
+    np.testing.assert_allclose(config.force(t), expected, atol=1e-12)
 
 
 @pytest.mark.parametrize(
@@ -89,8 +93,3 @@ def test_disturbance_profiles(config, t, expected):
 def test_bad_parameters(kwargs, words):
     with pytest.raises(ConfigError, match=words):
         IdealPlantParameters(**kwargs)
-
-
-def test_bad_disturbance_kind():
-    with pytest.raises(ConfigError, match="kind must be one of none, constant"):
-        DisturbanceConfig(kind="gust")

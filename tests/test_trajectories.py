@@ -1,21 +1,26 @@
-"""Reference trajectories: analytic V_r and V̇_r, shapes, configs, the LeafSystem."""
+"""Reference trajectories: analytic V_r and V̇_r, shapes as typed configs, the system."""
 
+import dataclasses
+import inspect
 import math
+import re
+import typing
+from dataclasses import field
 
 import numpy as np
 import pytest
-from pydrake.common.yaml import yaml_load_typed
+from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
+from drake_wmr.systems import disturbances, spline, trajectories
 from drake_wmr.systems.trajectories import (
+    TRAJECTORY_TYPES,
     CircleTrajectory,
     FigureEightTrajectory,
     LineTrajectory,
     ReferenceTrajectory,
-    TrajectoryConfig,
+    Trajectory,
     TrajectoryShape,
     WaypointTrajectory,
-    make_trajectory_shape,
-    velocity_along_curve,
 )
 from drake_wmr.systems.validation import ConfigError, validate_tree
 
@@ -243,13 +248,13 @@ def test_assigning_a_waypoint_field_rebuilds_the_curve():
         shape.evaluate(1.0)
 
 
-def test_velocity_along_curve_on_a_circle():
-    # x = ρ cos(Ωt), y = ρ sin(Ωt) at t = 0: v = ρΩ, w = Ω, constant.
-    rho, rate = 1.5, 0.4
-    v, w, v_dot, w_dot = velocity_along_curve(
-        0.0, rho * rate, -rho * rate**2, 0.0, 0.0, -rho * rate**3
-    )
-    assert (v, w, v_dot, w_dot) == pytest.approx((rho * rate, rate, 0.0, 0.0))
+def test_changing_the_waypoint_list_in_place_rebuilds_the_curve():
+    shape = WaypointTrajectory(waypoints=[[0.0, 0.0], [2.0, 0.0]], speed=1.0)
+    shape.waypoints[1] = [0.0, 2.0]
+    assert shape.evaluate(1.0)[0] == pytest.approx((0.0, 1.0, math.pi / 2))
+    shape.waypoints.append([0.0, 2.0])
+    with pytest.raises(ConfigError, match="points 1 and 2 are equal"):
+        shape.evaluate(1.0)
 
 
 def test_reference_trajectory_ports_and_values():
@@ -301,28 +306,96 @@ def test_reference_trajectory_accepts_a_user_shape():
         ReferenceTrajectory(object())
 
 
-def test_config_picks_the_shape_by_name_from_yaml():
-    config = yaml_load_typed(
-        schema=TrajectoryConfig,
+@dataclasses.dataclass
+class Holder:
+    """A scenario's trajectory field, as the scenario layer declares it."""
+
+    trajectory: Trajectory = field(default_factory=CircleTrajectory)
+
+
+def test_trajectory_union_is_the_types_with_the_circle_first():
+    assert typing.get_origin(Trajectory) is typing.Union
+    assert typing.get_args(Trajectory) == TRAJECTORY_TYPES
+    assert TRAJECTORY_TYPES[0] is CircleTrajectory
+    assert Holder().trajectory == CircleTrajectory()
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        ("trajectory: !CircleTrajectory {v: 1.5}", CircleTrajectory(v=1.5)),
+        ("trajectory: {w: -0.5}", CircleTrajectory(w=-0.5)),
+        ("trajectory: !FigureEightTrajectory {size: 3}", FigureEightTrajectory(size=3)),
+        (
+            "trajectory: !LineTrajectory {start: [1, 2, 0.5], acceleration: 0.2}",
+            LineTrajectory(start=[1.0, 2.0, 0.5], acceleration=0.2),
+        ),
+        (
+            "trajectory: !WaypointTrajectory {waypoints: [[0, 0], [1, 1], [2, 0]]}",
+            WaypointTrajectory(waypoints=[[0.0, 0.0], [1.0, 1.0], [2.0, 0.0]]),
+        ),
+    ],
+)
+def test_each_shape_loads_from_yaml_by_its_tag(text, expected):
+    loaded = validate_tree(yaml_load_typed(schema=Holder, data=text), "holder")
+    assert type(loaded.trajectory) is type(expected)
+    assert loaded.trajectory == expected
+
+
+def test_an_unknown_tag_is_an_error():
+    with pytest.raises(RuntimeError, match="'SpiralTrajectory' did not match"):
+        yaml_load_typed(schema=Holder, data="trajectory: !SpiralTrajectory {}")
+    with pytest.raises(RuntimeError, match="size"):
+        yaml_load_typed(schema=Holder, data="trajectory: !LineTrajectory {size: 3}")
+
+
+@pytest.mark.parametrize("name", SHAPES)
+def test_yaml_round_trip_gives_an_equal_shape(name):
+    holder = Holder(trajectory=SHAPES[name])
+    text = yaml_dump_typed(holder)
+    loaded = validate_tree(yaml_load_typed(schema=Holder, data=text), "holder")
+    assert type(loaded.trajectory) is type(holder.trajectory)
+    assert loaded == holder
+    for t in (0.0, 1.3, 7.7):
+        np.testing.assert_allclose(
+            np.concatenate(sample(loaded.trajectory, t)),
+            np.concatenate(sample(holder.trajectory, t)),
+            atol=1e-12,
+        )
+
+
+def test_waypoints_loaded_from_yaml_build_the_loaded_spline():
+    # yaml_load_typed sets the fields after __init__: the spline must be the
+    # one of the loaded points, not of the defaults __post_init__ saw.
+    holder = yaml_load_typed(
+        schema=Holder,
         data="""
-kind: waypoints
-waypoints:
+trajectory: !WaypointTrajectory
   waypoints: [[0, 0], [1, 0], [1, 1]]
   speed: 0.5
 """,
     )
-    shape = make_trajectory_shape(config)
-    assert isinstance(shape, WaypointTrajectory)
+    shape = holder.trajectory
     assert shape.waypoints == [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]]
-    # The spline is the loaded one (built after loading, not from the defaults).
     (x, y, _), V, _ = shape.evaluate(shape.waypoint_times[2])
     assert (x, y) == pytest.approx((1.0, 1.0))
     assert V[0] == pytest.approx(0.5, rel=1e-3)
-    config = yaml_load_typed(
-        schema=TrajectoryConfig, data="kind: figure_eight\nfigure_eight: {size: 3}\n"
+
+
+@pytest.mark.parametrize("name", SHAPES)
+def test_each_shape_makes_its_own_system(name):
+    shape = SHAPES[name]
+    system = shape.make_system()
+    assert isinstance(system, ReferenceTrajectory)
+    assert system.shape == shape and system.shape is not shape
+    context = system.CreateDefaultContext()
+    context.SetTime(2.1)
+    q_r, V_r, V_r_dot = shape.evaluate(2.1)
+    np.testing.assert_array_equal(system.get_q_r_output_port().Eval(context), q_r)
+    np.testing.assert_array_equal(system.get_V_r_output_port().Eval(context), V_r)
+    np.testing.assert_array_equal(
+        system.get_V_r_dot_output_port().Eval(context), V_r_dot
     )
-    assert make_trajectory_shape(config) == FigureEightTrajectory(size=3.0)
-    assert make_trajectory_shape(TrajectoryConfig()) == CircleTrajectory()
 
 
 @pytest.mark.parametrize(
@@ -355,7 +428,6 @@ waypoints:
         ),
         (lambda: WaypointTrajectory(waypoints=[[0, 0], [1]]), r"waypoints\[1\] must"),
         (lambda: WaypointTrajectory(speed=0.0), "speed must be positive"),
-        (lambda: TrajectoryConfig(kind="spiral"), "kind must be one of circle"),
     ],
 )
 def test_bad_configuration_raises_a_clear_error(make, message):
@@ -364,16 +436,54 @@ def test_bad_configuration_raises_a_clear_error(make, message):
 
 
 def test_bad_values_loaded_from_yaml_are_caught_with_their_path():
-    config = yaml_load_typed(
-        schema=TrajectoryConfig,
-        data="kind: waypoints\nwaypoints: {waypoints: [[0, 0]]}\n",
+    holder = yaml_load_typed(
+        schema=Holder, data="trajectory: !WaypointTrajectory {waypoints: [[0, 0]]}"
     )
-    with pytest.raises(ConfigError, match="scenario.trajectory.waypoints.waypoints"):
-        make_trajectory_shape(config, "scenario.trajectory")
-    config = yaml_load_typed(schema=TrajectoryConfig, data="circle: {v: -2}\n")
-    with pytest.raises(ConfigError, match="trajectory.circle.v must be positive"):
-        validate_tree(config, "trajectory")
+    with pytest.raises(ConfigError, match="scenario.trajectory.waypoints must have"):
+        validate_tree(holder, "scenario")
+    holder = yaml_load_typed(schema=Holder, data="trajectory: {v: -2}\n")
+    with pytest.raises(ConfigError, match="scenario.trajectory.v must be positive"):
+        validate_tree(holder, "scenario")
     # A shape loaded with bad values also refuses to become a system.
     circle = yaml_load_typed(schema=CircleTrajectory, data="w: 0\n")
     with pytest.raises(ConfigError, match="w must be non-zero"):
+        circle.make_system()
+    with pytest.raises(ConfigError, match="w must be non-zero"):
         ReferenceTrajectory(circle)
+
+
+def documented_arguments(obj) -> list[str]:
+    """Names in the ``Args:`` section of a Google-style docstring."""
+    doc = inspect.getdoc(obj) or ""
+    match = re.search(r"^Args:\n((?:(?: {4}.*)?\n?)*)", doc, re.MULTILINE)
+    if match is None:
+        return []
+    return re.findall(r"^ {4}(\w+):", match.group(1), re.MULTILINE)
+
+
+def public_callables(module):
+    """(name, callable, parameter names) of the module's own public API."""
+    for name, obj in vars(module).items():
+        if name.startswith("_") or getattr(obj, "__module__", None) != module.__name__:
+            continue
+        if inspect.isclass(obj):
+            if dataclasses.is_dataclass(obj):
+                yield name, obj, [f.name for f in dataclasses.fields(obj)]
+            elif "__init__" in vars(obj) and not getattr(obj, "_is_protocol", False):
+                init = obj.__init__
+                yield name, obj, list(inspect.signature(init).parameters)[1:]
+            for method_name, method in vars(obj).items():
+                if method_name.startswith("_") or not inspect.isfunction(method):
+                    continue
+                parameters = list(inspect.signature(method).parameters)[1:]
+                yield f"{name}.{method_name}", method, parameters
+        elif inspect.isfunction(obj):
+            yield name, obj, list(inspect.signature(obj).parameters)
+
+
+@pytest.mark.parametrize("module", [trajectories, spline, disturbances])
+def test_public_arguments_are_documented(module):
+    # Every parameter of a public class, function or method, in order, under
+    # Args: (a class documents its constructor there).
+    for name, obj, parameters in public_callables(module):
+        assert documented_arguments(obj) == parameters, name

@@ -56,8 +56,7 @@ controllers:
     normalized_step: true
     weight_bound: 50.0
     ec_force_delay: 1
-disturbance:
-  kind: sinusoid
+disturbance: !SinusoidDisturbance
   magnitude: [2.0, 0.5]
   frequency: 0.5
 duration: 10.0

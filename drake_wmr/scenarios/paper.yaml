@@ -31,8 +31,7 @@ robot:
     inertia_scale: 1.1
     com_offset: 0.02
     viscous_friction: [0.5, 0.1]
-disturbance:
-  kind: sinusoid
+disturbance: !SinusoidDisturbance
   magnitude: [2.0, 0.5]
   frequency: 0.5
 duration: 10.0
