@@ -1,81 +1,310 @@
-"""Disturbance sources, and the chassis force on the contact robot."""
+"""Disturbance profiles as typed configs, their sources, and the chassis force."""
 
+import dataclasses
 import math
+import typing
+from dataclasses import field
 
 import numpy as np
 import pytest
+from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
-from drake_wmr.robot import RobotConfig, add_robot
+from drake_wmr.robot import add_wmr_plant, robot_geometry, set_initial_state
 from drake_wmr.systems.disturbances import (
+    DISTURBANCE_TYPES,
     ChassisDisturbance,
-    DisturbanceConfig,
+    ConstantDisturbance,
+    Disturbance,
     DisturbanceSource,
+    NoDisturbance,
+    SinusoidDisturbance,
+    StepDisturbance,
 )
-from drake_wmr.systems.ideal_plant import IdealPlantParameters
+from drake_wmr.systems.ideal_plant import IdealPlantParameters, IdealWmrPlant
+from drake_wmr.systems.robot_state import RobotStateReader
+from drake_wmr.systems.validation import ConfigError, validate_tree
 
 M_BAR = 10.0 + 2 * 6.25e-4 / 0.05**2  # rolling inertia of the URDF robot [kg]
+I_BAR = 5.0 + 2 * 6.25e-4 * 0.25**2 / 0.05**2  # its yaw inertia, wheels [kg m²]
+
+
+@pytest.mark.parametrize(
+    "disturbance, t, expected",
+    [
+        (NoDisturbance(), 3.0, (0.0, 0.0)),
+        (ConstantDisturbance(magnitude=[1.5, -0.5]), -1.0, (1.5, -0.5)),
+        (StepDisturbance(magnitude=[1, 2], start_time=2.0), 1.9, (0.0, 0.0)),
+        (StepDisturbance(magnitude=[1, 2], start_time=2.0), 2.0, (1.0, 2.0)),
+        # sin(2π · 0.25 · 1) = 1; sin(2π · 0.25 · 3) = −1 (phase of t, not t − t0).
+        (SinusoidDisturbance(magnitude=[2, 4], frequency=0.25), 1.0, (2.0, 4.0)),
+        (
+            SinusoidDisturbance(magnitude=[2, 4], frequency=0.25, start_time=2.5),
+            3.0,
+            (-2.0, -4.0),
+        ),
+        (
+            SinusoidDisturbance(magnitude=[2, 4], frequency=0.25, start_time=2.5),
+            2.4,
+            (0.0, 0.0),
+        ),
+    ],
+)
+def test_force_hand_values(disturbance, t, expected):
+    F_d, M_d = disturbance.force(t)
+    assert type(F_d) is float and type(M_d) is float
+    assert (F_d, M_d) == pytest.approx(expected, abs=1e-12)
 
 
 def test_source_follows_profile():
     source = DisturbanceSource(
-        DisturbanceConfig(kind="sinusoid", magnitude=[2.0, -1.0], frequency=0.25)
+        SinusoidDisturbance(magnitude=[2.0, -1.0], frequency=0.25)
     )
+    assert source.num_input_ports() == 0
     context = source.CreateDefaultContext()
     context.SetTime(1.0)  # sin(2π · 0.25 · 1) = 1
     np.testing.assert_allclose(source.get_tau_d_output_port().Eval(context), [2, -1])
 
 
-@pytest.mark.parametrize("kind", ["contact", "ideal"])
-def test_constant_push_decelerates_both_plants_alike(kind):
+def test_systems_keep_their_own_copy():
+    push = ConstantDisturbance(magnitude=[1.0, 2.0])
+    source = DisturbanceSource(push)
+    push.magnitude = [5.0, 5.0]
+    context = source.CreateDefaultContext()
+    np.testing.assert_array_equal(source.get_tau_d_output_port().Eval(context), [1, 2])
+
+
+@dataclasses.dataclass
+class Holder:
+    """A scenario's disturbance field, as the scenario layer declares it."""
+
+    disturbance: Disturbance = field(default_factory=NoDisturbance)
+
+
+def test_disturbance_union_is_the_types_with_none_first():
+    assert typing.get_origin(Disturbance) is typing.Union
+    assert typing.get_args(Disturbance) == DISTURBANCE_TYPES
+    assert DISTURBANCE_TYPES[0] is NoDisturbance
+    assert yaml_load_typed(schema=Holder, data="{}") == Holder()
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        ("disturbance: !NoDisturbance {}", NoDisturbance()),
+        (
+            "disturbance: !ConstantDisturbance {magnitude: [1, 2]}",
+            ConstantDisturbance(magnitude=[1.0, 2.0]),
+        ),
+        (
+            "disturbance: !StepDisturbance {magnitude: [1, 0], start_time: 2}",
+            StepDisturbance(magnitude=[1.0, 0.0], start_time=2.0),
+        ),
+        (
+            "disturbance: !SinusoidDisturbance {magnitude: [2, 0.5], frequency: 1}",
+            SinusoidDisturbance(magnitude=[2.0, 0.5], frequency=1.0),
+        ),
+    ],
+)
+def test_each_profile_loads_from_yaml_by_its_tag(text, expected):
+    loaded = validate_tree(yaml_load_typed(schema=Holder, data=text), "holder")
+    assert type(loaded.disturbance) is type(expected)
+    assert loaded.disturbance == expected
+
+
+def test_an_unknown_tag_is_an_error():
+    with pytest.raises(RuntimeError, match="'GustDisturbance' did not match"):
+        yaml_load_typed(schema=Holder, data="disturbance: !GustDisturbance {}")
+
+
+@pytest.mark.parametrize(
+    "disturbance",
+    [
+        NoDisturbance(),
+        ConstantDisturbance(magnitude=[1.0, -2.0]),
+        StepDisturbance(magnitude=[0.5, 0.25], start_time=1.5),
+        SinusoidDisturbance(magnitude=[2.0, 0.5], frequency=0.7, start_time=0.2),
+    ],
+)
+def test_yaml_round_trip_gives_an_equal_profile(disturbance):
+    holder = Holder(disturbance=disturbance)
+    loaded = yaml_load_typed(schema=Holder, data=yaml_dump_typed(holder))
+    assert type(loaded.disturbance) is type(disturbance)
+    assert loaded == holder
+
+
+def test_bad_values_loaded_from_yaml_are_caught_with_their_path():
+    holder = yaml_load_typed(
+        schema=Holder, data="disturbance: !StepDisturbance {start_time: -1}"
+    )
+    with pytest.raises(ConfigError, match="scenario.disturbance.start_time must be"):
+        validate_tree(holder, "scenario")
+    with pytest.raises(ConfigError, match="start_time must be non-negative"):
+        DisturbanceSource(holder.disturbance)
+
+
+@pytest.mark.parametrize(
+    "make, message",
+    [
+        (lambda: ConstantDisturbance(magnitude=[1.0]), "magnitude must have 2 entries"),
+        (lambda: StepDisturbance(start_time=-1.0), "start_time must be non-negative"),
+        (lambda: SinusoidDisturbance(frequency=-0.5), "frequency must be non-neg"),
+        (lambda: DisturbanceSource(object()), "force"),
+    ],
+)
+def test_bad_configuration_raises_a_clear_error(make, message):
+    with pytest.raises((ConfigError, TypeError), match=message):
+        make()
+
+
+def contact_robot(builder):
+    """The URDF robot on the contact plant, with the reader of q and V."""
+    wmr = add_wmr_plant(builder)
+    geometry = robot_geometry(wmr)
+    reader = builder.AddSystem(
+        RobotStateReader(wmr.plant, wmr.model_instance, geometry)
+    )
+    builder.Connect(
+        wmr.plant.get_state_output_port(), reader.get_plant_state_input_port()
+    )
+    base = wmr.plant.GetBodyByName("base_link", wmr.model_instance)
+    return wmr, geometry, reader, base
+
+
+def simulate(plant_kind, disturbance, viscous_friction, q0, V0, T):
+    """Roll the robot with zero wheel torque for T seconds; return q(T), V(T)."""
+    builder = DiagramBuilder()
+    if plant_kind == "ideal":
+        parameters = IdealPlantParameters(viscous_friction=list(viscous_friction))
+        robot = builder.AddSystem(IdealWmrPlant(parameters))
+        source = builder.AddSystem(DisturbanceSource(disturbance))
+        builder.Connect(
+            source.get_tau_d_output_port(), robot.get_disturbance_input_port()
+        )
+        diagram = builder.Build()
+        context = diagram.CreateDefaultContext()
+        robot_context = robot.GetMyMutableContextFromRoot(context)
+        robot.get_wheel_torque_input_port().FixValue(robot_context, [0.0, 0.0])
+        robot.set_initial_state(robot_context, q0, V0)
+        Simulator(diagram, context).AdvanceTo(T)
+        return (
+            robot.get_q_output_port().Eval(robot_context),
+            robot.get_V_output_port().Eval(robot_context),
+        )
+    wmr, geometry, reader, base = contact_robot(builder)
+    applier = builder.AddSystem(
+        ChassisDisturbance(wmr.plant, base, disturbance, viscous_friction)
+    )
+    builder.Connect(reader.get_q_output_port(), applier.get_q_input_port())
+    builder.Connect(reader.get_V_output_port(), applier.get_V_input_port())
+    builder.Connect(
+        applier.get_generalized_force_output_port(),
+        wmr.plant.get_applied_generalized_force_input_port(),
+    )
+    diagram = builder.Build()
+    context = diagram.CreateDefaultContext()
+    plant_context = wmr.plant.GetMyMutableContextFromRoot(context)
+    wmr.plant.get_actuation_input_port(wmr.model_instance).FixValue(
+        plant_context, [0.0, 0.0]
+    )
+    set_initial_state(wmr, plant_context, q0, V0, geometry)
+    reader_context = reader.GetMyMutableContextFromRoot(context)
+    reader.set_heading(reader_context, q0[2])
+    Simulator(diagram, context).AdvanceTo(T)
+    return (
+        reader.get_q_output_port().Eval(reader_context),
+        reader.get_V_output_port().Eval(reader_context),
+    )
+
+
+@pytest.mark.parametrize("plant_kind", ["contact", "ideal"])
+def test_constant_push_decelerates_both_plants_alike(plant_kind):
     # Eq. (8) with τ = 0: m̄ v̇ = −F_d, so the robot rolls backwards along its
     # heading θ at F_d / m̄ (rolling, wheels included), and Ī ẇ = −M_d.
     F_d, theta, T = 3.0, 0.6, 0.5
-    builder = DiagramBuilder()
-    robot = add_robot(builder, RobotConfig(plant=kind, ideal=IdealPlantParameters()))
-    push = DisturbanceConfig(kind="constant", magnitude=[F_d, 0.0])
-    if kind == "ideal":
-        source = builder.AddSystem(DisturbanceSource(push))
-        builder.Connect(
-            source.get_tau_d_output_port(),
-            robot.ideal_plant.get_disturbance_input_port(),
-        )
-    else:
-        applier = builder.AddSystem(
-            ChassisDisturbance(robot.plant, robot.model_instance, push)
-        )
-        builder.Connect(robot.q, applier.get_q_input_port())
-        builder.Connect(
-            applier.get_generalized_force_output_port(),
-            robot.plant.get_applied_generalized_force_input_port(),
-        )
-    diagram = builder.Build()
-    context = diagram.CreateDefaultContext()
-    robot.wheel_torque.FixValue(
-        robot.wheel_torque.get_system().GetMyContextFromRoot(context), [0.0, 0.0]
-    )
-    robot.set_initial_state(context, [0.0, 0.0, theta], [0.0, 0.0])
-    Simulator(diagram, context).AdvanceTo(T)
-    q = robot.q.Eval(robot.q.get_system().GetMyContextFromRoot(context))
+    push = ConstantDisturbance(magnitude=[F_d, 0.0])
+    q, V = simulate(plant_kind, push, (0.0, 0.0), [0.0, 0.0, theta], [0.0, 0.0], T)
     travelled = -0.5 * F_d / M_BAR * T**2
     np.testing.assert_allclose(
         q[:2], [travelled * math.cos(theta), travelled * math.sin(theta)], atol=2e-3
     )
     assert q[2] == pytest.approx(theta, abs=1e-3)
+    assert V[0] == pytest.approx(-F_d / M_BAR * T, abs=5e-3)
 
 
-def test_chassis_disturbance_from_config_is_the_generalized_force():
+@pytest.mark.parametrize("plant_kind", ["contact", "ideal"])
+def test_viscous_drag_slows_both_plants_alike(plant_kind):
+    # Eq. (8) with τ = 0, τ̄_d = 0: m̄ v̇ = −b_v v and Ī ẇ = −b_w w, so
+    # v = v0 e^(−b_v t/m̄), w = w0 e^(−b_w t/Ī); the heading gains
+    # w0 Ī/b_w (1 − e^(−b_w T/Ī)).
+    b_v, b_w, v0, w0, theta0, T = 6.0, 4.0, 0.8, 1.0, 0.3, 1.0
+    q, V = simulate(
+        plant_kind, NoDisturbance(), (b_v, b_w), [0.0, 0.0, theta0], [v0, w0], T
+    )
+    assert V[0] == pytest.approx(v0 * math.exp(-b_v * T / M_BAR), abs=3e-3)
+    assert V[1] == pytest.approx(w0 * math.exp(-b_w * T / I_BAR), abs=3e-3)
+    turned = w0 * I_BAR / b_w * (1.0 - math.exp(-b_w * T / I_BAR))
+    assert q[2] == pytest.approx(theta0 + turned, abs=3e-3)
+
+
+def test_straight_drag_covers_the_hand_computed_distance():
+    # x(T) = v0 m̄/b_v (1 − e^(−b_v T/m̄)) along the heading, on the contact plant.
+    b_v, v0, theta, T = 6.0, 0.8, -0.4, 1.0
+    q, _ = simulate("contact", NoDisturbance(), (b_v, 0.0), [0, 0, theta], [v0, 0], T)
+    distance = v0 * M_BAR / b_v * (1.0 - math.exp(-b_v * T / M_BAR))
+    np.testing.assert_allclose(
+        q[:2], [distance * math.cos(theta), distance * math.sin(theta)], atol=2e-3
+    )
+
+
+def test_contact_plant_matches_the_ideal_plant_under_disturbance_and_drag():
+    # The chassis force is eq. (8)'s: both robots follow the same path.
+    disturbance = SinusoidDisturbance(magnitude=[4.0, 1.0], frequency=1.0)
+    drag = (3.0, 2.0)
+    runs = [
+        simulate(kind, disturbance, drag, [0.5, -0.2, 1.0], [0.6, 0.4], 1.5)
+        for kind in ("contact", "ideal")
+    ]
+    (q_contact, V_contact), (q_ideal, V_ideal) = runs
+    np.testing.assert_allclose(q_contact, q_ideal, atol=3e-3)
+    np.testing.assert_allclose(V_contact, V_ideal, atol=3e-3)
+
+
+def test_chassis_disturbance_is_the_generalized_force():
     builder = DiagramBuilder()
-    robot = add_robot(builder, RobotConfig(plant="contact"))
-    config = DisturbanceConfig(kind="sinusoid", magnitude=[4.0, 1.5], frequency=0.25)
-    applier = ChassisDisturbance(robot.plant, robot.model_instance, config)
+    wmr, _, _, base = contact_robot(builder)
+    disturbance = SinusoidDisturbance(magnitude=[4.0, 1.5], frequency=0.25)
+    applier = ChassisDisturbance(wmr.plant, base, disturbance, (2.0, 3.0))
+    names = [applier.get_input_port(i).get_name() for i in range(2)]
+    assert names == ["q", "V"]
+    assert applier.get_V_input_port().size() == 2
     context = applier.CreateDefaultContext()
     context.SetTime(1.0)  # sin(π/2) = 1: τ̄_d = [4, 1.5]
-    theta = 2.0
+    theta, v, w = 2.0, 0.5, -0.2
     applier.get_q_input_port().FixValue(context, [0.0, 0.0, theta])
+    applier.get_V_input_port().FixValue(context, [v, w])
     force = applier.get_generalized_force_output_port().Eval(context)
-    i = robot.plant.GetBodyByName("base_link").floating_velocities_start_in_v()
-    expected = np.zeros(robot.plant.num_velocities())
-    expected[i : i + 6] = [0, 0, -1.5, -4 * math.cos(theta), -4 * math.sin(theta), 0]
-    np.testing.assert_allclose(force, expected)
+    # F = −(F_d + b_v v) = −5 N along the heading; M = −(M_d + b_w w) = −0.9 N m.
+    i = base.floating_velocities_start_in_v()
+    expected = np.zeros(wmr.plant.num_velocities())
+    expected[i : i + 6] = [0, 0, -0.9, -5 * math.cos(theta), -5 * math.sin(theta), 0]
+    np.testing.assert_allclose(force, expected, atol=1e-12)
+
+
+def test_chassis_disturbance_needs_the_floating_base_and_sane_friction():
+    builder = DiagramBuilder()
+    wmr, _, _, base = contact_robot(builder)
+    wheel = wmr.plant.GetBodyByName("wheel_right", wmr.model_instance)
+    with pytest.raises(ConfigError, match="base_body must be the floating base"):
+        ChassisDisturbance(wmr.plant, wheel, NoDisturbance())
+    with pytest.raises(ConfigError, match="viscous_friction must be non-negative"):
+        ChassisDisturbance(wmr.plant, base, NoDisturbance(), (-1.0, 0.0))
+    with pytest.raises(ConfigError, match="viscous_friction must have 2 entries"):
+        ChassisDisturbance(wmr.plant, base, NoDisturbance(), (1.0,))
+    with pytest.raises(ConfigError, match="magnitude must have 2 entries"):
+        ChassisDisturbance(
+            wmr.plant,
+            base,
+            yaml_load_typed(schema=ConstantDisturbance, data="magnitude: [1]"),
+        )
