@@ -26,16 +26,21 @@ from drake_wmr.scenario import load_scenario
 from drake_wmr.simulation import simulate
 
 
-def plant_only_rtf(robot_config, duration: float, max_step: float = 1e-3) -> float:
-    """Real-time factor of the robot alone under a constant torque.
+def plant_only_rtf(scenario, duration: float, max_step: float = 1e-3) -> float:
+    """Real-time factor of the scenario's robot alone under a constant torque.
 
     The ideal (continuous) plant is integrated with steps of at most
     ``max_step`` (the controllers' period): under a constant torque its
     error-controlled integrator would otherwise take steps of seconds, which
     says nothing about its cost inside a 1 kHz loop.
+
+    Args:
+        scenario: the scenario whose plant and true robot to run.
+        duration: simulated time [s].
+        max_step: largest integration step of the ideal plant [s].
     """
     builder = DiagramBuilder()
-    robot = add_robot(builder, robot_config)
+    robot = add_robot(builder, scenario.plant, scenario.robot)
     source = builder.AddSystem(ConstantVectorSource(np.array([0.3, 0.25])))
     builder.Connect(source.get_output_port(), robot.wheel_torque)
     diagram = builder.Build()
@@ -50,7 +55,13 @@ def plant_only_rtf(robot_config, duration: float, max_step: float = 1e-3) -> flo
 
 
 def closed_loop_rtf(scenario, controller: str, duration: float) -> tuple[float, str]:
-    """Real-time factor of simulate() for one controller, and the run's status."""
+    """Real-time factor of simulate() for one controller, and the run's status.
+
+    Args:
+        scenario: the scenario.
+        controller: the name of one of its controller entries.
+        duration: simulated time [s].
+    """
     start = time.perf_counter()
     result = simulate(scenario, controller, duration=duration, raise_on_failure=False)
     simulated = float(result.t[-1]) if len(result.t) else 0.0
@@ -58,16 +69,22 @@ def closed_loop_rtf(scenario, controller: str, duration: float) -> tuple[float, 
 
 
 def run_bench(*, duration: float = 5.0, scenario: str = "field", out=print) -> dict:
-    """Measure and print; return {plant: {"plant_only": rtf, controller: rtf}}."""
+    """Measure and print; return {plant: {"plant_only": rtf, controller: rtf}}.
+
+    Args:
+        duration: simulated time per run [s].
+        scenario: the built-in scenario (or YAML file) whose controllers to run.
+        out: called with each printed line.
+    """
     base = load_scenario(scenario)
     figures = {}
     out(f"drake-wmr bench: {duration:g} s simulated per run, scenario {scenario}")
     for plant in ("contact", "ideal"):
         sc = base.with_plant(plant)
-        plant_rtf = plant_only_rtf(sc.robot, duration)
+        plant_rtf = plant_only_rtf(sc, duration)
         row = {"plant_only": plant_rtf}
         out(f"{plant:8s} plant only               RTF {plant_rtf:7.2f}")
-        for controller in ("smc", "tsmc", "bel_tsmc"):
+        for controller in sc.controllers:
             rtf, status = closed_loop_rtf(sc, controller, duration)
             row[controller] = rtf
             note = "" if status == "ok" else f"  (run {status})"

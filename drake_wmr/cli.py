@@ -3,16 +3,28 @@
     drake-wmr paper [--plant contact|ideal|both] [--scenario paper|field|all]
                     [--out DIR] [--duration S] [--no-replay] [--no-ablation]
                     [--jobs N]
-    drake-wmr run SCENARIO.yaml [--controller smc tsmc bel_tsmc] [--plant ...]
+    drake-wmr run SCENARIO.yaml [--controller NAME ...] [--plant ...]
+    drake-wmr show SCENARIO [--plant ...]
     drake-wmr bench [--duration S]
+
+``paper``, ``run`` and ``show`` take ``--set PATH=VALUE`` (repeatable): a
+dotted path into the scenario and a YAML value, e.g.
+``--set initial.q=[1,1,0.5236]`` or ``--set plant.friction=0.5``.
 
 Errors are one clear line on stderr and a non-zero exit code.
 """
 
 import argparse
+import dataclasses
 import os
 import sys
 
+from drake_wmr.bench import run_bench
+from drake_wmr.claims import CLAIM_TEXT
+from drake_wmr.report import summary_table
+from drake_wmr.scenario import BUILT_IN, dump_scenario, load_scenario
+from drake_wmr.simulation import controller_entry
+from drake_wmr.study import run_study
 from drake_wmr.systems.validation import ConfigError
 
 PLANT_CHOICES = {
@@ -20,7 +32,7 @@ PLANT_CHOICES = {
     "ideal": ["ideal"],
     "both": ["contact", "ideal"],
 }
-SCENARIO_CHOICES = {"paper": ["paper"], "field": ["field"], "all": ["paper", "field"]}
+SCENARIO_CHOICES = {name: [name] for name in BUILT_IN} | {"all": list(BUILT_IN)}
 
 
 def main(argv=None) -> int:
@@ -69,8 +81,9 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument(
         "--controller",
         nargs="+",
-        choices=["smc", "tsmc", "bel_tsmc"],
-        help="controllers to run (default: the scenario's `compare` list)",
+        metavar="NAME",
+        help="names of the scenario's controller entries to run (default: all "
+        "of its `controllers`; names match case-insensitively)",
     )
     run.add_argument(
         "--plant",
@@ -80,6 +93,19 @@ def build_parser() -> argparse.ArgumentParser:
     )
     _common_options(run, default_out="drake_wmr_run", ablation=False)
     run.set_defaults(handler=_cmd_run)
+
+    show = commands.add_parser(
+        "show",
+        help="print a scenario fully resolved, as YAML",
+        description="Print the scenario with every default filled in, as YAML that "
+        "`drake-wmr run` reads back (after any --set).",
+    )
+    show.add_argument("scenario", help="path of a scenario YAML file, or paper / field")
+    show.add_argument(
+        "--plant", choices=["contact", "ideal"], help="show it on this plant"
+    )
+    _set_option(show)
+    show.set_defaults(handler=_cmd_show)
 
     bench = commands.add_parser(
         "bench",
@@ -92,7 +118,19 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _set_option(parser):
+    parser.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="PATH=VALUE",
+        help="set a dotted path of the scenario to a YAML value, e.g. "
+        "--set initial.q=[1,1,0.5236] (repeatable)",
+    )
+
+
 def _common_options(parser, *, default_out, ablation):
+    _set_option(parser)
     parser.add_argument("--out", default=default_out, help="output directory")
     parser.add_argument(
         "--duration", type=_positive_float, help="run length [s] (default: scenario's)"
@@ -104,8 +142,8 @@ def _common_options(parser, *, default_out, ablation):
         "--ablation",
         action=argparse.BooleanOptionalAction,
         default=ablation,
-        help="also run the ablation variants (TSMC with eq. 41, BEL-TSMC without "
-        f"BEL, BEL-TSMC with sign switching); default: {'on' if ablation else 'off'}",
+        help="also run the scenario's ablation entries, on its own plant; "
+        f"default: {'on' if ablation else 'off'}",
     )
     parser.add_argument(
         "--jobs",
@@ -126,28 +164,33 @@ def _positive_float(text: str) -> float:
 
 
 def _cmd_paper(args) -> int:
-    return _study(SCENARIO_CHOICES[args.scenario], PLANT_CHOICES[args.plant], args)
+    scenarios = [load_scenario(name, args.set) for name in SCENARIO_CHOICES[args.scenario]]
+    return _study(scenarios, PLANT_CHOICES[args.plant], args)
 
 
 def _cmd_run(args) -> int:
-    import dataclasses
-
-    from drake_wmr.scenario import load_scenario
-
-    scenario = load_scenario(args.scenario)
+    scenario = load_scenario(args.scenario, args.set)
     if args.controller:
-        scenario = dataclasses.replace(scenario, compare=list(args.controller))
+        names = [controller_entry(scenario, name)[0] for name in args.controller]
+        entries = scenario.all_controllers()
+        scenario = dataclasses.replace(
+            scenario, controllers={name: entries[name] for name in names}, ablation={}
+        )
     plants = (
-        [scenario.robot.plant]
-        if args.plant == "scenario"
-        else PLANT_CHOICES[args.plant]
+        [scenario.plant_name] if args.plant == "scenario" else PLANT_CHOICES[args.plant]
     )
     return _study([scenario], plants, args)
 
 
-def _study(scenarios, plants, args) -> int:
-    from drake_wmr.study import CLAIM_TEXT, run_study, summary_table
+def _cmd_show(args) -> int:
+    scenario = load_scenario(args.scenario, args.set)
+    if args.plant:
+        scenario = scenario.with_plant(args.plant)
+    print(dump_scenario(scenario), end="")
+    return 0
 
+
+def _study(scenarios, plants, args) -> int:
     if args.jobs < 1:
         raise ValueError(f"--jobs must be at least 1, got --jobs={args.jobs}")
     study = run_study(
@@ -181,8 +224,6 @@ def _study(scenarios, plants, args) -> int:
 
 
 def _cmd_bench(args) -> int:
-    from drake_wmr.bench import run_bench
-
     run_bench(duration=args.duration, out=print)
     return 0
 

@@ -2,7 +2,8 @@
 
 :func:`plot_study` takes the runs of one scenario on one plant (normally SMC,
 TSMC and BEL-TSMC) and writes one PNG per figure, the controllers overlaid in
-the colours and labels of :data:`CONTROLLER_STYLE`:
+the colours the controller registry gave each run (``metadata["color"]``,
+:func:`drake_wmr.controllers.controller_styles`), labelled by name:
 
 ========================  ==================================================
 ``fig04_xy_path``         X-Y path, reference dashed, start markers
@@ -50,16 +51,9 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from drake_wmr.controllers import EXTRA_COLORS
 from drake_wmr.metrics import position_error, settling_time
 from drake_wmr.results import SimulationResult, atomic_write
-
-#: Controller kind -> matplotlib line style and legend label. Okabe-Ito
-#: colours, distinguishable with the common colour-vision deficiencies.
-CONTROLLER_STYLE: dict[str, dict[str, str]] = {
-    "smc": {"label": "SMC", "color": "#0072B2"},
-    "tsmc": {"label": "TSMC", "color": "#D55E00"},
-    "bel_tsmc": {"label": "BEL-TSMC", "color": "#009E73"},
-}
 
 #: Style of the reference trajectory.
 REFERENCE_STYLE = {"color": "black", "linestyle": "--", "linewidth": 1.2}
@@ -68,8 +62,6 @@ REFERENCE_STYLE = {"color": "black", "linestyle": "--", "linewidth": 1.2}
 FIGSIZE = (8.0, 5.0)
 DPI = 120
 
-# Colours of controllers not in CONTROLLER_STYLE (user-defined kinds).
-_EXTRA_COLORS = ("#CC79A7", "#E69F00", "#56B4E9", "#F0E442", "#000000")
 # Line styles of repeated controller kinds (same kind on two plants, say).
 _REPEAT_LINESTYLES = ("-", "-.", ":")
 # Characters of a "small" legend label per inch of figure width (estimate),
@@ -292,13 +284,12 @@ def _runs(results: Sequence[SimulationResult]) -> list[_Run]:
     extra = 0
     runs = []
     for result in results:
-        style = CONTROLLER_STYLE.get(result.controller)
-        if style is None:
-            color = _EXTRA_COLORS[extra % len(_EXTRA_COLORS)]
+        # The colour the controller registry gave the run (drake_wmr.controllers).
+        color = result.metadata.get("color")
+        if color is None:
+            color = EXTRA_COLORS[extra % len(EXTRA_COLORS)]
             extra += 1
-            name = result.controller
-        else:
-            color, name = style["color"], style["label"]
+        name = result.controller
         seen = counts.get(result.controller, 0)
         counts[result.controller] = seen + 1
         repeated = sum(r.controller == result.controller for r in results) > 1
@@ -523,7 +514,7 @@ def _sliding_figure(runs: list[_Run]) -> Figure:
 
 
 def _bel_figure(runs: list[_Run]) -> Figure | None:
-    bel = [run for run in runs if run.result.controller == "bel_tsmc"]
+    bel = [r for r in runs if r.result.metadata.get("controller_type") == "BelTsmc"]
     if not bel:
         return None
     figure = _new_figure((8.0, 6.0))
@@ -621,7 +612,6 @@ def _draw_position_error(axes, runs: list[_Run], band: float):
 
 
 __all__ = [
-    "CONTROLLER_STYLE",
     "DPI",
     "FIGSIZE",
     "REFERENCE_STYLE",

@@ -8,7 +8,7 @@ a pure function and the contact and the ideal plant replay the same way.
 ``q_r``), and for each result a robot driven by its logged pose ``q`` and a
 trail that grows behind it. With several results (the three controllers) the
 robots drive in the same world frame, each colour-coded
-(:data:`REPLAY_COLORS`) with its own trail, around one shared reference. The
+(the colour the controller registry gave it, as in the figures) with its own trail, around one shared reference. The
 scene is recorded into a Meshcat animation and saved with
 ``Meshcat.StaticHtml()``: one HTML file that plays offline in a browser.
 
@@ -42,14 +42,7 @@ from drake_wmr.results import SimulationResult, atomic_write
 from drake_wmr.robot import BASE_LINK, add_wmr_plant, robot_geometry
 from drake_wmr.systems.validation import fail, require, require_positive
 
-#: Chassis colour (r, g, b) per controller kind.
-REPLAY_COLORS: dict[str, tuple[float, float, float]] = {
-    "smc": (0.85, 0.10, 0.10),  # red
-    "tsmc": (1.00, 0.55, 0.00),  # orange
-    "bel_tsmc": (0.10, 0.65, 0.15),  # green
-}
-
-#: Chassis colour of a controller not in :data:`REPLAY_COLORS` (the URDF's blue).
+#: Chassis colour of a result that carries no colour (the URDF's blue).
 DEFAULT_COLOR = (0.20, 0.40, 0.80)
 
 #: Chassis colour of a robot after its run failed.
@@ -186,7 +179,7 @@ def _record(meshcat, runs, tracks, fps, trail_segments, show_reference) -> str:
             rgba=Rgba(0.1, 0.1, 0.1, 1.0),
         )
     for index, (run, name, track) in enumerate(zip(runs, names, tracks, strict=True)):
-        color = REPLAY_COLORS.get(run.controller, DEFAULT_COLOR)
+        color = _rgb(run.metadata.get("color"))
         _add_robot(meshcat, f"{REPLAY_PATH}/{name}/robot", model, color)
         _add_trail(meshcat, f"{REPLAY_PATH}/{name}/trail", track, color, trail_segments)
         _set_initial_pose(meshcat, f"{REPLAY_PATH}/{name}", model, track, index)
@@ -460,7 +453,13 @@ def _unique_names(controllers: list[str]) -> list[str]:
 __all__ = [
     "DEFAULT_COLOR",
     "FAILED_COLOR",
-    "REPLAY_COLORS",
     "REPLAY_PATH",
     "write_replay",
 ]
+
+
+def _rgb(color: str | None) -> tuple[float, float, float]:
+    """(r, g, b) in [0, 1] of a ``#rrggbb`` colour; DEFAULT_COLOR for None."""
+    if not color:
+        return DEFAULT_COLOR
+    return tuple(int(color[i : i + 2], 16) / 255.0 for i in (1, 3, 5))

@@ -30,7 +30,7 @@ from drake_wmr.systems.sliding_mode import (
     TsmcGains,
 )
 from drake_wmr.systems.spline import SplineCurve
-from drake_wmr.systems.tracking import ControllerConfig, TrackingController
+from drake_wmr.systems.tracking import TrackingController
 from drake_wmr.systems.trajectories import (
     CircleTrajectory,
     FigureEightTrajectory,
@@ -49,7 +49,6 @@ __all__ = [
     "ChassisDisturbance",
     "CircleTrajectory",
     "ConstantDisturbance",
-    "ControllerConfig",
     "DisturbanceSource",
     "FigureEightTrajectory",
     "IdealPlantParameters",

@@ -1,86 +1,188 @@
-"""Scenario trees: built-ins load, YAML round trip, errors name the path."""
+"""Scenario trees: built-ins load, typed parts by tag, YAML round trip, overrides,
+errors name the path."""
 
 import dataclasses
 import math
+import pickle
 
 import pytest
+from pydrake.common.yaml import yaml_load_typed
 
-from drake_wmr.scenario import Scenario, load_scenario, validated
+from drake_wmr.controllers.bel_tsmc import BelTsmc
+from drake_wmr.controllers.smc import Smc
+from drake_wmr.controllers.tsmc import Tsmc
+from drake_wmr.robot import ContactPlant, IdealPlant
+from drake_wmr.scenario import (
+    Scenario,
+    apply_overrides,
+    dump_scenario,
+    load_scenario,
+    validated,
+)
+from drake_wmr.systems.disturbances import NoDisturbance, SinusoidDisturbance
+from drake_wmr.systems.trajectories import CircleTrajectory, LineTrajectory
 from drake_wmr.systems.validation import ConfigError
 
 
 def test_paper_scenario_is_section_5():
     scenario = load_scenario("paper")
     assert scenario.name == "paper"
+    assert isinstance(scenario.plant, IdealPlant)
     assert scenario.initial.q == pytest.approx([1.0, 1.0, math.pi / 6])
     assert scenario.initial.V == pytest.approx([0.5, 0.5])
-    traj = scenario.trajectory
-    assert traj.kind == "circle"
+    assert scenario.trajectory == CircleTrajectory()
+    k = scenario.kinematic
+    assert (k.k1, k.k2, k.k3) == (8.0, 6.3, 4.2)
+    assert scenario.control_period == 1e-3
     c = scenario.controllers
-    assert (c.kinematic.k1, c.kinematic.k2, c.kinematic.k3) == (8.0, 6.3, 4.2)
-    assert c.smc.K_r == [60.0, 60.0] and c.smc.l == [5.0, 5.0]
-    assert c.tsmc.rho == [60.0, 60.0] and c.tsmc.K_p == [4.0, 4.0]
-    assert (c.tsmc.alpha, c.tsmc.beta) == (3, 5)
-    assert c.bel_tsmc.rho == [50.0, 50.0] and c.bel_tsmc.eta == 0.01
-    assert (c.bel.mu1, c.bel.mu2, c.bel.gamma, c.bel.upsilon) == (0.3, 0.4, 0.15, 0.03)
-    assert c.torque_limit.limit is None
-    assert scenario.compare == ["smc", "tsmc", "bel_tsmc"]
+    assert list(c) == ["SMC", "TSMC", "BEL-TSMC"]
+    assert isinstance(c["SMC"], Smc) and isinstance(c["BEL-TSMC"], BelTsmc)
+    assert c["SMC"].K_r == [60.0, 60.0] and c["SMC"].l == [5.0, 5.0]
+    assert c["TSMC"].rho == [60.0, 60.0] and c["TSMC"].K_p == [4.0, 4.0]
+    assert (c["TSMC"].alpha, c["TSMC"].beta) == (3, 5)
+    assert c["BEL-TSMC"].rho == [50.0, 50.0] and c["BEL-TSMC"].eta == 0.01
+    bel = c["BEL-TSMC"].bel
+    assert (bel.mu1, bel.mu2, bel.gamma, bel.upsilon) == (0.3, 0.4, 0.15, 0.03)
+    assert scenario.torque_limit.limit is None
+    assert scenario.disturbance == SinusoidDisturbance(magnitude=[2.0, 0.5])
+    assert set(scenario.ablation) == {"tsmc_smoothed", "bel_off", "bel_tsmc_sign"}
 
 
 def test_field_scenario_changes_are_the_documented_ones():
     paper, field = load_scenario("paper"), load_scenario("field")
-    assert field.robot.plant == "contact"
-    assert field.controllers.torque_limit.limit == 2.0
-    assert field.controllers.torque_limit.mode == "scale"
+    assert isinstance(field.plant, ContactPlant) and field.plant.friction == 1.0
+    assert field.torque_limit.limit == 2.0 and field.torque_limit.mode == "scale"
     # Switching gains scaled by 0.1, the ratio rho0 / rho kept.
-    assert field.controllers.tsmc.rho == pytest.approx(
-        [0.1 * g for g in paper.controllers.tsmc.rho]
-    )
-    assert field.controllers.bel_tsmc.rho == pytest.approx(
-        [0.1 * g for g in paper.controllers.bel_tsmc.rho]
-    )
+    for name in ("TSMC", "BEL-TSMC"):
+        assert field.controllers[name].rho == pytest.approx(
+            [0.1 * g for g in paper.controllers[name].rho]
+        )
     # A quarter of the paper's initial offset from q_r(0) = [0, 0, pi/4].
-    offset = [a - b for a, b in zip(field.initial.q, [0, 0, math.pi / 4], strict=True)]
-    paper_offset = [
-        a - b for a, b in zip(paper.initial.q, [0, 0, math.pi / 4], strict=True)
-    ]
+    start = [0, 0, math.pi / 4]
+    offset = [a - b for a, b in zip(field.initial.q, start, strict=True)]
+    paper_offset = [a - b for a, b in zip(paper.initial.q, start, strict=True)]
     assert offset == pytest.approx([0.25 * x for x in paper_offset], abs=1e-9)
+    # The same true robot (model error) as the paper scenario.
+    assert field.robot == paper.robot
     # Traction of a 10 kg robot on mu = 1: mu m g r / 2 = 2.45 N m > 2 N m.
-    assert 1.0 * 10.0 * 9.81 * 0.05 / 2 > field.controllers.torque_limit.limit
+    assert 1.0 * 10.0 * 9.81 * 0.05 / 2 > field.torque_limit.limit
+    # The ablation variant "BEL off" is BEL-TSMC's own TSMC part.
+    off, bel_tsmc = field.ablation["bel_off"], field.controllers["BEL-TSMC"]
+    assert isinstance(off, Tsmc)
+    for gain in ("rho", "switching", "anti_windup", "singular_term_limit", "l"):
+        assert getattr(off, gain) == getattr(bel_tsmc, gain)
 
 
-def test_with_plant_copies():
+def test_with_plant_keeps_the_true_robot():
     paper = load_scenario("paper")
     contact = paper.with_plant("contact")
-    assert contact.robot.plant == "contact" and paper.robot.plant == "ideal"
+    assert isinstance(contact.plant, ContactPlant)
+    assert isinstance(paper.plant, IdealPlant)
+    assert contact.robot == paper.robot and contact.robot.mass_scale == 1.1
+    assert paper.with_plant("ideal") is paper
 
 
 def test_yaml_file_overrides_defaults(tmp_path):
     path = tmp_path / "mine.yaml"
     path.write_text(
         "name: mine\n"
-        "trajectory: {kind: line}\n"
-        "controllers: {tsmc: {rho: [10, 12]}, torque_limit: {limit: 3.0}}\n"
+        "trajectory: !LineTrajectory {}\n"
+        "plant: !ContactPlant {friction: 0.5, multibody: {time_step: 0.002}}\n"
+        "controllers: {TSMC: !Tsmc {rho: [10, 12]}}\n"
+        "torque_limit: {limit: 3.0}\n"
         "duration: 2.5\n"
     )
     scenario = load_scenario(str(path))
     assert scenario.name == "mine"
-    assert scenario.trajectory.kind == "line"
-    assert scenario.controllers.tsmc.rho == [10.0, 12.0]
-    assert scenario.controllers.tsmc.K_p == [4.0, 4.0]  # default kept
-    assert scenario.controllers.torque_limit.limit == 3.0
+    assert scenario.trajectory == LineTrajectory()
+    assert scenario.plant.friction == 0.5
+    assert scenario.plant.multibody.time_step == 0.002
+    # Drake's MultibodyPlantConfig: keys not written keep our defaults.
+    assert scenario.plant.multibody.contact_model == "point"
+    assert scenario.plant.multibody.discrete_contact_approximation == "lagged"
+    # A controllers map replaces the default one (it is not merged).
+    assert list(scenario.controllers) == ["TSMC"]
+    assert scenario.controllers["TSMC"].rho == [10.0, 12.0]
+    assert scenario.controllers["TSMC"].K_p == [4.0, 4.0]  # default kept
+    assert scenario.torque_limit.limit == 3.0
     assert scenario.duration == 2.5
+    assert scenario.disturbance == NoDisturbance()
+
+
+@pytest.mark.parametrize("name", ["paper", "field"])
+def test_dump_loads_back_to_the_same_scenario(tmp_path, name):
+    scenario = load_scenario(name)
+    path = tmp_path / "dumped.yaml"
+    path.write_text(dump_scenario(scenario))
+    again = load_scenario(str(path))
+    assert dump_scenario(again) == dump_scenario(scenario)
+    assert again.controllers == scenario.controllers
+    assert again.ablation == scenario.ablation
+    assert again.robot == scenario.robot and again.initial == scenario.initial
+
+
+def test_overrides_set_dotted_paths_with_yaml_values():
+    base = load_scenario("field")
+    changed = apply_overrides(
+        base,
+        [
+            "initial.q=[1, 1, 0.5236]",
+            "plant.friction=0.5",
+            "plant.multibody.stiction_tolerance=1e-3",
+            "controllers.TSMC.rho=[3, 4]",
+            "trajectory=!LineTrajectory {}",
+            "duration=2",
+        ],
+    )
+    assert changed.initial.q == [1.0, 1.0, 0.5236]
+    assert changed.plant.friction == 0.5
+    assert changed.plant.multibody.stiction_tolerance == 1e-3
+    assert changed.controllers["TSMC"].rho == [3.0, 4.0]
+    assert changed.trajectory == LineTrajectory()
+    assert changed.duration == 2.0
+    # The original is untouched.
+    assert base.initial.q == [0.25, 0.25, 0.7199483164]
+    assert base.controllers["TSMC"].rho == [6.0, 6.0]
+    # A whole new controller entry by name.
+    added = apply_overrides(base, ["controllers.SMC2=!Smc {K_r: [1, 1]}"])
+    assert added.controllers["SMC2"] == Smc(K_r=[1.0, 1.0])
+
+
+@pytest.mark.parametrize(
+    "override, words",
+    [
+        ("initial.qq=[1, 1, 0]", "'initial.qq' is not one"),
+        ("plantt.friction=1", "'plantt' is not one"),
+        ("controllers.PID.rho=[1, 1]", "'controllers.PID' is not one"),
+        ("duration", "have the form dotted.path=value"),
+        ("plant.friction=-1", "scenario.plant.friction must be positive"),
+        ("duration.x=1", "has no fields"),
+    ],
+)
+def test_bad_overrides_name_the_path(override, words):
+    with pytest.raises(ConfigError, match=words.replace(".", r"\.")):
+        apply_overrides(load_scenario("field"), [override])
 
 
 @pytest.mark.parametrize(
     "text, words",
     [
-        ("controllers: {tsmc: {alpha: 4}}", "scenario.controllers.tsmc.alpha must be"),
-        ("controllers: {bel: {mu1: 1.5}}", "scenario.controllers.bel.mu1 must lie in"),
+        ("controllers: {TSMC: !Tsmc {alpha: 4}}", "scenario.controllers.TSMC.alpha"),
+        (
+            "controllers: {B: !BelTsmc {bel: {mu1: 1.5}}}",
+            "scenario.controllers.B.bel.mu1 must lie in",
+        ),
         ("duration: -1", "scenario.duration must be positive"),
-        ("compare: [pid]", "scenario.compare must contain only smc, tsmc, bel_tsmc"),
-        ("robot: {plant: wooden}", "scenario.robot.plant must be one of contact"),
-        ("robot: {contact: {friction: 0}}", "scenario.robot.contact.friction must be"),
+        ("controllers: {}", "scenario.controllers must name at least one"),
+        ("control_period: 0", "scenario.control_period must be positive"),
+        ("plant: !ContactPlant {friction: 0}", "scenario.plant.friction must be"),
+        ("robot: {mass_scale: 0}", "scenario.robot.mass_scale must be positive"),
+        ("random_seed: -3", "scenario.random_seed must be an integer"),
+        (
+            "plant: !ContactPlant {multibody: {discrete_contact_approximation: x}}",
+            "multibody.discrete_contact_approximation must be one of",
+        ),
+        ("ablation: {SMC: !Smc {}}", "scenario.ablation must not repeat"),
     ],
 )
 def test_bad_values_in_yaml_name_the_path(tmp_path, text, words):
@@ -90,10 +192,20 @@ def test_bad_values_in_yaml_name_the_path(tmp_path, text, words):
         load_scenario(str(path))
 
 
-def test_unknown_key_is_rejected(tmp_path):
+@pytest.mark.parametrize(
+    "text, words",
+    [
+        ("controllers: {TSMC: !Tsmc {rhoo: [1, 1]}}", "rhoo"),
+        ("controllers: {TSMC: !Pid {}}", "Pid"),
+        ("plant: !WoodenPlant {}", "WoodenPlant"),
+        # One sample period, at one place: no per-controller copy to write.
+        ("controllers: {TSMC: !Tsmc {control_period: 0.005}}", "control_period"),
+    ],
+)
+def test_unknown_keys_and_tags_are_rejected(tmp_path, text, words):
     path = tmp_path / "typo.yaml"
-    path.write_text("controllers: {tsmc: {rhoo: [1, 1]}}\n")
-    with pytest.raises(ConfigError, match="rhoo"):
+    path.write_text(text + "\n")
+    with pytest.raises(ConfigError, match=words):
         load_scenario(str(path))
 
 
@@ -104,9 +216,29 @@ def test_missing_scenario_file():
 
 def test_validated_checks_fields_set_after_construction():
     scenario = Scenario()
-    scenario.controllers.kinematic.k2 = -1.0
-    with pytest.raises(ConfigError, match=r"scenario\.controllers\.kinematic\.k2"):
+    scenario.kinematic.k2 = -1.0
+    with pytest.raises(ConfigError, match=r"scenario\.kinematic\.k2"):
         validated(scenario)
     fixed = dataclasses.replace(scenario)
-    fixed.controllers.kinematic.k2 = 6.3
+    fixed.kinematic.k2 = 6.3
     assert validated(fixed) is fixed
+    scenario.controllers["TSMC"].rho = [1.0, -1.0]
+    with pytest.raises(ConfigError, match=r"scenario\.controllers\.TSMC\.rho"):
+        validated(scenario)
+
+
+def test_scenario_pickles_with_drake_configs():
+    scenario = load_scenario("field")
+    again = pickle.loads(pickle.dumps(scenario))
+    assert dump_scenario(again) == dump_scenario(scenario)
+    assert again.plant.multibody.time_step == 1e-3
+
+
+def test_yaml_tags_are_the_entry_types():
+    loaded = yaml_load_typed(
+        schema=Scenario,
+        data="controllers: {A: !Smc {}, B: !Tsmc {}, C: !BelTsmc {}}\n",
+        defaults=Scenario(),
+        retain_map_defaults=False,
+    )
+    assert [type(e) for e in loaded.controllers.values()] == [Smc, Tsmc, BelTsmc]
