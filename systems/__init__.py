@@ -5,12 +5,12 @@ equations and readings of the paper: ``docs/systems.md``.
 """
 
 from drake_wmr.systems.actuation import TorqueLimitConfig, WheelTorqueMap
-from drake_wmr.systems.bel import (
+from drake_wmr.systems.bel import BrainEmotionalLearner
+from drake_wmr.systems.bel_tsmc import (
     BelConfig,
     BelSignals,
     BelTsmcController,
     BelTsmcGains,
-    BrainEmotionalLearner,
 )
 from drake_wmr.systems.disturbances import (
     ChassisDisturbance,

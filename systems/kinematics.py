@@ -15,20 +15,19 @@ Readings of the paper (``paper/NOTES.md``):
 - V̇_d is computed analytically from the error dynamics (erratum 3), see
   :func:`kinematic_law_derivative`.
 
-The pure functions are numpy-friendly: the last axis holds the components
-(shape (3,) or (N, 3) for poses, (2,) or (N, 2) for velocities), so a batch of
-samples is one call. :class:`KinematicLaw` is the LeafSystem; its per-step path
-is the same algebra written on floats (tested to agree).
+The pure functions work on plain floats (a pose is three floats, a velocity
+two; they return tuples) with the math module, so that :class:`KinematicLaw`,
+the LeafSystem, calls the same functions at every evaluation.
 """
 
 import dataclasses
 import math
 
-import numpy as np
 from pydrake.systems.framework import LeafSystem
 
 from drake_wmr.systems.validation import require_positive
 
+_PI = math.pi
 _TWO_PI = 2.0 * math.pi
 
 
@@ -77,8 +76,9 @@ class KinematicLaw(LeafSystem):
 
     State: none.
 
-    Parameters:
-        gains: :class:`KinematicGains` (k1 1/s, k2 rad/m², k3 rad/m).
+    Args:
+        gains: :class:`KinematicGains` (k1 1/s, k2 rad/m², k3 rad/m); default
+            the paper's.
     """
 
     def __init__(self, gains: KinematicGains | None = None):
@@ -86,7 +86,6 @@ class KinematicLaw(LeafSystem):
         gains = dataclasses.replace(gains) if gains is not None else KinematicGains()
         gains.validate()
         self._gains = gains
-        self._k1, self._k2, self._k3 = float(gains.k1), float(gains.k2), float(gains.k3)
         self._q_r_port = self.DeclareVectorInputPort("q_r", 3)
         self._V_r_port = self.DeclareVectorInputPort("V_r", 2)
         self._V_r_dot_port = self.DeclareVectorInputPort("V_r_dot", 2)
@@ -94,9 +93,7 @@ class KinematicLaw(LeafSystem):
         self._V_port = self.DeclareVectorInputPort("V", 2)
         poses = {self._q_r_port.ticket(), self._q_port.ticket()}
         calc_V_d, calc_V_d_dot, calc_pose_error = _make_calcs(
-            self._k1,
-            self._k2,
-            self._k3,
+            dataclasses.replace(gains),
             self._q_r_port,
             self._V_r_port,
             self._V_r_dot_port,
@@ -149,70 +146,58 @@ class KinematicLaw(LeafSystem):
         return self._pose_error_port
 
 
-def _make_calcs(k1, k2, k3, q_r_port, V_r_port, V_r_dot_port, q_port, V_port):
+def _make_calcs(gains, q_r_port, V_r_port, V_r_dot_port, q_port, V_port):
     """(V_d, V_d_dot, pose_error) output callbacks of :class:`KinematicLaw`.
 
-    The same algebra as :func:`pose_error`, :func:`kinematic_law` and
-    :func:`kinematic_law_derivative`, on floats, as closures (no attribute
-    lookups on the per-step path).
+    Closures over the ports' bound methods (attribute access on a pydrake
+    LeafSystem costs about 0.5 µs per lookup) that call the pure functions.
     """
     eval_q_r = q_r_port.Eval
     eval_V_r = V_r_port.Eval
     eval_V_r_dot = V_r_dot_port.Eval
     eval_q = q_port.Eval
     eval_V = V_port.Eval
-    cos = math.cos
-    sin = math.sin
-    pi = math.pi
-
-    def pose_error_floats(context):
-        x_r, y_r, theta_r = eval_q_r(context).tolist()
-        x, y, theta = eval_q(context).tolist()
-        c = cos(theta)
-        s = sin(theta)
-        dx = x_r - x
-        dy = y_r - y
-        e3 = pi - (pi - (theta_r - theta)) % _TWO_PI
-        return c * dx + s * dy, c * dy - s * dx, e3
 
     def calc_pose_error(context, output):
-        e1, e2, e3 = pose_error_floats(context)
+        e1, e2, e3 = pose_error(eval_q_r(context).tolist(), eval_q(context).tolist())
         value = output.get_mutable_value()
         value[0] = e1
         value[1] = e2
         value[2] = e3
 
     def calc_V_d(context, output):
-        e1, e2, e3 = pose_error_floats(context)
-        v_r, w_r = eval_V_r(context).tolist()
+        e_q = pose_error(eval_q_r(context).tolist(), eval_q(context).tolist())
+        v_d, w_d = kinematic_law(e_q, eval_V_r(context).tolist(), gains)
         value = output.get_mutable_value()
-        value[0] = k1 * e1 + v_r * cos(e3)
-        value[1] = w_r + v_r * (k2 * e2 + k3 * sin(e3))
+        value[0] = v_d
+        value[1] = w_d
 
     def calc_V_d_dot(context, output):
-        e1, e2, e3 = pose_error_floats(context)
-        v_r, w_r = eval_V_r(context).tolist()
-        v_r_dot, w_r_dot = eval_V_r_dot(context).tolist()
-        v, w = eval_V(context).tolist()
-        c3 = cos(e3)
-        s3 = sin(e3)
-        e1_dot = w * e2 - v + v_r * c3
-        e2_dot = -w * e1 + v_r * s3
-        e3_dot = w_r - w
-        value = output.get_mutable_value()
-        value[0] = k1 * e1_dot + v_r_dot * c3 - v_r * s3 * e3_dot
-        value[1] = (
-            w_r_dot
-            + k2 * (v_r_dot * e2 + v_r * e2_dot)
-            + k3 * (v_r_dot * s3 + v_r * c3 * e3_dot)
+        e_q = pose_error(eval_q_r(context).tolist(), eval_q(context).tolist())
+        v_d_dot, w_d_dot = kinematic_law_derivative(
+            e_q,
+            eval_V_r(context).tolist(),
+            eval_V_r_dot(context).tolist(),
+            eval_V(context).tolist(),
+            gains,
         )
+        value = output.get_mutable_value()
+        value[0] = v_d_dot
+        value[1] = w_d_dot
 
     return calc_V_d, calc_V_d_dot, calc_pose_error
 
 
 def wrap_angle(angle):
-    """Wrap an angle (rad; scalar or array) to (−π, π]: π stays π, −π maps to π."""
-    return np.pi - np.mod(np.pi - np.asarray(angle, dtype=float), 2.0 * np.pi)
+    """Wrap an angle to (−π, π]: π stays π, −π maps to π.
+
+    Args:
+        angle: the angle [rad], a float.
+
+    Returns:
+        The wrapped angle [rad], a float.
+    """
+    return _PI - (_PI - angle) % _TWO_PI
 
 
 def pose_error(q_r, q):
@@ -223,20 +208,19 @@ def pose_error(q_r, q):
     e3 = θ_r − θ wrapped to (−π, π] (rad).
 
     Args:
-        q_r: reference pose [x_r, y_r, θ_r], shape (..., 3).
-        q: robot pose [x, y, θ], shape (..., 3).
+        q_r: reference pose [x_r m, y_r m, θ_r rad], three floats.
+        q: robot pose [x m, y m, θ rad], three floats.
 
     Returns:
-        e_q = [e1, e2, e3], shape (..., 3).
+        e_q = (e1, e2, e3), a tuple [m, m, rad].
     """
-    q_r = np.asarray(q_r, dtype=float)
-    q = np.asarray(q, dtype=float)
-    dx = q_r[..., 0] - q[..., 0]
-    dy = q_r[..., 1] - q[..., 1]
-    c = np.cos(q[..., 2])
-    s = np.sin(q[..., 2])
-    e3 = wrap_angle(q_r[..., 2] - q[..., 2])
-    return np.stack([c * dx + s * dy, -s * dx + c * dy, e3], axis=-1)
+    x_r, y_r, theta_r = q_r
+    x, y, theta = q
+    c = math.cos(theta)
+    s = math.sin(theta)
+    dx = x_r - x
+    dy = y_r - y
+    return (c * dx + s * dy, c * dy - s * dx, wrap_angle(theta_r - theta))
 
 
 def kinematic_law(e_q, V_r, gains: KinematicGains):
@@ -246,20 +230,19 @@ def kinematic_law(e_q, V_r, gains: KinematicGains):
         w_d = w_r + k2 v_r e2 + k3 v_r sin e3
 
     Args:
-        e_q: pose error [e1 m, e2 m, e3 rad], shape (..., 3).
-        V_r: reference velocity [v_r m/s, w_r rad/s], shape (..., 2).
+        e_q: pose error [e1 m, e2 m, e3 rad], three floats.
+        V_r: reference velocity [v_r m/s, w_r rad/s], two floats.
         gains: :class:`KinematicGains`.
 
     Returns:
-        V_d [m/s, rad/s], shape (..., 2).
+        V_d = (v_d, w_d), a tuple [m/s, rad/s].
     """
-    e_q = np.asarray(e_q, dtype=float)
-    V_r = np.asarray(V_r, dtype=float)
-    e1, e2, e3 = e_q[..., 0], e_q[..., 1], e_q[..., 2]
-    v_r, w_r = V_r[..., 0], V_r[..., 1]
-    v_d = gains.k1 * e1 + v_r * np.cos(e3)
-    w_d = w_r + gains.k2 * v_r * e2 + gains.k3 * v_r * np.sin(e3)
-    return np.stack([v_d, w_d], axis=-1)
+    e1, e2, e3 = e_q
+    v_r, w_r = V_r
+    return (
+        gains.k1 * e1 + v_r * math.cos(e3),
+        w_r + v_r * (gains.k2 * e2 + gains.k3 * math.sin(e3)),
+    )
 
 
 def pose_error_rate(e_q, V_r, V):
@@ -270,22 +253,17 @@ def pose_error_rate(e_q, V_r, V):
     (NOTES.md item 3; derived in :func:`kinematic_law_derivative`).
 
     Args:
-        e_q: pose error [e1, e2, e3], shape (..., 3).
-        V_r: reference velocity [v_r, w_r], shape (..., 2).
-        V: robot velocity [v, w], shape (..., 2).
+        e_q: pose error [e1 m, e2 m, e3 rad], three floats.
+        V_r: reference velocity [v_r m/s, w_r rad/s], two floats.
+        V: robot velocity [v m/s, w rad/s], two floats.
 
     Returns:
-        ė_q [m/s, m/s, rad/s], shape (..., 3).
+        ė_q, a tuple [m/s, m/s, rad/s].
     """
-    e_q = np.asarray(e_q, dtype=float)
-    V_r = np.asarray(V_r, dtype=float)
-    V = np.asarray(V, dtype=float)
-    e1, e2, e3 = e_q[..., 0], e_q[..., 1], e_q[..., 2]
-    v_r, w_r = V_r[..., 0], V_r[..., 1]
-    v, w = V[..., 0], V[..., 1]
-    return np.stack(
-        [w * e2 - v + v_r * np.cos(e3), -w * e1 + v_r * np.sin(e3), w_r - w], axis=-1
-    )
+    e1, e2, e3 = e_q
+    v_r, w_r = V_r
+    v, w = V
+    return (w * e2 - v + v_r * math.cos(e3), -w * e1 + v_r * math.sin(e3), w_r - w)
 
 
 def kinematic_law_derivative(e_q, V_r, V_r_dot, V, gains: KinematicGains):
@@ -318,29 +296,24 @@ def kinematic_law_derivative(e_q, V_r, V_r_dot, V, gains: KinematicGains):
     and this is V̇_d along the no-slip model.
 
     Args:
-        e_q: pose error [e1 m, e2 m, e3 rad], shape (..., 3).
-        V_r: reference velocity [v_r m/s, w_r rad/s], shape (..., 2).
-        V_r_dot: its derivative [v̇_r m/s², ẇ_r rad/s²], shape (..., 2).
-        V: robot velocity [v m/s, w rad/s], shape (..., 2).
+        e_q: pose error [e1 m, e2 m, e3 rad], three floats.
+        V_r: reference velocity [v_r m/s, w_r rad/s], two floats.
+        V_r_dot: its derivative [v̇_r m/s², ẇ_r rad/s²], two floats.
+        V: robot velocity [v m/s, w rad/s], two floats.
         gains: :class:`KinematicGains`.
 
     Returns:
-        V̇_d [m/s², rad/s²], shape (..., 2).
+        V̇_d, a tuple [m/s², rad/s²].
     """
-    e_q = np.asarray(e_q, dtype=float)
-    V_r = np.asarray(V_r, dtype=float)
-    V_r_dot = np.asarray(V_r_dot, dtype=float)
-    e_dot = pose_error_rate(e_q, V_r, V)
-    e2, e3 = e_q[..., 1], e_q[..., 2]
-    e1_dot, e2_dot, e3_dot = e_dot[..., 0], e_dot[..., 1], e_dot[..., 2]
-    v_r = V_r[..., 0]
-    v_r_dot, w_r_dot = V_r_dot[..., 0], V_r_dot[..., 1]
-    c3 = np.cos(e3)
-    s3 = np.sin(e3)
-    v_d_dot = gains.k1 * e1_dot + v_r_dot * c3 - v_r * s3 * e3_dot
-    w_d_dot = (
+    _, e2, e3 = e_q
+    v_r = V_r[0]
+    v_r_dot, w_r_dot = V_r_dot
+    e1_dot, e2_dot, e3_dot = pose_error_rate(e_q, V_r, V)
+    c3 = math.cos(e3)
+    s3 = math.sin(e3)
+    return (
+        gains.k1 * e1_dot + v_r_dot * c3 - v_r * s3 * e3_dot,
         w_r_dot
         + gains.k2 * (v_r_dot * e2 + v_r * e2_dot)
-        + gains.k3 * (v_r_dot * s3 + v_r * c3 * e3_dot)
+        + gains.k3 * (v_r_dot * s3 + v_r * c3 * e3_dot),
     )
-    return np.stack([v_d_dot, w_d_dot], axis=-1)

@@ -9,7 +9,8 @@ generalized force τ̄ = [F, M] in [N, N·m] for the nominal model
 M̄0 V̇ + C̄0 V = τ̄ (eq. 13 without κ). All gains are diagonal matrices, given
 as their two diagonal entries [v channel, w channel].
 
-Laws (pure numpy functions below, one per equation):
+Laws (pure functions below, one per equation, on plain floats: two channels
+as a pair, so the LeafSystems call them at every sample):
 
 * Odd real power (NOTES item 4): ``odd_power(x, a, b) = sign(x) |x|^(a/b)``.
 * SMC (the paper's baseline; it prints the surface, not the law):
@@ -45,9 +46,10 @@ each channel reaches e = 0 at ``t_s = β / (l (β − α)) |e(t0)|^(1 − α/β)
 (:func:`terminal_convergence_time`).
 
 Digital implementation. Each controller is a LeafSystem with a periodic
-discrete update at ``control_period`` (default 1 ms). Discrete state (four
-groups of two, all held outputs, zero-order hold): e_k, ė_k, s_k, τ̄_k. At the
-sample t_{k+1} the integrator first advances by forward Euler,
+discrete update every ``control_period`` s (a constructor argument, default
+1 ms; ``ControllerConfig.control_period`` in a TrackingController). Discrete
+state (four groups of two, all held outputs, zero-order hold): e_k, ė_k, s_k,
+τ̄_k. At the sample t_{k+1} the integrator first advances by forward Euler,
 ``e_{k+1} = e_k + h ė_k`` (h the period), then ``ė_{k+1} = V_d − V`` from the
 sampled inputs, ``s_{k+1}`` and ``τ̄_{k+1}`` from the law. This is the same
 sequence as "at t_k use e_k, then integrate", with the integration step done
@@ -95,8 +97,6 @@ class SmcGains:
     l: list[float] = field(default_factory=lambda: [5.0, 5.0])  # noqa: E741
     # Switching gain K_r, diagonal entries [v, w], N and N·m.
     K_r: list[float] = field(default_factory=lambda: [60.0, 60.0])
-    # Sample period of the digital controller, s.
-    control_period: float = 1e-3
     # Conditional integration of e while the applied torque is saturated (not
     # in the paper; needs the `saturated` input connected).
     anti_windup: bool = False
@@ -109,7 +109,6 @@ class SmcGains:
     def validate(self):
         _require_positive_pair("l", self.l)
         _require_positive_pair("K_r", self.K_r)
-        require_positive("control_period", self.control_period)
         _require_bool("anti_windup", self.anti_windup)
         require_vector("initial_e", self.initial_e, 2)
 
@@ -146,8 +145,6 @@ class TsmcGains:
     singularity_epsilon: float = 1e-3
     # Optional cap on that term per channel, m/s² and rad/s²; None = no cap.
     singular_term_limit: float | None = None
-    # Sample period of the digital controller, s.
-    control_period: float = 1e-3
     # Conditional integration of e while the applied torque is saturated (not
     # in the paper; needs the `saturated` input connected).
     anti_windup: bool = False
@@ -193,94 +190,104 @@ class TsmcGains:
         require_positive("singularity_epsilon", self.singularity_epsilon)
         if self.singular_term_limit is not None:
             require_positive("singular_term_limit", self.singular_term_limit)
-        require_positive("control_period", self.control_period)
         _require_bool("anti_windup", self.anti_windup)
         require_vector("initial_e", self.initial_e, 2)
 
 
 # ---------------------------------------------------------------------------
-# Laws (pure, numpy-friendly: vectors of shape (2,) or (..., 2); diagonal
-# gains as their diagonal entries; M0, C0 as 2x2 arrays)
+# Laws: pure functions on floats. A "pair" is the two channels [v, w] as any
+# sequence of two floats (tuple, list, array); functions return tuples. They
+# use the math module only: the LeafSystems call them at every sample.
 # ---------------------------------------------------------------------------
 
 
+@dataclasses.dataclass(frozen=True, slots=True)
+class NominalModel:
+    """The nominal model ``M̄0 V̇ + C̄0 V = τ̄`` as floats, derived terms computed once.
+
+    Build it with :func:`nominal_model` (which validates M̄0 and C̄0). Matrices
+    are row-major nested tuples ``((a00, a01), (a10, a11))``.
+    """
+
+    # Nominal inertia M̄0, symmetric positive definite [kg, kg·m²].
+    M0: tuple[tuple[float, float], tuple[float, float]]
+    # Nominal C̄0 (τ̄ gets + C̄0 V), or None for zero.
+    C0: tuple[tuple[float, float], tuple[float, float]] | None
+    # M̄0⁻¹, for the smoothed switching term (41).
+    M0_inverse: tuple[tuple[float, float], tuple[float, float]]
+    # Spectral norm ‖M̄0⁻¹‖, for (41).
+    M0_inverse_norm: float
+
+
+def nominal_model(M0, C0=None) -> NominalModel:
+    """Validate M̄0 (and C̄0) and precompute what the laws need from them.
+
+    Args:
+        M0: nominal inertia M̄0, 2x2 symmetric positive definite [kg, kg·m²].
+        C0: optional nominal 2x2 C̄0 (τ̄ gets + C̄0 V); None means zero.
+
+    Returns:
+        A :class:`NominalModel`.
+    """
+    M0 = _validated_inertia(M0)
+    C0 = None if C0 is None else _validated_matrix("C0", C0)
+    M0_inverse = np.linalg.inv(M0)
+    return NominalModel(
+        M0=_nested(M0),
+        C0=None if C0 is None else _nested(C0),
+        M0_inverse=_nested(M0_inverse),
+        M0_inverse_norm=float(np.linalg.norm(M0_inverse, 2)),
+    )
+
+
 def odd_power(x, alpha, beta):
-    """Real odd power ``sign(x) |x|^(α/β)``, element-wise (NOTES item 4).
+    """Real odd power ``sign(x) |x|^(α/β)`` of a float (NOTES item 4).
 
     With α and β odd this is the real branch of x^(α/β) used in eq. (18),
     (20), (34): odd in x, e.g. 32^(3/5) = 8 and (−32)^(3/5) = −8.
+
+    Args:
+        x: the base, a float.
+        alpha: numerator α of the exponent.
+        beta: denominator β of the exponent.
+
+    Returns:
+        ``sign(x) |x|^(α/β)``, a float.
     """
-    x = np.asarray(x, dtype=float)
-    return np.sign(x) * np.abs(x) ** (alpha / beta)
+    return math.copysign(abs(x) ** (alpha / beta), x)
 
 
 def linear_surface(e, e_dot, l):  # noqa: E741
-    """Linear sliding variable of the SMC baseline, ``s = ė + l e`` (NOTES item 5)."""
-    return np.asarray(e_dot, dtype=float) + np.asarray(l, dtype=float) * e
+    """Linear sliding variable of the SMC baseline, ``s = ė + l e`` (NOTES item 5).
 
+    Args:
+        e: integrated velocity error, pair [m, rad].
+        e_dot: its rate ė = V_d − V, pair [m/s, rad/s].
+        l: surface slope, pair [1/s].
 
-def sliding_mode_control(e, e_dot, V_d_dot, V, M0, l, K_r, C0=None):  # noqa: E741
-    """SMC law ``τ̄ = M̄0 (V̇_d + l ė) + C̄0 V + K_r sgn(s)``, s = ė + l e.
-
-    The paper names this baseline (K_r = 60 I, l = 5 I) but does not print its
-    law; this is our reading, derived like eq. (20): with s = ė + l e,
-    ṡ = ë + l ė = V̇_d − V̇ + l ė. Substituting the nominal model
-    V̇ = M̄0⁻¹ (τ̄ − C̄0 V) and this τ̄ gives ṡ = −M̄0⁻¹ K_r sgn(s), so s reaches
-    zero in finite time, after which e decays as e^(−l t).
+    Returns:
+        s, pair [m/s, rad/s].
     """
-    s = linear_surface(e, e_dot, l)
-    acceleration = np.asarray(V_d_dot, dtype=float) + np.asarray(l, float) * e_dot
-    return _nominal_force(acceleration, V, M0, C0) + np.asarray(K_r, float) * np.sign(s)
+    return (e_dot[0] + l[0] * e[0], e_dot[1] + l[1] * e[1])
 
 
 def terminal_surface(e, e_dot, l, alpha, beta):  # noqa: E741
-    """Terminal sliding variable, eq. (18): ``s = ė + l e^(α/β)`` (odd root)."""
-    return np.asarray(e_dot, dtype=float) + np.asarray(l, dtype=float) * odd_power(
-        e, alpha, beta
-    )
+    """Terminal sliding variable, eq. (18): ``s = ė + l e^(α/β)`` (odd root).
 
+    Args:
+        e: integrated velocity error, pair [m, rad].
+        e_dot: its rate ė = V_d − V, pair [m/s, rad/s].
+        l: surface gain, pair.
+        alpha: numerator α of the exponent (odd).
+        beta: denominator β of the exponent (odd, > α).
 
-def terminal_singular_term(e, e_dot, l, alpha, beta, epsilon=1e-3, limit=None):  # noqa: E741
-    """The singular term ``(α/β) l e^(α/β−1) ė`` of eq. (20)/(29), bounded.
-
-    ``e^(α/β−1)`` is ``|e|^(α/β−1)`` (α − β is even), evaluated with ``|e|``
-    floored at ``epsilon``; the result is then clipped to ``[−limit, limit]``
-    per channel unless ``limit`` is None. Units: acceleration.
+    Returns:
+        s, pair [m/s, rad/s].
     """
-    magnitude = np.maximum(np.abs(np.asarray(e, dtype=float)), epsilon)
-    term = (alpha / beta) * np.asarray(l, float) * magnitude ** (alpha / beta - 1.0)
-    term = term * e_dot
-    if limit is not None:
-        term = np.clip(term, -limit, limit)
-    return term
-
-
-def terminal_equivalent_control(
-    e,
-    e_dot,
-    V_d_dot,
-    V,
-    M0,
-    l,  # noqa: E741
-    K_p,
-    alpha,
-    beta,
-    C0=None,
-    epsilon=1e-3,
-    limit=None,
-):
-    """Equivalent control τ̄0 of eq. (20) (eq. 29 when C0 is None).
-
-    ``τ̄0 = M̄0 (V̇_d + K_p s + (α/β) l e^(α/β−1) ė) + C̄0 V`` with s of eq. (18)
-    and the singular term bounded by :func:`terminal_singular_term`.
-    """
-    s = terminal_surface(e, e_dot, l, alpha, beta)
-    acceleration = (
-        np.asarray(V_d_dot, dtype=float)
-        + np.asarray(K_p, float) * s
-        + terminal_singular_term(e, e_dot, l, alpha, beta, epsilon, limit)
+    return (
+        e_dot[0] + l[0] * odd_power(e[0], alpha, beta),
+        e_dot[1] + l[1] * odd_power(e[1], alpha, beta),
     )
-    return _nominal_force(acceleration, V, M0, C0)
 
 
 def nonsingular_surface(e, e_dot, l, alpha, beta):  # noqa: E741
@@ -290,80 +297,282 @@ def nonsingular_surface(e, e_dot, l, alpha, beta):  # noqa: E741
     On s = 0 it gives ė = −l e^(α/β), exactly the sliding dynamics of eq. (18),
     so the convergence time (34) is the same; its equivalent control has no
     negative power of e. Here s is in units of e [m, rad].
+
+    Args:
+        e: integrated velocity error, pair [m, rad].
+        e_dot: its rate ė = V_d − V, pair [m/s, rad/s].
+        l: surface gain of the equivalent terminal surface, pair.
+        alpha: numerator α (odd).
+        beta: denominator β (odd, α < β < 2α).
+
+    Returns:
+        s, pair [m, rad].
     """
-    gamma = np.asarray(l, dtype=float) ** (beta / alpha)
-    return np.asarray(e, dtype=float) + odd_power(e_dot, beta, alpha) / gamma
+    p = beta / alpha
+    return (
+        e[0] + odd_power(e_dot[0], beta, alpha) / l[0] ** p,
+        e[1] + odd_power(e_dot[1], beta, alpha) / l[1] ** p,
+    )
 
 
-def nonsingular_equivalent_control(
-    e,
-    e_dot,
-    V_d_dot,
-    V,
-    M0,
-    l,  # noqa: E741
-    K_p,
-    alpha,
-    beta,
-    C0=None,
-):
+def terminal_singular_term(e, e_dot, l, alpha, beta, epsilon=1e-3, limit=None):  # noqa: E741
+    """The singular term ``(α/β) l e^(α/β−1) ė`` of eq. (20)/(29), bounded.
+
+    ``e^(α/β−1)`` is ``|e|^(α/β−1)`` (α − β is even), evaluated with ``|e|``
+    floored at ``epsilon``; the result is then clipped to ``[−limit, limit]``
+    per channel unless ``limit`` is None.
+
+    Args:
+        e: integrated velocity error, pair [m, rad].
+        e_dot: its rate, pair [m/s, rad/s].
+        l: surface gain, pair.
+        alpha: numerator α (odd).
+        beta: denominator β (odd, > α).
+        epsilon: floor on |e| [m, rad] (> 0).
+        limit: cap per channel [m/s², rad/s²], or None for no cap.
+
+    Returns:
+        The term, pair [m/s², rad/s²].
+    """
+    p = alpha / beta
+    q = p - 1.0
+    r0 = abs(e[0])
+    r1 = abs(e[1])
+    t0 = p * l[0] * (r0 if r0 > epsilon else epsilon) ** q * e_dot[0]
+    t1 = p * l[1] * (r1 if r1 > epsilon else epsilon) ** q * e_dot[1]
+    if limit is not None:
+        t0 = limit if t0 > limit else (-limit if t0 < -limit else t0)
+        t1 = limit if t1 > limit else (-limit if t1 < -limit else t1)
+    return (t0, t1)
+
+
+def nonsingular_term(e_dot, l, alpha, beta):  # noqa: E741
+    """The term ``γ (α/β) ė^(2 − β/α)`` of the nonsingular equivalent control.
+
+    Args:
+        e_dot: velocity error ė, pair [m/s, rad/s].
+        l: surface gain, pair (γ = l^(β/α)).
+        alpha: numerator α (odd).
+        beta: denominator β (odd, α < β < 2α).
+
+    Returns:
+        The term, pair [m/s², rad/s²].
+    """
+    p = beta / alpha
+    c = alpha / beta
+    k = 2 * alpha - beta
+    return (
+        l[0] ** p * c * odd_power(e_dot[0], k, alpha),
+        l[1] ** p * c * odd_power(e_dot[1], k, alpha),
+    )
+
+
+def nominal_force(acceleration, V, model: NominalModel):
+    """``M̄0 a + C̄0 V``: the nominal model's force for an acceleration a (eq. 13).
+
+    Args:
+        acceleration: a, pair [m/s², rad/s²].
+        V: velocity [v, w], pair [m/s, rad/s] (used only with a C̄0).
+        model: the :class:`NominalModel`.
+
+    Returns:
+        τ̄, pair [N, N·m].
+    """
+    (m00, m01), (m10, m11) = model.M0
+    a0, a1 = acceleration
+    if model.C0 is None:
+        return (m00 * a0 + m01 * a1, m10 * a0 + m11 * a1)
+    (c00, c01), (c10, c11) = model.C0
+    v0, v1 = V
+    return (
+        m00 * a0 + m01 * a1 + c00 * v0 + c01 * v1,
+        m10 * a0 + m11 * a1 + c10 * v0 + c11 * v1,
+    )
+
+
+def sign_switching(s, rho):
+    """Switching term ``τ̄_s = ρ sgn(s)``, per channel, eq. (21) and (30).
+
+    Args:
+        s: sliding variable, pair.
+        rho: switching gain ρ, pair [N, N·m].
+
+    Returns:
+        τ̄_s, pair [N, N·m] (0 in a channel where s is exactly 0).
+    """
+    s0, s1 = s
+    rho0, rho1 = rho
+    return (
+        rho0 if s0 > 0.0 else (-rho0 if s0 < 0.0 else 0.0),
+        rho1 if s1 > 0.0 else (-rho1 if s1 < 0.0 else 0.0),
+    )
+
+
+def smoothed_switching(s, model: NominalModel, rho0, eta):
+    """Smoothed switching term, eq. (41), read as NOTES item 8.
+
+    ``u = M̄0⁻ᵀ s``, ``τ̄_s = ρ0 u ‖s‖ ‖M̄0⁻¹‖ / max(‖u‖, η)²`` with ‖M̄0⁻¹‖ the
+    spectral norm; ``rho0`` multiplies per channel (diag(ρ0); the paper's
+    scalar ρ0 when both entries are equal). Continuous in s, including across
+    ‖u‖ = η; for ‖u‖ ≥ η its size is ρ0 ‖s‖ ‖M̄0⁻¹‖ / ‖u‖.
+
+    Args:
+        s: sliding variable, pair.
+        model: the :class:`NominalModel` (M̄0⁻¹ and its norm).
+        rho0: switching gain ρ0, pair [N, N·m].
+        eta: boundary η (> 0), in units of ‖u‖.
+
+    Returns:
+        τ̄_s, pair [N, N·m].
+    """
+    s0, s1 = s
+    (i00, i01), (i10, i11) = model.M0_inverse
+    u0 = i00 * s0 + i10 * s1
+    u1 = i01 * s0 + i11 * s1
+    u_squared = u0 * u0 + u1 * u1
+    if u_squared < eta * eta:
+        u_squared = eta * eta
+    gain = math.sqrt(s0 * s0 + s1 * s1) * model.M0_inverse_norm / u_squared
+    return (rho0[0] * u0 * gain, rho0[1] * u1 * gain)
+
+
+def sliding_mode_control(e, e_dot, V_d_dot, V, model: NominalModel, gains: SmcGains):
+    """SMC law ``τ̄ = M̄0 (V̇_d + l ė) + C̄0 V + K_r sgn(s)``, s = ė + l e.
+
+    The paper names this baseline (K_r = 60 I, l = 5 I) but does not print its
+    law; this is our reading, derived like eq. (20): with s = ė + l e,
+    ṡ = ë + l ė = V̇_d − V̇ + l ė. Substituting the nominal model
+    V̇ = M̄0⁻¹ (τ̄ − C̄0 V) and this τ̄ gives ṡ = −M̄0⁻¹ K_r sgn(s), so s reaches
+    zero in finite time, after which e decays as e^(−l t).
+
+    Args:
+        e: integrated velocity error, pair [m, rad].
+        e_dot: its rate ė = V_d − V, pair [m/s, rad/s].
+        V_d_dot: V̇_d = Z̈_d, pair [m/s², rad/s²].
+        V: measured velocity, pair [m/s, rad/s].
+        model: the :class:`NominalModel`.
+        gains: :class:`SmcGains` (l, K_r).
+
+    Returns:
+        ``(s, τ̄)``: two pairs, [m/s, rad/s] and [N, N·m].
+    """
+    l = gains.l  # noqa: E741
+    s = linear_surface(e, e_dot, l)
+    f, m = nominal_force(
+        (V_d_dot[0] + l[0] * e_dot[0], V_d_dot[1] + l[1] * e_dot[1]), V, model
+    )
+    f_s, m_s = sign_switching(s, gains.K_r)
+    return s, (f + f_s, m + m_s)
+
+
+def terminal_equivalent_control(s, e, e_dot, V_d_dot, V, model, gains: TsmcGains):
+    """Equivalent control τ̄0 of eq. (20) (eq. 29 when the model has no C̄0).
+
+    ``τ̄0 = M̄0 (V̇_d + K_p s + (α/β) l e^(α/β−1) ė) + C̄0 V`` with s of eq. (18)
+    and the singular term bounded by :func:`terminal_singular_term`
+    (``gains.singularity_epsilon``, ``gains.singular_term_limit``).
+
+    Args:
+        s: sliding variable of eq. (18) at (e, ė), pair [m/s, rad/s].
+        e: integrated velocity error, pair [m, rad].
+        e_dot: its rate ė = V_d − V, pair [m/s, rad/s].
+        V_d_dot: V̇_d = Z̈_d, pair [m/s², rad/s²].
+        V: measured velocity, pair [m/s, rad/s].
+        model: the :class:`NominalModel`.
+        gains: :class:`TsmcGains` (l, K_p, alpha, beta and the bounds).
+
+    Returns:
+        τ̄0, pair [N, N·m].
+    """
+    K_p = gains.K_p
+    t0, t1 = terminal_singular_term(
+        e,
+        e_dot,
+        gains.l,
+        gains.alpha,
+        gains.beta,
+        gains.singularity_epsilon,
+        gains.singular_term_limit,
+    )
+    return nominal_force(
+        (V_d_dot[0] + K_p[0] * s[0] + t0, V_d_dot[1] + K_p[1] * s[1] + t1), V, model
+    )
+
+
+def nonsingular_equivalent_control(s, e_dot, V_d_dot, V, model, gains: TsmcGains):
     """Equivalent control of the nonsingular surface (Feng, Yu, Man 2002).
 
     ``τ̄0 = M̄0 (V̇_d + K_p s + γ (α/β) ė^(2 − β/α)) + C̄0 V``, γ = l^(β/α).
     Derivation: ṡ = ė + (β/(αγ)) |ė|^(β/α−1) ë; the nominal model with
     τ̄ = τ̄0 + τ̄_s gives ë = −γ (α/β) ė^(2−β/α) − K_p s − M̄0⁻¹ τ̄_s, and the
     first part cancels ė, leaving ṡ = (β/(αγ)) |ė|^(β/α−1) (−K_p s − M̄0⁻¹ τ̄_s).
+
+    Args:
+        s: sliding variable of :func:`nonsingular_surface`, pair [m, rad].
+        e_dot: velocity error ė = V_d − V, pair [m/s, rad/s].
+        V_d_dot: V̇_d = Z̈_d, pair [m/s², rad/s²].
+        V: measured velocity, pair [m/s, rad/s].
+        model: the :class:`NominalModel`.
+        gains: :class:`TsmcGains` (l, K_p, alpha, beta).
+
+    Returns:
+        τ̄0, pair [N, N·m].
     """
-    gamma = np.asarray(l, dtype=float) ** (beta / alpha)
-    s = nonsingular_surface(e, e_dot, l, alpha, beta)
-    acceleration = (
-        np.asarray(V_d_dot, dtype=float)
-        + np.asarray(K_p, float) * s
-        + gamma * (alpha / beta) * odd_power(e_dot, 2 * alpha - beta, alpha)
+    K_p = gains.K_p
+    t0, t1 = nonsingular_term(e_dot, gains.l, gains.alpha, gains.beta)
+    return nominal_force(
+        (V_d_dot[0] + K_p[0] * s[0] + t0, V_d_dot[1] + K_p[1] * s[1] + t1), V, model
     )
-    return _nominal_force(acceleration, V, M0, C0)
 
 
-def sign_switching(s, rho):
-    """Switching term ``τ̄_s = ρ sgn(s)``, element-wise, eq. (21) and (30)."""
-    return np.asarray(rho, dtype=float) * np.sign(s)
+def terminal_sliding_mode_control(e, e_dot, V_d_dot, V, model, gains: TsmcGains):
+    """The TSMC law, eq. (18)-(21): ``τ̄ = τ̄0 + τ̄_s`` (eq. 28-30, 41 for BEL-TSMC).
 
+    The surface is eq. (18) (``gains.surface = "terminal"``, τ̄0 of
+    :func:`terminal_equivalent_control`) or the nonsingular one (τ̄0 of
+    :func:`nonsingular_equivalent_control`); τ̄_s is ``ρ sgn(s)``
+    (``gains.switching = "sign"``) or eq. (41) (``"smoothed"``).
 
-def smoothed_switching(s, M0, rho0, eta):
-    """Smoothed switching term, eq. (41), read as NOTES item 8.
+    Args:
+        e: integrated velocity error, pair [m, rad].
+        e_dot: its rate ė = V_d − V, pair [m/s, rad/s].
+        V_d_dot: V̇_d = Z̈_d, pair [m/s², rad/s²].
+        V: measured velocity, pair [m/s, rad/s].
+        model: the :class:`NominalModel`.
+        gains: :class:`TsmcGains`.
 
-    ``u = M̄0⁻ᵀ s``, ``τ̄_s = ρ0 u ‖s‖ ‖M̄0⁻¹‖ / max(‖u‖, η)²`` with ‖M̄0⁻¹‖ the
-    spectral norm. ``rho0`` is the paper's scalar ρ0 or a per-channel pair
-    (then it multiplies element-wise, i.e. diag(ρ0)). Continuous in s,
-    including across ‖u‖ = η; for ‖u‖ ≥ η its size is ρ0 ‖s‖ ‖M̄0⁻¹‖ / ‖u‖.
+    Returns:
+        ``(s, τ̄)``: two pairs, s in [m/s, rad/s] ([m, rad] if nonsingular)
+        and τ̄ in [N, N·m].
     """
-    s = np.asarray(s, dtype=float)
-    M0_inv = np.linalg.inv(np.asarray(M0, dtype=float))
-    u = s @ M0_inv  # (M̄0⁻ᵀ s)ᵀ = sᵀ M̄0⁻¹, row-wise for batches
-    u_norm = np.linalg.norm(u, axis=-1, keepdims=True)
-    s_norm = np.linalg.norm(s, axis=-1, keepdims=True)
-    gain = s_norm * np.linalg.norm(M0_inv, 2) / np.maximum(u_norm, eta) ** 2
-    return np.asarray(rho0, dtype=float) * u * gain
+    if gains.surface == "terminal":
+        s = terminal_surface(e, e_dot, gains.l, gains.alpha, gains.beta)
+        f, m = terminal_equivalent_control(s, e, e_dot, V_d_dot, V, model, gains)
+    else:
+        s = nonsingular_surface(e, e_dot, gains.l, gains.alpha, gains.beta)
+        f, m = nonsingular_equivalent_control(s, e_dot, V_d_dot, V, model, gains)
+    if gains.switching == "sign":
+        f_s, m_s = sign_switching(s, gains.rho)
+    else:
+        f_s, m_s = smoothed_switching(s, model, gains.rho, gains.eta)
+    return s, (f + f_s, m + m_s)
 
 
 def terminal_convergence_time(e0, l, alpha, beta):  # noqa: E741
-    """Time to reach e = 0 from e0 on the surface, eq. (34)/(40).
+    """Time to reach e = 0 from e0 on the sliding surface, eq. (34)/(40).
 
-    ``t_s = β / (l (β − α)) |e0|^(1 − α/β)``, per channel.
+    ``t_s = β / (l (β − α)) |e0|^(1 − α/β)``, for one channel.
+
+    Args:
+        e0: integrated velocity error when the surface is reached, a float.
+        l: surface gain of that channel (> 0).
+        alpha: numerator α of the exponent.
+        beta: denominator β of the exponent (> α).
+
+    Returns:
+        t_s [s], a float.
     """
-    return (
-        beta
-        / (np.asarray(l, dtype=float) * (beta - alpha))
-        * np.abs(np.asarray(e0, dtype=float)) ** (1.0 - alpha / beta)
-    )
-
-
-def _nominal_force(acceleration, V, M0, C0):
-    """``M̄0 a + C̄0 V`` for a of shape (2,) or (..., 2)."""
-    force = np.asarray(acceleration, dtype=float) @ np.asarray(M0, float).T
-    if C0 is not None:
-        force = force + np.asarray(V, dtype=float) @ np.asarray(C0, float).T
-    return force
+    return beta / (l * (beta - alpha)) * abs(e0) ** (1.0 - alpha / beta)
 
 
 # ---------------------------------------------------------------------------
@@ -374,16 +583,16 @@ def _nominal_force(acceleration, V, M0, C0):
 class _SampledVelocityController(LeafSystem):
     """Ports, state and the sampled integrator shared by SMC and TSMC.
 
-    ``law(e0, e1, d0, d1, a0, a1, v0, v1) -> (s0, s1, F, M)`` is the control
-    law on floats (e, ė, V̇_d, V per channel): the scalar fast path, a plain
-    closure because attribute access on a pydrake LeafSystem costs about
-    0.5 µs per lookup.
+    ``law(e, e_dot, V_d_dot, V, model, gains) -> (s, τ̄)`` is the control law
+    (:func:`sliding_mode_control` or :func:`terminal_sliding_mode_control`),
+    called with plain floats at every sample.
     """
 
-    def __init__(self, M0, C0, control_period, anti_windup, initial_e, law, mo_input):
+    def __init__(self, model, gains, control_period, law, mo_input):
         super().__init__()
-        self._M0 = M0.copy()
-        self._C0 = None if C0 is None else C0.copy()
+        require_positive("control_period", control_period)
+        self._model = model
+        self._gains = dataclasses.replace(gains)
         self._period = float(control_period)
 
         self._V_d = self.DeclareVectorInputPort(name="V_d", size=2)
@@ -392,7 +601,7 @@ class _SampledVelocityController(LeafSystem):
         self._saturated = self.DeclareVectorInputPort(name="saturated", size=1)
         self._mo = self.DeclareVectorInputPort(name="mo", size=2) if mo_input else None
 
-        e_index = self.DeclareDiscreteState([float(x) for x in initial_e])
+        e_index = self.DeclareDiscreteState([float(x) for x in gains.initial_e])
         e_dot_index = self.DeclareDiscreteState(2)
         s_index = self.DeclareDiscreteState(2)
         tau_bar_index = self.DeclareDiscreteState(2)
@@ -402,11 +611,14 @@ class _SampledVelocityController(LeafSystem):
             offset_sec=0.0,
             update=_make_update(
                 law,
+                model,
+                # A private copy, so that the law reads fixed gains.
+                dataclasses.replace(gains),
                 self._period,
                 self._V_d,
                 self._V_d_dot,
                 self._V,
-                self._saturated if anti_windup else None,
+                self._saturated if gains.anti_windup else None,
                 self._mo,
                 (e_index, e_dot_index, s_index, tau_bar_index),
             ),
@@ -446,12 +658,20 @@ class _SampledVelocityController(LeafSystem):
         return self._e_index
 
     def nominal_inertia(self):
-        """A copy of M̄0 (2x2)."""
-        return self._M0.copy()
+        """A copy of M̄0 (2x2 array)."""
+        return np.array(self._model.M0)
+
+    def nominal_model(self) -> NominalModel:
+        """The :class:`NominalModel` the law uses (immutable)."""
+        return self._model
 
     def control_period(self):
         """The sample period h, s."""
         return self._period
+
+    def gains(self):
+        """A copy of the gains."""
+        return dataclasses.replace(self._gains)
 
 
 class SlidingModeController(_SampledVelocityController):
@@ -473,31 +693,24 @@ class SlidingModeController(_SampledVelocityController):
         e (2): integrated velocity error used at this sample, [m, rad].
         e_dot (2): ė = V_d − V at this sample, [m/s, rad/s].
     State: four discrete groups e, ė, s, τ̄ (indices 0-3), updated every
-        ``gains.control_period`` s starting at t = 0.
-    Parameters:
+        ``control_period`` s starting at t = 0.
+
+    Args:
         M0: nominal inertia M̄0, 2x2 symmetric positive definite [kg, kg·m²].
         gains: :class:`SmcGains`.
+        control_period: sample period h of the digital controller [s].
         C0: optional nominal 2x2 C̄0 (τ̄ gets + C̄0 V); None means zero.
     """
 
-    def __init__(self, M0, gains: SmcGains, C0=None):
+    def __init__(self, M0, gains: SmcGains, *, control_period=1e-3, C0=None):
         gains.validate()
-        M0 = _validated_inertia(M0)
-        C0 = None if C0 is None else _validated_matrix("C0", C0)
-        self._gains = dataclasses.replace(gains)
         super().__init__(
-            M0,
-            C0,
-            gains.control_period,
-            gains.anti_windup,
-            gains.initial_e,
-            law=_make_smc_law(M0, C0, gains),
+            nominal_model(M0, C0),
+            gains,
+            control_period,
+            law=sliding_mode_control,
             mo_input=False,
         )
-
-    def gains(self):
-        """A copy of the gains."""
-        return dataclasses.replace(self._gains)
 
 
 class TerminalSlidingModeController(_SampledVelocityController):
@@ -505,11 +718,12 @@ class TerminalSlidingModeController(_SampledVelocityController):
 
     ``τ̄ = M̄0 (V̇_d + K_p s + (α/β) l |e|^(α/β−1) ė) + C̄0 V + τ̄_s`` with
     ``s = ė + l e^(α/β)`` and ``τ̄_s = ρ sgn(s)`` (``switching="sign"``) or
-    eq. (41) (``"smoothed"``). The singular term is bounded by
-    ``gains.singularity_epsilon`` (floor on |e|) and, if set,
-    ``gains.singular_term_limit`` (per-channel cap), see the module docstring.
-    With ``gains.surface = "nonsingular"`` it uses :func:`nonsingular_surface`
-    and :func:`nonsingular_equivalent_control` instead (no singular term).
+    eq. (41) (``"smoothed"``), see :func:`terminal_sliding_mode_control`. The
+    singular term is bounded by ``gains.singularity_epsilon`` (floor on |e|)
+    and, if set, ``gains.singular_term_limit`` (per-channel cap), see the
+    module docstring. With ``gains.surface = "nonsingular"`` it uses
+    :func:`nonsingular_surface` and :func:`nonsingular_equivalent_control`
+    instead (no singular term).
 
     With ``use_compensation_input=True`` it has an extra input ``mo`` (2,
     [N, N·m]) whose sampled value is added to τ̄ (the held ``tau_bar``
@@ -528,29 +742,32 @@ class TerminalSlidingModeController(_SampledVelocityController):
         e (2): integrated velocity error used at this sample, [m, rad].
         e_dot (2): ė = V_d − V at this sample, [m/s, rad/s].
     State: four discrete groups e, ė, s, τ̄ (indices 0-3), updated every
-        ``gains.control_period`` s starting at t = 0.
-    Parameters:
+        ``control_period`` s starting at t = 0.
+
+    Args:
         M0: nominal inertia M̄0, 2x2 symmetric positive definite [kg, kg·m²].
         gains: :class:`TsmcGains`.
+        control_period: sample period h of the digital controller [s].
         C0: optional nominal 2x2 C̄0 (τ̄ gets + C̄0 V); None means zero
             (eq. 29 of BEL-TSMC has no C̄0 term).
         use_compensation_input: declare the ``mo`` input.
     """
 
     def __init__(
-        self, M0, gains: TsmcGains, C0=None, use_compensation_input: bool = False
+        self,
+        M0,
+        gains: TsmcGains,
+        *,
+        control_period=1e-3,
+        C0=None,
+        use_compensation_input: bool = False,
     ):
         gains.validate()
-        M0 = _validated_inertia(M0)
-        C0 = None if C0 is None else _validated_matrix("C0", C0)
-        self._gains = dataclasses.replace(gains)
         super().__init__(
-            M0,
-            C0,
-            gains.control_period,
-            gains.anti_windup,
-            gains.initial_e,
-            law=_make_tsmc_law(M0, C0, gains),
+            nominal_model(M0, C0),
+            gains,
+            control_period,
+            law=terminal_sliding_mode_control,
             mo_input=use_compensation_input,
         )
 
@@ -563,18 +780,13 @@ class TerminalSlidingModeController(_SampledVelocityController):
             )
         return self._mo
 
-    def gains(self):
-        """A copy of the gains."""
-        return dataclasses.replace(self._gains)
 
+def _make_update(law, model, gains, h, V_d, V_d_dot, V, saturated, mo, indices):
+    """The periodic update: integrate e, sample ė, evaluate the law, hold.
 
-# ---------------------------------------------------------------------------
-# Scalar fast path (closures over floats; tested to agree with the laws above)
-# ---------------------------------------------------------------------------
-
-
-def _make_update(law, h, V_d, V_d_dot, V, saturated, mo, indices):
-    """The periodic update: integrate e, sample ė, evaluate the law, hold."""
+    A closure over the ports' bound methods: attribute access on a pydrake
+    LeafSystem costs about 0.5 µs per lookup.
+    """
     eval_V_d = V_d.Eval
     eval_V_d_dot = V_d_dot.Eval
     eval_V = V.Eval
@@ -598,11 +810,12 @@ def _make_update(law, h, V_d, V_d_dot, V, saturated, mo, indices):
             e0 += h * d0
             e1 += h * d1
         v_d0, v_d1 = eval_V_d(context).tolist()
-        a0, a1 = eval_V_d_dot(context).tolist()
-        v0, v1 = eval_V(context).tolist()
-        d0 = v_d0 - v0
-        d1 = v_d1 - v1
-        s0, s1, f, m = law(e0, e1, d0, d1, a0, a1, v0, v1)
+        V_value = eval_V(context).tolist()
+        d0 = v_d0 - V_value[0]
+        d1 = v_d1 - V_value[1]
+        (s0, s1), (f, m) = law(
+            (e0, e1), (d0, d1), eval_V_d_dot(context).tolist(), V_value, model, gains
+        )
         if eval_mo is not None:
             mo0, mo1 = eval_mo(context).tolist()
             f += mo0
@@ -621,131 +834,14 @@ def _make_update(law, h, V_d, V_d_dot, V, saturated, mo, indices):
     return update
 
 
-def _matrix_entries(M0, C0):
-    """(m00, m01, m10, m11, c00, c01, c10, c11) as floats; C0 None is zero."""
-    C0 = np.zeros((2, 2)) if C0 is None else C0
-    return tuple(float(x) for x in (*M0.ravel(), *C0.ravel()))
-
-
-def _make_smc_law(M0, C0, gains):
-    m00, m01, m10, m11, c00, c01, c10, c11 = _matrix_entries(M0, C0)
-    l0, l1 = (float(x) for x in gains.l)
-    k0, k1 = (float(x) for x in gains.K_r)
-
-    def law(e0, e1, d0, d1, a0, a1, v0, v1):
-        s0 = d0 + l0 * e0
-        s1 = d1 + l1 * e1
-        # M̄0 (V̇_d + l ė) + C̄0 V + K_r sgn(s)
-        b0 = a0 + l0 * d0
-        b1 = a1 + l1 * d1
-        f = m00 * b0 + m01 * b1 + c00 * v0 + c01 * v1
-        m = m10 * b0 + m11 * b1 + c10 * v0 + c11 * v1
-        f += k0 if s0 > 0.0 else (-k0 if s0 < 0.0 else 0.0)
-        m += k1 if s1 > 0.0 else (-k1 if s1 < 0.0 else 0.0)
-        return s0, s1, f, m
-
-    return law
-
-
-def _make_tsmc_law(M0, C0, gains):
-    m00, m01, m10, m11, c00, c01, c10, c11 = _matrix_entries(M0, C0)
-    alpha, beta = gains.alpha, gains.beta
-    l0, l1 = (float(x) for x in gains.l)
-    kp0, kp1 = (float(x) for x in gains.K_p)
-    switching = _make_switching(M0, gains)
-    copysign = math.copysign
-
-    if gains.surface == "nonsingular":
-        # s = e + ė^(β/α) / γ and the term γ (α/β) ė^(2−β/α), γ = l^(β/α).
-        p = beta / alpha
-        q = (2 * alpha - beta) / alpha
-        c0 = 1.0 / l0**p
-        c1 = 1.0 / l1**p
-        g0 = l0**p * alpha / beta
-        g1 = l1**p * alpha / beta
-
-        def law(e0, e1, d0, d1, a0, a1, v0, v1):
-            s0 = e0 + c0 * copysign(abs(d0) ** p, d0)
-            s1 = e1 + c1 * copysign(abs(d1) ** p, d1)
-            b0 = a0 + kp0 * s0 + g0 * copysign(abs(d0) ** q, d0)
-            b1 = a1 + kp1 * s1 + g1 * copysign(abs(d1) ** q, d1)
-            f_s, m_s = switching(s0, s1)
-            return (
-                s0,
-                s1,
-                m00 * b0 + m01 * b1 + c00 * v0 + c01 * v1 + f_s,
-                m10 * b0 + m11 * b1 + c10 * v0 + c11 * v1 + m_s,
-            )
-
-        return law
-
-    p = alpha / beta
-    q = p - 1.0
-    g0 = p * l0
-    g1 = p * l1
-    eps = float(gains.singularity_epsilon)
-    capped = gains.singular_term_limit is not None
-    limit = float(gains.singular_term_limit) if capped else 0.0
-
-    def law(e0, e1, d0, d1, a0, a1, v0, v1):
-        s0 = d0 + l0 * copysign(abs(e0) ** p, e0)
-        s1 = d1 + l1 * copysign(abs(e1) ** p, e1)
-        # The singular term (α/β) l |e|^(α/β−1) ė: |e| floored at ε, capped.
-        r0 = abs(e0)
-        r1 = abs(e1)
-        t0 = g0 * (r0 if r0 > eps else eps) ** q * d0
-        t1 = g1 * (r1 if r1 > eps else eps) ** q * d1
-        if capped:
-            t0 = limit if t0 > limit else (-limit if t0 < -limit else t0)
-            t1 = limit if t1 > limit else (-limit if t1 < -limit else t1)
-        b0 = a0 + kp0 * s0 + t0
-        b1 = a1 + kp1 * s1 + t1
-        f_s, m_s = switching(s0, s1)
-        return (
-            s0,
-            s1,
-            m00 * b0 + m01 * b1 + c00 * v0 + c01 * v1 + f_s,
-            m10 * b0 + m11 * b1 + c10 * v0 + c11 * v1 + m_s,
-        )
-
-    return law
-
-
-def _make_switching(M0, gains):
-    """Scalar τ̄_s(s0, s1): eq. (21)/(30) or the smoothed eq. (41)."""
-    rho0, rho1 = (float(x) for x in gains.rho)
-    if gains.switching == "sign":
-
-        def switching(s0, s1):
-            return (
-                rho0 if s0 > 0.0 else (-rho0 if s0 < 0.0 else 0.0),
-                rho1 if s1 > 0.0 else (-rho1 if s1 < 0.0 else 0.0),
-            )
-
-        return switching
-
-    M0_inv = np.linalg.inv(M0)
-    i00, i01, i10, i11 = (float(x) for x in M0_inv.ravel())
-    inv_norm = float(np.linalg.norm(M0_inv, 2))
-    eta = float(gains.eta)
-    sqrt = math.sqrt
-
-    def switching(s0, s1):
-        # u = M̄0⁻ᵀ s; (41): ρ0 u ‖s‖ ‖M̄0⁻¹‖ / max(‖u‖, η)².
-        u0 = i00 * s0 + i10 * s1
-        u1 = i01 * s0 + i11 * s1
-        u_squared = u0 * u0 + u1 * u1
-        if u_squared < eta * eta:
-            u_squared = eta * eta
-        gain = sqrt(s0 * s0 + s1 * s1) * inv_norm / u_squared
-        return rho0 * u0 * gain, rho1 * u1 * gain
-
-    return switching
-
-
 # ---------------------------------------------------------------------------
 # Helpers
 # ---------------------------------------------------------------------------
+
+
+def _nested(matrix):
+    """A 2x2 array as row-major nested tuples of floats."""
+    return tuple(tuple(float(x) for x in row) for row in matrix)
 
 
 def _is_int(value):

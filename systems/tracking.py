@@ -17,7 +17,7 @@ import numpy as np
 from pydrake.systems.framework import Diagram, DiagramBuilder
 
 from drake_wmr.systems.actuation import TorqueLimitConfig, WheelTorqueMap
-from drake_wmr.systems.bel import BelConfig, BelTsmcController, BelTsmcGains
+from drake_wmr.systems.bel_tsmc import BelConfig, BelTsmcController, BelTsmcGains
 from drake_wmr.systems.kinematics import KinematicGains, KinematicLaw
 from drake_wmr.systems.sliding_mode import (
     SlidingModeController,
@@ -50,9 +50,8 @@ BEL_PORTS = ("mo", "ec", "G_A", "G_OC")
 class ControllerConfig:
     """Which controller, with all its gains; defaults are the paper's section 5.
 
-    ``control_period`` is the one sample period of the digital controller: it
-    replaces the ``control_period`` of ``smc``, ``tsmc``, ``bel_tsmc`` and
-    ``bel`` when the controller is built, so the parts can never disagree.
+    ``control_period`` is the one sample period of the digital controller:
+    every part is built with it, so the parts can never disagree.
     """
 
     # Controller: smc, tsmc or bel_tsmc.
@@ -115,7 +114,7 @@ class TrackingController(Diagram):
         config.validate()
         self.config = config
         self.kind = config.kind
-        h = config.control_period
+        period = config.control_period
         builder = DiagramBuilder()
         law = builder.AddNamedSystem("kinematic_law", KinematicLaw(config.kinematic))
         limit = config.torque_limit
@@ -123,15 +122,15 @@ class TrackingController(Diagram):
             "torque_map", WheelTorqueMap(np.asarray(B), limit.limit, limit.mode)
         )
         if config.kind == "smc":
-            gains = dataclasses.replace(config.smc, control_period=h)
-            controller = SlidingModeController(M0, gains)
+            controller = SlidingModeController(M0, config.smc, control_period=period)
         elif config.kind == "tsmc":
-            gains = dataclasses.replace(config.tsmc, control_period=h)
-            controller = TerminalSlidingModeController(M0, gains)
+            controller = TerminalSlidingModeController(
+                M0, config.tsmc, control_period=period
+            )
         else:
-            gains = dataclasses.replace(config.bel_tsmc, control_period=h)
-            bel = dataclasses.replace(config.bel, control_period=h)
-            controller = BelTsmcController(M0, gains, bel)
+            controller = BelTsmcController(
+                M0, config.bel_tsmc, config.bel, control_period=period
+            )
         controller = builder.AddNamedSystem("controller", controller)
 
         builder.Connect(law.GetOutputPort("V_d"), controller.GetInputPort("V_d"))

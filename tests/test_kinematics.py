@@ -62,19 +62,10 @@ def test_heading_error_is_wrapped_to_minus_pi_exclusive_pi_inclusive(
     theta_r, theta, expected
 ):
     e3 = pose_error([0.0, 0.0, theta_r], [0.0, 0.0, theta])[2]
+    assert isinstance(e3, float)
     assert e3 == pytest.approx(expected, abs=1e-9)
     assert -math.pi < e3 <= math.pi
     assert wrap_angle(theta_r - theta) == pytest.approx(expected, abs=1e-9)
-
-
-def test_pose_error_takes_a_batch_of_poses():
-    rng = np.random.default_rng(3)
-    q_r = rng.uniform(-5, 5, size=(7, 3))
-    q = rng.uniform(-5, 5, size=(7, 3))
-    batch = pose_error(q_r, q)
-    assert batch.shape == (7, 3)
-    for row, (a, b) in zip(batch, zip(q_r, q, strict=True), strict=True):
-        np.testing.assert_allclose(row, pose_error(a, b))
 
 
 @pytest.mark.parametrize(
@@ -151,7 +142,7 @@ REFERENCES = {
 def V_d_along(reference, t, **robot):
     q_r, V_r, _ = reference.evaluate(t)
     q, _ = robot_on_a_spiral(t, **robot)
-    return kinematic_law(pose_error(q_r, q), V_r, GAINS)
+    return np.array(kinematic_law(pose_error(q_r, q), V_r, GAINS))
 
 
 def test_spiral_robot_is_a_unicycle():
@@ -213,7 +204,9 @@ def test_pose_error_rate_matches_a_finite_difference():
     q, V = robot_on_a_spiral(t)
 
     def error(time):
-        return pose_error(reference.evaluate(time)[0], robot_on_a_spiral(time)[0])
+        return np.array(
+            pose_error(reference.evaluate(time)[0], robot_on_a_spiral(time)[0])
+        )
 
     numeric = (error(t + h) - error(t - h)) / (2 * h)
     np.testing.assert_allclose(
@@ -302,34 +295,6 @@ def test_kinematic_law_system_hand_values():
     )
     np.testing.assert_allclose(
         system.get_V_d_dot_output_port().Eval(context), [-3.0, 4.0], atol=1e-12
-    )
-
-
-@pytest.mark.parametrize("seed", range(5))
-def test_kinematic_law_system_agrees_with_the_pure_functions(seed):
-    rng = np.random.default_rng(seed)
-    q_r = rng.uniform(-10, 10, 3)
-    q = rng.uniform(-10, 10, 3)
-    V_r, V_r_dot, V = (rng.uniform(-3, 3, 2) for _ in range(3))
-    gains = KinematicGains(*rng.uniform(0.5, 10.0, 3))
-    system = KinematicLaw(gains)
-    context = system.CreateDefaultContext()
-    fix_inputs(system, context, q_r, V_r, V_r_dot, q, V)
-    e_q = pose_error(q_r, q)
-    np.testing.assert_allclose(
-        system.get_pose_error_output_port().Eval(context), e_q, rtol=1e-12, atol=1e-12
-    )
-    np.testing.assert_allclose(
-        system.get_V_d_output_port().Eval(context),
-        kinematic_law(e_q, V_r, gains),
-        rtol=1e-12,
-        atol=1e-12,
-    )
-    np.testing.assert_allclose(
-        system.get_V_d_dot_output_port().Eval(context),
-        kinematic_law_derivative(e_q, V_r, V_r_dot, V, gains),
-        rtol=1e-12,
-        atol=1e-12,
     )
 
 

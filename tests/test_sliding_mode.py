@@ -19,8 +19,10 @@ from drake_wmr.systems.sliding_mode import (
     TerminalSlidingModeController,
     TsmcGains,
     linear_surface,
+    nominal_model,
     nonsingular_equivalent_control,
     nonsingular_surface,
+    nonsingular_term,
     odd_power,
     sign_switching,
     sliding_mode_control,
@@ -28,12 +30,14 @@ from drake_wmr.systems.sliding_mode import (
     terminal_convergence_time,
     terminal_equivalent_control,
     terminal_singular_term,
+    terminal_sliding_mode_control,
     terminal_surface,
 )
 from drake_wmr.systems.validation import ConfigError, validate_tree
 
 M0_PAPER = np.diag([10.0, 5.0])  # m = 10 kg, I = 5 kg m^2
 M0_COUPLED = np.array([[10.0, 1.5], [1.5, 5.0]])
+RHO0 = (50.0, 50.0)
 
 
 # ---------------------------------------------------------------------------
@@ -59,11 +63,11 @@ def test_odd_power_hand_values(x, alpha, beta, expected):
 
 
 def test_odd_power_is_odd_and_inverted_by_reciprocal_power():
-    x = np.array([-7.5, -1.0, -0.3, -1e-6, 1e-6, 0.3, 1.0, 7.5])
-    y = odd_power(x, 3, 5)
-    np.testing.assert_allclose(odd_power(-x, 3, 5), -y, rtol=1e-15)
-    np.testing.assert_allclose(odd_power(y, 5, 3), x, rtol=1e-12)
-    assert np.all(np.sign(y) == np.sign(x))
+    for x in (-7.5, -1.0, -0.3, -1e-6, 1e-6, 0.3, 1.0, 7.5):
+        y = odd_power(x, 3, 5)
+        assert odd_power(-x, 3, 5) == -y
+        assert odd_power(y, 5, 3) == pytest.approx(x, rel=1e-12)
+        assert math.copysign(1.0, y) == math.copysign(1.0, x)
 
 
 def test_linear_surface_hand_values():
@@ -95,8 +99,15 @@ def test_terminal_surface_hand_values():
     ],
 )
 def test_singular_term_bounded_hand_values(e, e_dot, epsilon, limit, expected):
-    term = terminal_singular_term(e, e_dot, 5.0, 3, 5, epsilon, limit)
-    assert term == pytest.approx(expected, rel=1e-12)
+    # The same case in both channels, and each channel on its own.
+    term = terminal_singular_term(
+        (e, e), (e_dot, e_dot), (5.0, 5.0), 3, 5, epsilon, limit
+    )
+    assert term == pytest.approx((expected, expected), rel=1e-12)
+    term = terminal_singular_term(
+        (e, 0.0), (e_dot, 0.0), (5.0, 1.0), 3, 5, epsilon, limit
+    )
+    assert term == pytest.approx((expected, 0.0), rel=1e-12)
 
 
 @pytest.mark.parametrize(
@@ -110,19 +121,33 @@ def test_singular_term_bounded_hand_values(e, e_dot, epsilon, limit, expected):
 def test_terminal_equivalent_control_hand_values(C0, expected):
     # s = [41, -38], singular term [0.75, 1.5],
     # acceleration = V̇_d + 4 s + term = [165.25, -151.5], times diag(10, 5).
+    e, e_dot = [32.0, -32.0], [1.0, 2.0]
+    s = terminal_surface(e, e_dot, [5.0, 5.0], 3, 5)
+    np.testing.assert_allclose(s, [41.0, -38.0], rtol=1e-12)
     tau0 = terminal_equivalent_control(
-        e=[32.0, -32.0],
-        e_dot=[1.0, 2.0],
+        s=s,
+        e=e,
+        e_dot=e_dot,
         V_d_dot=[0.5, -1.0],
         V=[3.0, 4.0],
-        M0=M0_PAPER,
-        l=[5.0, 5.0],
-        K_p=[4.0, 4.0],
-        alpha=3,
-        beta=5,
-        C0=C0,
+        model=nominal_model(M0_PAPER, C0),
+        gains=TsmcGains(),  # l = 5, K_p = 4, alpha = 3, beta = 5
     )
     np.testing.assert_allclose(tau0, expected, rtol=1e-12)
+
+
+def test_terminal_sliding_mode_control_hand_values():
+    # The case above with the sign switching term: + 60 sgn([41, -38]).
+    s, tau = terminal_sliding_mode_control(
+        [32.0, -32.0],
+        [1.0, 2.0],
+        [0.5, -1.0],
+        [3.0, 4.0],
+        nominal_model(M0_PAPER),
+        TsmcGains(),
+    )
+    np.testing.assert_allclose(s, [41.0, -38.0], rtol=1e-12)
+    np.testing.assert_allclose(tau, [1712.5, -817.5], rtol=1e-12)
 
 
 def test_sign_switching_hand_values():
@@ -135,7 +160,7 @@ def test_sign_switching_hand_values():
 def test_smoothed_switching_hand_value_above_eta_diagonal():
     # u = M0^-T s = [0.1, 0.2], |u|^2 = 0.05 (|u| > eta), |s| = sqrt(2),
     # |M0^-1| = 0.2: tau_s = 50 u sqrt(2) 0.2 / 0.05 = [20 sqrt 2, 40 sqrt 2].
-    tau_s = smoothed_switching([1.0, 1.0], M0_PAPER, 50.0, 0.01)
+    tau_s = smoothed_switching([1.0, 1.0], nominal_model(M0_PAPER), RHO0, 0.01)
     np.testing.assert_allclose(tau_s, [20 * math.sqrt(2), 40 * math.sqrt(2)])
 
 
@@ -143,13 +168,15 @@ def test_smoothed_switching_hand_value_above_eta_coupled():
     # M0 = [[2, 1], [1, 2]]: eigenvalues 1 and 3, so |M0^-1| = 1, and
     # M0^-1 = [[2, -1], [-1, 2]] / 3. s = [3, 0]: u = [2, -1], |u|^2 = 5,
     # tau_s = u * 3 * 1 / 5 = [1.2, -0.6].
-    tau_s = smoothed_switching([3.0, 0.0], [[2.0, 1.0], [1.0, 2.0]], 1.0, 0.01)
+    model = nominal_model([[2.0, 1.0], [1.0, 2.0]])
+    assert model.M0_inverse_norm == pytest.approx(1.0, rel=1e-12)
+    tau_s = smoothed_switching([3.0, 0.0], model, (1.0, 1.0), 0.01)
     np.testing.assert_allclose(tau_s, [1.2, -0.6], rtol=1e-12)
 
 
 def test_smoothed_switching_hand_value_below_eta():
     # s = [1e-3, 0]: u = [1e-4, 0] < eta, tau_s = 50 u 1e-3 0.2 / 0.01^2.
-    tau_s = smoothed_switching([1e-3, 0.0], M0_PAPER, 50.0, 0.01)
+    tau_s = smoothed_switching([1e-3, 0.0], nominal_model(M0_PAPER), RHO0, 0.01)
     np.testing.assert_allclose(tau_s, [0.01, 0.0], rtol=1e-12)
 
 
@@ -157,69 +184,69 @@ def test_smoothed_switching_hand_value_below_eta():
 @pytest.mark.parametrize("direction", [(1.0, 0.0), (0.6, -0.8), (-1.0, 2.0)])
 def test_smoothed_switching_continuous_across_eta(M0, direction):
     eta = 0.01
+    model = nominal_model(M0)
     d = np.asarray(direction)
     u_of_d = np.linalg.norm(np.linalg.solve(M0.T, d))
     at_eta = d * eta / u_of_d  # ||M0^-T s|| = eta exactly
-    below = smoothed_switching(at_eta * (1 - 1e-9), M0, 50.0, eta)
-    above = smoothed_switching(at_eta * (1 + 1e-9), M0, 50.0, eta)
-    size = np.linalg.norm(above)
-    assert size > 1e-3
-    np.testing.assert_allclose(below, above, rtol=1e-7, atol=0)
+
+    def term(scale):
+        return np.asarray(smoothed_switching(at_eta * scale, model, RHO0, eta))
+
+    above = term(1 + 1e-9)
+    assert np.linalg.norm(above) > 1e-3
+    np.testing.assert_allclose(term(1 - 1e-9), above, rtol=1e-7, atol=0)
     # Outside, the term is homogeneous of degree 0 in s; inside, of degree 2.
-    np.testing.assert_allclose(
-        smoothed_switching(at_eta * 1.1, M0, 50.0, eta), above, rtol=1e-7
-    )
-    np.testing.assert_allclose(
-        smoothed_switching(at_eta * 0.9, M0, 50.0, eta), 0.81 * above, rtol=1e-7
-    )
+    np.testing.assert_allclose(term(1.1), above, rtol=1e-7)
+    np.testing.assert_allclose(term(0.9), 0.81 * above, rtol=1e-7)
 
 
 def test_sliding_mode_control_hand_values():
     # s = [5.5, -9.5]; M0 (V̇_d + l ė) = diag(10, 5) [3.5, 3.5] = [35, 17.5];
     # plus 60 sgn(s).
-    tau = sliding_mode_control(
+    s, tau = sliding_mode_control(
         e=[1.0, -2.0],
         e_dot=[0.5, 0.5],
         V_d_dot=[1.0, 1.0],
         V=[0.0, 0.0],
-        M0=M0_PAPER,
-        l=[5.0, 5.0],
-        K_r=[60.0, 60.0],
+        model=nominal_model(M0_PAPER),
+        gains=SmcGains(),  # l = 5, K_r = 60
     )
+    np.testing.assert_allclose(s, [5.5, -9.5])
     np.testing.assert_allclose(tau, [95.0, -42.5])
 
 
 def test_nonsingular_surface_hand_values():
     # l = 1: s = e + ė^(5/3): 1 + 8^(5/3) = 33.
-    assert nonsingular_surface(1.0, 8.0, 1.0, 3, 5) == pytest.approx(33.0)
+    s = nonsingular_surface([1.0, -1.0], [8.0, -8.0], [1.0, 1.0], 3, 5)
+    assert s == pytest.approx((33.0, -33.0))
     # On the terminal surface (ė = -l e^(3/5) = -40 for e = 32, l = 5) the
     # nonsingular surface is zero too: same sliding dynamics.
-    assert terminal_surface(32.0, -40.0, 5.0, 3, 5) == pytest.approx(0.0, abs=1e-12)
-    assert nonsingular_surface(32.0, -40.0, 5.0, 3, 5) == pytest.approx(0.0, abs=1e-12)
+    on_surface = ([32.0, -32.0], [-40.0, 40.0], [5.0, 5.0], 3, 5)
+    assert terminal_surface(*on_surface) == pytest.approx((0.0, 0.0), abs=1e-12)
+    assert nonsingular_surface(*on_surface) == pytest.approx((0.0, 0.0), abs=1e-12)
 
 
 def test_nonsingular_equivalent_control_hand_values():
     # l = 1 (gamma = 1): term = (3/5) 8^(1/3) = 1.2; s = 33;
     # acceleration = 4 * 33 + 1.2 = 133.2, times diag(10, 5).
+    gains = TsmcGains(l=[1.0, 1.0], surface="nonsingular")
+    assert nonsingular_term([8.0, -8.0], gains.l, 3, 5) == pytest.approx((1.2, -1.2))
     tau0 = nonsingular_equivalent_control(
-        e=[1.0, 1.0],
+        s=[33.0, 33.0],
         e_dot=[8.0, 8.0],
         V_d_dot=[0.0, 0.0],
         V=[0.0, 0.0],
-        M0=M0_PAPER,
-        l=[1.0, 1.0],
-        K_p=[4.0, 4.0],
-        alpha=3,
-        beta=5,
+        model=nominal_model(M0_PAPER),
+        gains=gains,
     )
     np.testing.assert_allclose(tau0, [1332.0, 666.0], rtol=1e-12)
 
 
 def test_terminal_convergence_time_hand_values():
     # 5 / (5 * 2) * 32^(2/5) = 0.5 * 4
-    np.testing.assert_allclose(
-        terminal_convergence_time([32.0, -32.0], 5.0, 3, 5), [2.0, 2.0]
-    )
+    assert terminal_convergence_time(32.0, 5.0, 3, 5) == pytest.approx(2.0)
+    assert terminal_convergence_time(-32.0, 5.0, 3, 5) == pytest.approx(2.0)
+    assert terminal_convergence_time(0.0, 5.0, 3, 5) == 0.0
 
 
 # ---------------------------------------------------------------------------
@@ -349,29 +376,10 @@ def _state(discrete_values):
 
 
 def _expected_tsmc(gains, e, e_dot, M0, C0, V=V_MEAS, V_d_dot=V_D_DOT):
-    """s and τ̄ from the pure laws, evaluated separately."""
-    args = dict(e=e, e_dot=e_dot, V_d_dot=V_d_dot, V=V, M0=M0, l=gains.l)
-    if gains.surface == "terminal":
-        s = terminal_surface(e, e_dot, gains.l, gains.alpha, gains.beta)
-        tau0 = terminal_equivalent_control(
-            **args,
-            K_p=gains.K_p,
-            alpha=gains.alpha,
-            beta=gains.beta,
-            C0=C0,
-            epsilon=gains.singularity_epsilon,
-            limit=gains.singular_term_limit,
-        )
-    else:
-        s = nonsingular_surface(e, e_dot, gains.l, gains.alpha, gains.beta)
-        tau0 = nonsingular_equivalent_control(
-            **args, K_p=gains.K_p, alpha=gains.alpha, beta=gains.beta, C0=C0
-        )
-    if gains.switching == "sign":
-        tau_s = sign_switching(s, gains.rho)
-    else:
-        tau_s = smoothed_switching(s, M0, gains.rho, gains.eta)
-    return s, tau0 + tau_s
+    """s and τ̄ of the law for the sampled e, ė (the system's wiring is tested)."""
+    return terminal_sliding_mode_control(
+        e, e_dot, V_d_dot, V, nominal_model(M0, C0), gains
+    )
 
 
 TSMC_CASES = [
@@ -406,7 +414,7 @@ TSMC_CASES = [
 
 
 @pytest.mark.parametrize("gains, M0, C0", TSMC_CASES)
-def test_tsmc_first_update_matches_the_laws(gains, M0, C0):
+def test_tsmc_first_update_feeds_the_law(gains, M0, C0):
     system = TerminalSlidingModeController(M0, gains, C0=C0)
     context = _fixed_context(system)
     e, e_dot, s, tau_bar = _state(system.EvalUniquePeriodicDiscreteUpdate(context))
@@ -446,7 +454,7 @@ def test_tsmc_second_update_integrates_by_forward_euler(gains, M0, C0):
         ),
     ],
 )
-def test_smc_first_update_matches_the_law(gains, C0):
+def test_smc_first_update_feeds_the_law(gains, C0):
     system = SlidingModeController(M0_COUPLED, gains, C0=C0)
     context = _fixed_context(system)
     e, e_dot, s, tau_bar = _state(system.EvalUniquePeriodicDiscreteUpdate(context))
@@ -454,10 +462,15 @@ def test_smc_first_update_matches_the_law(gains, C0):
     e_dot_expected = V_D - V_MEAS
     np.testing.assert_allclose(e, e_expected)
     np.testing.assert_allclose(e_dot, e_dot_expected)
-    np.testing.assert_allclose(s, linear_surface(e_expected, e_dot_expected, gains.l))
-    tau_expected = sliding_mode_control(
-        e_expected, e_dot_expected, V_D_DOT, V_MEAS, M0_COUPLED, gains.l, gains.K_r, C0
+    s_expected, tau_expected = sliding_mode_control(
+        e_expected,
+        e_dot_expected,
+        V_D_DOT,
+        V_MEAS,
+        nominal_model(M0_COUPLED, C0),
+        gains,
     )
+    np.testing.assert_allclose(s, s_expected, rtol=1e-12)
     np.testing.assert_allclose(tau_bar, tau_expected, rtol=1e-12)
 
 
@@ -662,7 +675,6 @@ def test_closed_loop_reaches_then_converges_in_t_reach_plus_t_s():
         (dict(K_p=[4.0, 0.0]), "K_p must contain only positive gains"),
         (dict(rho=[-60.0, 60.0]), "rho must contain only positive gains"),
         (dict(rho=[60.0]), "rho must have 2 entries"),
-        (dict(control_period=0.0), "control_period must be positive"),
         (dict(switching="tanh"), "switching must be one of sign, smoothed"),
         (dict(surface="fast"), "surface must be one of terminal, nonsingular"),
         (dict(eta=0.0), "eta must be positive"),
@@ -683,13 +695,33 @@ def test_bad_tsmc_gains_raise_clear_errors(kwargs, message):
     [
         (dict(l=[0.0, 5.0]), "l must contain only positive gains"),
         (dict(K_r=[60.0, -1.0]), "K_r must contain only positive gains"),
-        (dict(control_period=0.0), "control_period must be positive"),
-        (dict(control_period=-1e-3), "control_period must be positive"),
     ],
 )
 def test_bad_smc_gains_raise_clear_errors(kwargs, message):
     with pytest.raises(ConfigError, match=message):
         SmcGains(**kwargs)
+
+
+@pytest.mark.parametrize("period", [0.0, -1e-3])
+def test_bad_control_period_raises(period):
+    with pytest.raises(ConfigError, match="control_period must be positive"):
+        SlidingModeController(M0_PAPER, SmcGains(), control_period=period)
+    with pytest.raises(ConfigError, match="control_period must be positive"):
+        TerminalSlidingModeController(M0_PAPER, TsmcGains(), control_period=period)
+
+
+def test_control_period_sets_the_sample_period():
+    for system in (
+        SlidingModeController(M0_PAPER, SmcGains(), control_period=2e-3),
+        TerminalSlidingModeController(M0_PAPER, TsmcGains(), control_period=2e-3),
+    ):
+        assert system.control_period() == 2e-3
+        attribute = system.GetUniquePeriodicDiscreteUpdateAttribute()
+        assert attribute.period_sec() == 2e-3
+        assert attribute.offset_sec() == 0.0
+    assert TerminalSlidingModeController(M0_PAPER, TsmcGains()).control_period() == 1e-3
+    assert not hasattr(TsmcGains(), "control_period")
+    assert not hasattr(SmcGains(), "control_period")
 
 
 def test_yaml_loaded_gains_are_validated_by_the_tree_walk():
@@ -735,6 +767,6 @@ def test_defaults_are_the_papers_section_5_values():
     assert (tsmc.l, tsmc.K_p, tsmc.rho) == ([5.0, 5.0], [4.0, 4.0], [60.0, 60.0])
     assert (tsmc.alpha, tsmc.beta, tsmc.eta) == (3, 5, 0.01)
     assert (tsmc.switching, tsmc.surface) == ("sign", "terminal")
-    assert tsmc.control_period == 1e-3 and not tsmc.anti_windup
+    assert not tsmc.anti_windup
     smc = SmcGains()
     assert (smc.l, smc.K_r) == ([5.0, 5.0], [60.0, 60.0])

@@ -1,0 +1,602 @@
+"""BEL-TSMC (eq. 28-33): the TSMC law plus a brain emotional learner's compensation.
+
+:class:`BelTsmcController` is the terminal sliding mode law of
+:mod:`drake_wmr.systems.sliding_mode` with the switching gain rho0, plus the
+compensation ``tau_p = MO`` (31) of a 2 x 2 learner
+(:class:`~drake_wmr.systems.bel.BrainEmotionalLearner`, eq. 1-5) fed with
+
+    SI = [mu1 e, mu2 e_dot]          (32), per channel
+    EC = tau_bar - M0 Zddot          (33)
+
+where ``Zddot = V_dot`` is the backward difference of the measured V over one
+sample and ``tau_bar`` is the generalized force applied over that sample
+(:class:`BelSignals`; the event ordering is in :class:`BelTsmcController`).
+:func:`sensory_input` and :func:`emotional_cue` are the laws (32) and (33),
+pure functions on floats that :class:`BelSignals` calls at every sample.
+
+What the learner learns in closed loop (measured in ``tests/test_bel_tsmc.py``).
+With SI proportional to e and e_dot, ``MO = sum_j (G_A - G_OC)_ij SI_ij``
+vanishes with the errors. Against a constant f (a double integrator with the
+exact M0) EC equals f to 1e-12 at every sample, yet the TSMC's integrated
+error e settles where the e-terms of (29) carry f (integral action), SI
+shrinks to about 2e-5 and MO stays below 4 % of f during the transient and
+near 1e-6 after it: the learner does not learn a persistent f, the TSMC
+rejects it on its own. Learning f needs sensory inputs that do not vanish on
+the sliding surface (DESIGN.md, "Where this is going").
+"""
+
+import dataclasses
+from dataclasses import field
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, Diagram, DiagramBuilder, LeafSystem
+
+from drake_wmr.systems.bel import BrainEmotionalLearner
+from drake_wmr.systems.sliding_mode import TerminalSlidingModeController, TsmcGains
+from drake_wmr.systems.validation import (
+    require,
+    require_in_open_interval,
+    require_positive,
+)
+
+__all__ = [
+    "BelConfig",
+    "BelSignals",
+    "BelTsmcController",
+    "BelTsmcGains",
+    "emotional_cue",
+    "sensory_input",
+]
+
+
+# ----------------------------------------------------------------------------
+# The laws (pure functions on floats)
+# ----------------------------------------------------------------------------
+
+
+def sensory_input(e, e_dot, mu1: float, mu2: float) -> list[list[float]]:
+    """Sensory input of eq. (32), channel-major: ``[mu1 e_i, mu2 e_dot_i]`` per i.
+
+    Args:
+        e: integrated velocity error, ``n_channels`` floats [m, rad].
+        e_dot: its rate ``V_d - V``, ``n_channels`` floats [m/s, rad/s].
+        mu1: weight of e in (32), in (0, 1).
+        mu2: weight of e_dot in (32), in (0, 1).
+
+    Returns:
+        ``SI``, ``n_channels`` rows ``[mu1 e_i, mu2 e_dot_i]``; flattened
+        (channel-major) it is the learner's ``si`` input.
+    """
+    return [[mu1 * x, mu2 * x_dot] for x, x_dot in zip(e, e_dot, strict=True)]
+
+
+def emotional_cue(tau_bar, M0, V_dot) -> tuple[float, float]:
+    """Emotional cue of eq. (33): ``EC = tau_bar - M0 Zddot`` with ``Zddot = V_dot``.
+
+    With the model (26) ``M0 Zddot + f = tau_bar``, EC is the lumped
+    uncertainty f seen through the measured acceleration.
+
+    Args:
+        tau_bar: applied generalized force ``[F, M]``, two floats [N, N m].
+        M0: nominal inertia, 2 x 2 rows of floats [kg, kg m^2].
+        V_dot: acceleration ``[v_dot, w_dot]``, two floats [m/s^2, rad/s^2].
+
+    Returns:
+        ``EC``, a pair [N, N m].
+    """
+    (m00, m01), (m10, m11) = M0
+    v_dot, w_dot = V_dot
+    return (
+        tau_bar[0] - (m00 * v_dot + m01 * w_dot),
+        tau_bar[1] - (m10 * v_dot + m11 * w_dot),
+    )
+
+
+# ----------------------------------------------------------------------------
+# Configuration
+# ----------------------------------------------------------------------------
+
+
+@dataclasses.dataclass
+class BelConfig:
+    """The BEL part of BEL-TSMC (eq. 1-5, 31-33); defaults are the paper's section 5.
+
+    The learning rates are per-sample (``paper/NOTES.md`` item 6): Gamma and
+    Upsilon go with the controller's ``control_period`` (an argument of
+    :class:`BelTsmcController`, ``ControllerConfig.control_period`` in a
+    TrackingController). Changing the period without retuning the rates
+    changes the learning speed per second.
+    """
+
+    # Weight of the integrated velocity error e in SI, eq. (32); in (0, 1).
+    mu1: float = 0.3
+    # Weight of the velocity error e_dot = V_d - V in SI, eq. (32); in (0, 1).
+    mu2: float = 0.4
+    # Amygdala learning rate Gamma, eq. (3), per sample; in (0, 1).
+    gamma: float = 0.15
+    # Orbitofrontal learning rate Upsilon, eq. (5), per sample; in (0, 1).
+    upsilon: float = 0.03
+    # Divide the increments by 1 + |SI_i|^2 (normalized LMS step; not in the paper).
+    normalized_step: bool = False
+    # Clip every weight to [-weight_bound, weight_bound], or None (not in the paper).
+    weight_bound: float | None = None
+    # Samples between the held force and the velocity change it causes, for EC
+    # (33): 0 for a continuous plant (the ideal model), 1 for a discrete plant
+    # stepping at the controller's instants (see BelSignals).
+    ec_force_delay: int = 0
+
+    def __post_init__(self):
+        self.validate()
+
+    def validate(self):
+        require_in_open_interval("mu1", self.mu1, 0.0, 1.0)
+        require_in_open_interval("mu2", self.mu2, 0.0, 1.0)
+        require_in_open_interval("gamma", self.gamma, 0.0, 1.0)
+        require_in_open_interval("upsilon", self.upsilon, 0.0, 1.0)
+        require(
+            isinstance(self.normalized_step, bool),
+            "normalized_step",
+            self.normalized_step,
+            "be true or false",
+        )
+        if self.weight_bound is not None:
+            require_positive("weight_bound", self.weight_bound)
+        require(
+            self.ec_force_delay in (0, 1) and not isinstance(self.ec_force_delay, bool),
+            "ec_force_delay",
+            self.ec_force_delay,
+            "be 0 or 1",
+        )
+
+
+# ----------------------------------------------------------------------------
+# SI and EC of BEL-TSMC
+# ----------------------------------------------------------------------------
+
+
+class BelSignals(LeafSystem):
+    """Sensory input (32) and emotional cue (33) of BEL-TSMC, two channels [v, w].
+
+    Input ports:
+        e (2): integrated velocity error ``[e_v, e_w]`` [m, rad] (TSMC output).
+        e_dot (2): velocity error ``V_d - V`` [m/s, rad/s] (TSMC output).
+        V (2): measured velocity ``[v, w]`` [m/s, rad/s].
+        tau_applied (2, optional to connect): the generalized force ``[F, M]``
+            [N, N m] the robot receives, e.g. ``WheelTorqueMap``'s
+            ``applied_tau_bar`` (which accounts for saturation). When it is
+            not connected, ``tau_bar`` is used.
+        tau_bar (2): the controller's own held command [N, N m], the fallback.
+
+    Output ports:
+        si (4): ``SI = [mu1 e_v, mu2 e_dot_v, mu1 e_w, mu2 e_dot_w]`` (32),
+            channel-major; depends on ``e`` and ``e_dot`` only.
+        ec (2): ``EC = tau - M0 V_dot`` (33) [N, N m], with V_dot the backward
+            difference ``(V_k - V_{k-1}) / h`` of the sampled velocity and tau
+            the force that produced that change (see Timing).
+
+    State:
+        One discrete group ``[v_prev, w_prev, F_prev, M_prev, has_previous]``:
+        V and the applied force sampled at the last sample instant, and 1 once
+        there is one. A periodic update at ``period`` (first at t = 0) stores
+        them. Before the first sample V_dot is taken as zero.
+
+    Timing. Everything is read at a sample instant t_k before the updates of
+    t_k (which is when the learner reads ``ec``). The controller's force
+    computed at t_{k-1} is held over (t_{k-1}, t_k], so at t_k the applied
+    force input still shows it. Which force moved V from V_{k-1} to V_k depends
+    on the plant (``force_delay``):
+
+    - ``force_delay = 0``: a continuous plant (the ideal reduced model) applies
+      the held force over (t_{k-1}, t_k]: EC uses the force read now.
+    - ``force_delay = 1``: a discrete plant stepping at the same instants (the
+      MultibodyPlant with ``time_step = period``) reads the held force at
+      t_{k-1} and uses it for its step to t_k, so V_k - V_{k-1} was produced by
+      the force read one sample earlier: EC uses the stored ``F_prev, M_prev``.
+
+    Paired this way, EC is the mean of the lumped uncertainty f of (26) over
+    the last sample: an estimate of f delayed by about half a sample, and as
+    noisy as the difference of V is. Between sample instants ``ec`` follows
+    V(t) and is not meaningful.
+
+    Args:
+        M0: nominal inertia M0, 2 x 2 [kg, kg m^2].
+        mu1: SI weight of e in (32), in (0, 1).
+        mu2: SI weight of e_dot in (32), in (0, 1).
+        period: sample period h [s].
+        force_delay: 0 or 1, see Timing.
+    """
+
+    def __init__(self, M0, mu1: float, mu2: float, period: float, force_delay=0):
+        super().__init__()
+        M0 = np.asarray(M0, dtype=float)
+        require(
+            M0.shape == (2, 2) and bool(np.all(np.isfinite(M0))),
+            "M0",
+            M0.tolist(),
+            "be a finite 2 x 2 matrix",
+        )
+        require_in_open_interval("mu1", mu1, 0.0, 1.0)
+        require_in_open_interval("mu2", mu2, 0.0, 1.0)
+        require_positive("period", period)
+        require(force_delay in (0, 1), "force_delay", force_delay, "be 0 or 1")
+        self._M0 = tuple(tuple(float(x) for x in row) for row in M0)
+        self._mu1 = float(mu1)
+        self._mu2 = float(mu2)
+        self._period = float(period)
+        self._force_delay = int(force_delay)
+
+        self._e = self.DeclareVectorInputPort(name="e", size=2)
+        self._e_dot = self.DeclareVectorInputPort(name="e_dot", size=2)
+        self._V = self.DeclareVectorInputPort(name="V", size=2)
+        self._tau_applied = self.DeclareVectorInputPort(name="tau_applied", size=2)
+        self._tau_bar = self.DeclareVectorInputPort(name="tau_bar", size=2)
+        self._previous = self.DeclareDiscreteState(BasicVector(np.zeros(5)))
+        self._si = self.DeclareVectorOutputPort(
+            name="si",
+            size=4,
+            calc=_make_sensory_input(self._e, self._e_dot, self._mu1, self._mu2),
+            prerequisites_of_calc={
+                self.input_port_ticket(self._e.get_index()),
+                self.input_port_ticket(self._e_dot.get_index()),
+            },
+        )
+        ec_prerequisites = {
+            self.input_port_ticket(self._V.get_index()),
+            self.discrete_state_ticket(self._previous),
+        }
+        if self._force_delay == 0:
+            ec_prerequisites |= {
+                self.input_port_ticket(self._tau_applied.get_index()),
+                self.input_port_ticket(self._tau_bar.get_index()),
+            }
+        self._ec = self.DeclareVectorOutputPort(
+            name="ec",
+            size=2,
+            calc=_make_emotional_cue(
+                self._V,
+                self._tau_applied,
+                self._tau_bar,
+                self._M0,
+                self._period,
+                self._force_delay,
+            ),
+            prerequisites_of_calc=ec_prerequisites,
+        )
+        self.DeclarePeriodicDiscreteUpdateEvent(
+            period_sec=self._period,
+            offset_sec=0.0,
+            update=_make_store_sample(
+                self._V, self._tau_applied, self._tau_bar, self._force_delay
+            ),
+        )
+
+    def get_e_input_port(self):
+        return self._e
+
+    def get_e_dot_input_port(self):
+        return self._e_dot
+
+    def get_V_input_port(self):
+        return self._V
+
+    def get_tau_applied_input_port(self):
+        return self._tau_applied
+
+    def get_tau_bar_input_port(self):
+        return self._tau_bar
+
+    def get_si_output_port(self):
+        return self._si
+
+    def get_ec_output_port(self):
+        return self._ec
+
+    @property
+    def force_delay(self) -> int:
+        return self._force_delay
+
+
+# ----------------------------------------------------------------------------
+# BEL-TSMC
+# ----------------------------------------------------------------------------
+
+
+@dataclasses.dataclass
+class BelTsmcGains(TsmcGains):
+    """The TSMC part of BEL-TSMC, eq. (28)-(30), (41); paper section 5.
+
+    The same fields as :class:`~drake_wmr.systems.sliding_mode.TsmcGains`
+    (surface l, K_p, alpha, beta as the TSMC: "the parameters of the
+    equivalent control input are chosen as the same as TSMC"), with two
+    defaults changed: the switching gain is rho0 = 50 (``rho``) and the
+    switching term is the smoothed eq. (41) with eta = 0.01 (the paper's
+    Remark 4.3). ``switching = "sign"`` gives eq. (30), ``rho0 sgn(s)``.
+    """
+
+    # Switching gain rho0 of eq. (30)/(41), per channel [v, w], N and N m.
+    rho: list[float] = field(default_factory=lambda: [50.0, 50.0])
+    # Switching term: "smoothed" (eq. 41, the paper's BEL-TSMC) or "sign" (eq. 30).
+    switching: str = "smoothed"
+
+
+class BelTsmcController(Diagram):
+    """BEL-TSMC, eq. (28)-(33): the TSMC law plus the learned compensation MO.
+
+    ``tau_bar = tau_0 + tau_s + tau_p`` (28) with tau_0 of eq. (29) (eq. 20;
+    C0 V is added only if ``C0`` is given), tau_s = rho0 sgn(s) (30) or the
+    smoothed eq. (41), and ``tau_p = MO`` (31) of a 2 x 2 brain emotional
+    learner with SI = [mu1 e, mu2 e_dot] (32) and EC = tau - M0 V_dot (33).
+
+    Parts (each named in the diagram):
+        ``tsmc``: :class:`TerminalSlidingModeController` with the ``mo`` input;
+        ``bel_signals``: :class:`BelSignals`, SI and EC;
+        ``learner``: :class:`BrainEmotionalLearner` (2 channels x 2 inputs),
+        its ``mo`` output wired to the TSMC's ``mo`` input.
+
+    Input ports:
+        V_d (2): desired velocity [v, w] [m/s, rad/s].
+        V_d_dot (2): its derivative [m/s^2, rad/s^2].
+        V (2): measured velocity [m/s, rad/s] (to the TSMC and to EC).
+        saturated (1, optional to connect): > 0.5 while the applied torque is
+            limited; read by the TSMC only with ``anti_windup``.
+        tau_applied (2, optional to connect): the generalized force the robot
+            receives [N, N m] (``WheelTorqueMap``'s ``applied_tau_bar``); EC
+            uses it. Left unconnected, EC uses this controller's own
+            ``tau_bar``, which is right only while nothing limits the torque.
+
+    Output ports:
+        tau_bar (2): [F, M] [N, N m], held; includes MO.
+        s, e, e_dot (2 each): the TSMC's sliding variable and errors, held.
+        mo (2): MO of the learner [N, N m], from the held e, e_dot and weights.
+        ec (2): EC [N, N m] (meaningful at the sample instants).
+        si (4): SI, channel-major.
+        G_A, G_OC (4 each): the learner's weights, channel-major.
+
+    Event ordering. All three parts update at the same instants t_k = k h
+    (h = ``control_period``, first at t = 0), and every update reads the
+    values before the updates of t_k. Writing ``e_k, e_dot_k, tau_k`` for what
+    the TSMC computes at t_k and ``G_k`` for the weights after the learning at
+    t_k:
+
+    - the TSMC at t_k adds ``MO(SI(e_{k-1}, e_dot_{k-1}), G_{k-1})``: the
+      compensation lags the errors by one sample and uses the weights before
+      this sample's learning;
+    - the learner at t_k pairs ``SI(e_{k-1}, e_dot_{k-1})`` with
+      ``EC_k = tau - M0 (V_k - V_{k-1}) / h``, the mean of f over
+      (t_{k-1}, t_k] (``BelSignals``, ``bel_config.ec_force_delay``), so it
+      learns from the errors at the start of the interval EC describes.
+
+    A logger publishing at the sample instants records these pre-update values
+    (what the updates of t_k read).
+
+    ``mo`` depends on no input of this diagram (only on the TSMC's and the
+    learner's state), so
+    the loop EC <- applied force <- tau_bar <- MO has no algebraic loop; ``ec``
+    has direct feedthrough from ``V`` and ``tau_applied`` (with
+    ``ec_force_delay = 0``) but nothing depends on it within the sample.
+
+    Args:
+        M0: nominal inertia M0, 2 x 2 symmetric positive definite [kg, kg m^2].
+        tsmc_gains: :class:`BelTsmcGains` (or ``TsmcGains``); default
+            ``BelTsmcGains()``.
+        bel_config: :class:`BelConfig`; default ``BelConfig()``.
+        control_period: the one sample period h of the TSMC, the SI/EC
+            signals and the learner [s]; BEL's per-sample rates go with it.
+        C0: optional nominal 2 x 2 C0 (eq. 29 of the paper has none).
+    """
+
+    def __init__(
+        self,
+        M0,
+        tsmc_gains: TsmcGains | None = None,
+        bel_config: BelConfig | None = None,
+        *,
+        control_period: float = 1e-3,
+        C0=None,
+    ):
+        super().__init__()
+        tsmc_gains = BelTsmcGains() if tsmc_gains is None else tsmc_gains
+        bel_config = BelConfig() if bel_config is None else bel_config
+        tsmc_gains.validate()
+        bel_config.validate()
+        require_positive("control_period", control_period)
+        period = float(control_period)
+        builder = DiagramBuilder()
+        tsmc = builder.AddNamedSystem(
+            "tsmc",
+            TerminalSlidingModeController(
+                M0,
+                tsmc_gains,
+                control_period=period,
+                C0=C0,
+                use_compensation_input=True,
+            ),
+        )
+        signals = builder.AddNamedSystem(
+            "bel_signals",
+            BelSignals(
+                M0,
+                bel_config.mu1,
+                bel_config.mu2,
+                period,
+                force_delay=bel_config.ec_force_delay,
+            ),
+        )
+        learner = builder.AddNamedSystem(
+            "learner",
+            BrainEmotionalLearner(
+                2,
+                2,
+                gamma=bel_config.gamma,
+                upsilon=bel_config.upsilon,
+                period=period,
+                normalized_step=bel_config.normalized_step,
+                weight_bound=bel_config.weight_bound,
+            ),
+        )
+        builder.Connect(tsmc.get_e_output_port(), signals.get_e_input_port())
+        builder.Connect(tsmc.get_e_dot_output_port(), signals.get_e_dot_input_port())
+        builder.Connect(
+            tsmc.get_tau_bar_output_port(), signals.get_tau_bar_input_port()
+        )
+        builder.Connect(signals.get_si_output_port(), learner.get_si_input_port())
+        builder.Connect(signals.get_ec_output_port(), learner.get_ec_input_port())
+        builder.Connect(learner.get_mo_output_port(), tsmc.get_mo_input_port())
+
+        builder.ExportInput(tsmc.get_V_d_input_port(), "V_d")
+        builder.ExportInput(tsmc.get_V_d_dot_input_port(), "V_d_dot")
+        V = builder.ExportInput(tsmc.get_V_input_port(), "V")
+        builder.ConnectInput(V, signals.get_V_input_port())
+        builder.ExportInput(tsmc.get_saturated_input_port(), "saturated")
+        builder.ExportInput(signals.get_tau_applied_input_port(), "tau_applied")
+        for port in ("tau_bar", "s", "e", "e_dot"):
+            builder.ExportOutput(tsmc.GetOutputPort(port), port)
+        builder.ExportOutput(learner.get_mo_output_port(), "mo")
+        builder.ExportOutput(signals.get_ec_output_port(), "ec")
+        builder.ExportOutput(signals.get_si_output_port(), "si")
+        builder.ExportOutput(learner.get_G_A_output_port(), "G_A")
+        builder.ExportOutput(learner.get_G_OC_output_port(), "G_OC")
+        builder.BuildInto(self)
+
+        self._tsmc = tsmc
+        self._signals = signals
+        self._learner = learner
+        self._inputs = {
+            name: self.GetInputPort(name)
+            for name in ("V_d", "V_d_dot", "V", "saturated", "tau_applied")
+        }
+        self._outputs = {
+            name: self.GetOutputPort(name)
+            for name in ("tau_bar", "s", "e", "e_dot", "mo", "ec", "si", "G_A", "G_OC")
+        }
+
+    # -- parts ---------------------------------------------------------------
+
+    def tsmc(self) -> TerminalSlidingModeController:
+        """The TSMC law (named ``tsmc``)."""
+        return self._tsmc
+
+    def bel_signals(self) -> BelSignals:
+        """The SI and EC system (named ``bel_signals``)."""
+        return self._signals
+
+    def learner(self) -> BrainEmotionalLearner:
+        """The learner (named ``learner``); set its weights in its subcontext."""
+        return self._learner
+
+    # -- ports ---------------------------------------------------------------
+
+    def get_V_d_input_port(self):
+        return self._inputs["V_d"]
+
+    def get_V_d_dot_input_port(self):
+        return self._inputs["V_d_dot"]
+
+    def get_V_input_port(self):
+        return self._inputs["V"]
+
+    def get_saturated_input_port(self):
+        return self._inputs["saturated"]
+
+    def get_tau_applied_input_port(self):
+        return self._inputs["tau_applied"]
+
+    def get_tau_bar_output_port(self):
+        return self._outputs["tau_bar"]
+
+    def get_s_output_port(self):
+        return self._outputs["s"]
+
+    def get_e_output_port(self):
+        return self._outputs["e"]
+
+    def get_e_dot_output_port(self):
+        return self._outputs["e_dot"]
+
+    def get_mo_output_port(self):
+        return self._outputs["mo"]
+
+    def get_ec_output_port(self):
+        return self._outputs["ec"]
+
+    def get_si_output_port(self):
+        return self._outputs["si"]
+
+    def get_G_A_output_port(self):
+        return self._outputs["G_A"]
+
+    def get_G_OC_output_port(self):
+        return self._outputs["G_OC"]
+
+
+def _make_sensory_input(e_port, e_dot_port, mu1, mu2):
+    """``si`` of :class:`BelSignals`: :func:`sensory_input`, flattened channel-major."""
+    eval_e = e_port.Eval
+    eval_e_dot = e_dot_port.Eval
+
+    def calc(context, output):
+        (a, b), (c, d) = sensory_input(
+            eval_e(context).tolist(), eval_e_dot(context).tolist(), mu1, mu2
+        )
+        value = output.get_mutable_value()
+        value[0] = a
+        value[1] = b
+        value[2] = c
+        value[3] = d
+
+    return calc
+
+
+def _make_applied_force(tau_applied_port, tau_bar_port):
+    """``tau_applied`` if connected, else the controller's ``tau_bar``, as floats."""
+    has_applied = tau_applied_port.HasValue
+    eval_applied = tau_applied_port.Eval
+    eval_tau_bar = tau_bar_port.Eval
+
+    def applied_force(context):
+        if has_applied(context):
+            return eval_applied(context).tolist()
+        return eval_tau_bar(context).tolist()
+
+    return applied_force
+
+
+def _make_emotional_cue(V_port, tau_applied_port, tau_bar_port, M0, period, delay):
+    """``ec`` of :class:`BelSignals`: :func:`emotional_cue` of a differenced V."""
+    eval_V = V_port.Eval
+    applied_force = _make_applied_force(tau_applied_port, tau_bar_port)
+
+    def calc(context, output):
+        v_prev, w_prev, force, moment, has_previous = (
+            context.get_discrete_state_vector().get_value().tolist()
+        )
+        if delay == 0:
+            force, moment = applied_force(context)
+        if has_previous > 0.0:
+            v, w = eval_V(context).tolist()
+            V_dot = ((v - v_prev) / period, (w - w_prev) / period)
+        else:
+            V_dot = (0.0, 0.0)
+        ec_v, ec_w = emotional_cue((force, moment), M0, V_dot)
+        value = output.get_mutable_value()
+        value[0] = ec_v
+        value[1] = ec_w
+
+    return calc
+
+
+def _make_store_sample(V_port, tau_applied_port, tau_bar_port, delay):
+    """The periodic update of :class:`BelSignals`: remember V (and the force)."""
+    eval_V = V_port.Eval
+    applied_force = _make_applied_force(tau_applied_port, tau_bar_port)
+
+    def update(context, discrete_state):
+        v, w = eval_V(context).tolist()
+        previous = discrete_state.get_mutable_value()
+        previous[0] = v
+        previous[1] = w
+        if delay == 1:
+            previous[2], previous[3] = applied_force(context)
+        previous[4] = 1.0
+
+    return update
