@@ -35,6 +35,8 @@ from typing import Any
 
 import numpy as np
 
+from drake_wmr.systems.sliding_mode import terminal_convergence_time
+
 #: Keys :func:`compute_metrics` needs in its ``result_like`` mapping.
 REQUIRED_SIGNALS = ("t", "q", "q_r", "e", "s", "wheel_torque")
 #: Keys it uses when present (absent or ``None``: the metric is ``None``).
@@ -504,7 +506,6 @@ def finite_time_check(
     gains = _check_surface(l, alpha, beta, channels=e.shape[1])
     s_band = _nonnegative("s_band", s_band)
     e_tol = _nonnegative("e_tol", e_tol)
-    gamma = 1.0 - float(alpha) / float(beta)
     checks = []
     for j in range(e.shape[1]):
         check: dict[str, Any] = dict.fromkeys(FINITE_TIME_KEYS)
@@ -513,13 +514,12 @@ def finite_time_check(
         if k_reach is None:
             continue
         e_reach = float(e[k_reach, j])
-        scale = float(beta) / (gains[j] * (float(beta) - float(alpha)))
-        predicted = scale * abs(e_reach) ** gamma
+        predicted = terminal_convergence_time(e_reach, gains[j], alpha, beta)
         check["t_reach_s"] = float(t[k_reach])
         check["e_at_reach"] = e_reach
         check["predicted_s"] = predicted
-        check["predicted_to_tol_s"] = scale * max(
-            abs(e_reach) ** gamma - e_tol**gamma, 0.0
+        check["predicted_to_tol_s"] = max(
+            predicted - terminal_convergence_time(e_tol, gains[j], alpha, beta), 0.0
         )
         k_zero = _first_index_staying(np.abs(e[:, j]) <= e_tol)
         if k_zero is None:
