@@ -46,6 +46,10 @@ def judge_claims(runs: list[RunSummary]) -> dict:
         if role is not None and role not in by:
             by[role] = run
     label = {role: run.controller for role, run in by.items()}
+
+    def name_of(role):
+        return label.get(role, {"smc": "SMC", "tsmc": "TSMC"}.get(role, "BEL-TSMC"))
+
     verdicts = {}
     failed = [r for r in by.values() if r.status != "ok"]
     failed_note = (
@@ -113,13 +117,15 @@ def judge_claims(runs: list[RunSummary]) -> dict:
         verdicts["bel_as_fast_as_tsmc"] = {
             "held": None if failed_note else False,
             "why": failed_note
-            or f"settling times: BEL-TSMC {_fmt(t_bel)}, TSMC {_fmt(t_tsmc)}",
+            or f"settling times: {name_of('bel_tsmc')} {_fmt(t_bel)}, "
+            f"{name_of('tsmc')} {_fmt(t_tsmc)}",
         }
     else:
         held = abs(t_bel - t_tsmc) <= SIMILAR * max(t_tsmc, 1e-9)
         verdicts["bel_as_fast_as_tsmc"] = {
             "held": held,
-            "why": f"settling times: BEL-TSMC {t_bel:.2f} s, TSMC {t_tsmc:.2f} s",
+            "why": f"settling times: {name_of('bel_tsmc')} {t_bel:.2f} s, "
+            f"{name_of('tsmc')} {t_tsmc:.2f} s",
         }
     if t_bel is None or t_tsmc is None:
         verdicts["faster_than_smc"] = {
@@ -130,8 +136,8 @@ def judge_claims(runs: list[RunSummary]) -> dict:
         held = t_smc is None or (t_bel < t_smc and t_tsmc < t_smc)
         verdicts["faster_than_smc"] = {
             "held": held,
-            "why": f"settling times: SMC {_fmt(t_smc)}, TSMC {t_tsmc:.2f} s, "
-            f"BEL-TSMC {t_bel:.2f} s",
+            "why": f"settling times: {name_of('smc')} {_fmt(t_smc)}, "
+            f"{name_of('tsmc')} {t_tsmc:.2f} s, {name_of('bel_tsmc')} {t_bel:.2f} s",
         }
     bel = by.get("bel_tsmc")
     error = size = None

@@ -164,7 +164,9 @@ def _positive_float(text: str) -> float:
 
 
 def _cmd_paper(args) -> int:
-    scenarios = [load_scenario(name, args.set) for name in SCENARIO_CHOICES[args.scenario]]
+    scenarios = [
+        load_scenario(name, args.set) for name in SCENARIO_CHOICES[args.scenario]
+    ]
     return _study(scenarios, PLANT_CHOICES[args.plant], args)
 
 

@@ -359,10 +359,19 @@ def apply_overrides(scenario: Scenario, overrides) -> Scenario:
             fail("--set", override, "have the form dotted.path=value")
         parent, key, schema = _walk(scenario, path)
         document = f"value: {text}\n" if text.strip() else "value: null\n"
-        holder = dataclasses.make_dataclass("Override", [("value", schema)])
+        if isinstance(parent, dict):
+            current = parent.get(key)
+        else:
+            current = getattr(parent, key)
+        holder = dataclasses.make_dataclass(
+            "Override", [("value", schema, field(default=None))]
+        )
         try:
             value = yaml_load_typed(
-                schema=holder, data=document, allow_schema_with_no_yaml=False
+                schema=holder,
+                data=document,
+                defaults=holder(copy.deepcopy(current)),
+                retain_map_defaults=False,
             ).value
         except (RuntimeError, KeyError, TypeError, ValueError) as error:
             raise ConfigError(f"--set {path}: {error}") from None

@@ -75,7 +75,8 @@ def controller_entry(
 ) -> tuple[str, ControllerEntry]:
     """(name, entry) of the entry ``controller`` in the scenario's controllers or ablation.
 
-    Names match case-insensitively; an unknown name is an error listing the
+    Names match ignoring case and the difference of '-' and '_'
+    (``bel_tsmc`` is ``BEL-TSMC``); an unknown name is an error listing the
     scenario's names.
 
     Args:
@@ -85,7 +86,8 @@ def controller_entry(
     entries = scenario.all_controllers()
     if controller in entries:
         return controller, entries[controller]
-    matches = [name for name in entries if name.lower() == str(controller).lower()]
+    wanted = str(controller).lower().replace("-", "_")
+    matches = [n for n in entries if n.lower().replace("-", "_") == wanted]
     if len(matches) != 1:
         fail("controller", controller, f"be one of {', '.join(entries)}")
     return matches[0], entries[matches[0]]

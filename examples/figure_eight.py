@@ -11,7 +11,8 @@ import argparse
 import dataclasses
 
 from drake_wmr.scenario import load_scenario
-from drake_wmr.study import run_study, summary_table
+from drake_wmr.report import summary_table
+from drake_wmr.study import run_study
 from drake_wmr.systems.trajectories import FigureEightTrajectory
 
 

@@ -30,8 +30,8 @@ def simulate(*, duration: float = 4.0, noise: float = 0.01, seed: int = 7) -> di
     """Run both robots; return the final position error of each [m]."""
     scenario = load_scenario("paper").with_plant("ideal")
     builder = DiagramBuilder()
-    clean = add_tracking_loop(builder, scenario, "tsmc", name="clean")
-    noisy = add_tracking_loop(builder, scenario, "bel_tsmc", name="noisy")
+    clean = add_tracking_loop(builder, scenario, "TSMC", name="clean")
+    noisy = add_tracking_loop(builder, scenario, "BEL-TSMC", name="noisy")
     # Re-route the second robot's V through a sensor with white noise.
     sensor = builder.AddNamedSystem("velocity_sensor", Adder(2, 2))
     source = builder.AddNamedSystem(

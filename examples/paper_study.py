@@ -10,7 +10,9 @@ with the library's functions so you can change any step.
 
 import argparse
 
-from drake_wmr.study import CLAIM_TEXT, run_study, summary_table
+from drake_wmr.claims import CLAIM_TEXT
+from drake_wmr.report import summary_table
+from drake_wmr.study import run_study
 
 
 def main(argv=None) -> int:

@@ -124,7 +124,12 @@ def test_wheel_torque_map_ports_and_feedthrough():
         (system.get_output_port(i).get_name(), system.get_output_port(i).size())
         for i in range(system.num_output_ports())
     ]
-    assert outputs == [("wheel_torque", 2), ("saturated", 1), ("applied_tau_bar", 2)]
+    assert outputs == [
+        ("wheel_torque", 2),
+        ("saturated", 1),
+        ("applied_tau_bar", 2),
+        ("wheel_torque_demand", 2),
+    ]
     for j in range(3):
         assert system.HasDirectFeedthrough(0, j)
     context = system.CreateDefaultContext()

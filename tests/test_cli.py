@@ -4,10 +4,14 @@ import os
 
 import pytest
 
+from drake_wmr.bench import run_bench
 from drake_wmr.cli import main
+from drake_wmr.scenario import load_scenario
 
 
-@pytest.mark.parametrize("argv", [["--help"], ["paper", "--help"], ["run", "--help"]])
+@pytest.mark.parametrize(
+    "argv", [["--help"], ["paper", "--help"], ["run", "--help"], ["show", "--help"]]
+)
 def test_help(argv, capsys):
     with pytest.raises(SystemExit) as caught:
         main(argv)
@@ -24,18 +28,18 @@ def test_bad_option_value_exits_nonzero(capsys):
 
 def test_bad_scenario_is_one_clear_line(tmp_path, capsys):
     path = tmp_path / "bad.yaml"
-    path.write_text("controllers: {tsmc: {alpha: 4}}\n")
+    path.write_text("controllers: {TSMC: !Tsmc {alpha: 4}}\n")
     assert main(["run", str(path), "--out", str(tmp_path / "out")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1
-    assert err[0].startswith("drake-wmr: error: scenario.controllers.tsmc.alpha")
+    assert err[0].startswith("drake-wmr: error: scenario.controllers.TSMC.alpha")
     assert not os.path.exists(tmp_path / "out")
 
 
 def test_run_user_scenario(tmp_path, capsys):
     path = tmp_path / "mine.yaml"
     path.write_text(
-        "name: mine\nrobot: {plant: ideal}\ntrajectory: {kind: line}\n"
+        "name: mine\nplant: !IdealPlant {}\ntrajectory: !LineTrajectory {}\n"
         "initial: {q: [0, 0.1, 0], V: [0.5, 0]}\n"
     )
     out = tmp_path / "out"
@@ -54,17 +58,42 @@ def test_run_user_scenario(tmp_path, capsys):
     )
     assert code == 0
     printed = capsys.readouterr().out
-    assert "[1/1] mine/ideal/tsmc: 0.20 s simulated" in printed
-    assert os.path.isfile(out / "mine" / "ideal" / "tsmc.npz")
+    assert "[1/1] mine/ideal/TSMC: 0.20 s simulated" in printed
+    assert os.path.isfile(out / "mine" / "ideal" / "TSMC.npz")
     assert os.path.isfile(out / "report.md")
 
 
 def test_bench_prints_ratios(capsys):
-    from drake_wmr.bench import run_bench
-
     lines = []
     figures = run_bench(duration=0.05, out=lines.append)
     assert set(figures) == {"contact", "ideal"}
-    assert set(figures["contact"]) == {"plant_only", "smc", "tsmc", "bel_tsmc"}
+    assert set(figures["contact"]) == {"plant_only", "SMC", "TSMC", "BEL-TSMC"}
     assert sum("ratio to plant only" in line for line in lines) == 6
     assert all(value > 0 for row in figures.values() for value in row.values())
+
+
+def test_show_prints_the_resolved_scenario_that_loads_back(tmp_path, capsys):
+    assert main(["show", "field", "--set", "initial.q=[1, 1, 0.5236]"]) == 0
+    text = capsys.readouterr().out
+    path = tmp_path / "shown.yaml"
+    path.write_text(text)
+    again = load_scenario(str(path))
+    assert again.initial.q == [1.0, 1.0, 0.5236]
+    assert again.controllers == load_scenario("field").controllers
+    # Tags name the types (YAML leaves out the tag of each union's first
+    # type: ContactPlant, Smc, CircleTrajectory, NoDisturbance).
+    assert "BEL-TSMC: !BelTsmc" in text and "TSMC: !Tsmc" in text
+    assert "disturbance: !SinusoidDisturbance" in text
+
+
+def test_set_with_an_unknown_path_is_one_clear_line(capsys):
+    assert main(["show", "paper", "--set", "initial.qq=[0, 0, 0]"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "'initial.qq' is not one" in err[0]
+
+
+def test_unknown_controller_name_lists_the_scenarios(tmp_path, capsys):
+    code = main(["run", "field", "--controller", "PID", "--out", str(tmp_path / "o")])
+    assert code == 2
+    err = capsys.readouterr().err
+    assert "controller must be one of SMC, TSMC, BEL-TSMC" in err

@@ -33,7 +33,7 @@ def test_paper_study_script(tmp_path, capsys):
     assert module.main(argv) == 0
     printed = capsys.readouterr().out
     assert "BEL-TSMC" in printed and "report:" in printed
-    assert (out / "paper" / "ideal" / "bel_tsmc.npz").is_file()
+    assert (out / "paper" / "ideal" / "BEL-TSMC.npz").is_file()
 
 
 def test_larger_diagram_runs_two_loops(capsys):
@@ -51,10 +51,10 @@ def test_larger_diagram_runs_two_loops(capsys):
 def test_figure_eight(tmp_path):
     module = load("figure_eight.py")
     scenario = module.figure_eight_scenario("ideal")
-    q_r0, _, _ = scenario.trajectory.figure_eight.evaluate(0.0)
+    q_r0, _, _ = scenario.trajectory.evaluate(0.0)
     np.testing.assert_allclose(
         scenario.initial.q, [q_r0[0] - 0.1, q_r0[1] + 0.1, q_r0[2]]
     )
     argv = ["--plant", "ideal", "--duration", "0.2", "--out", str(tmp_path)]
     assert module.main(argv + ["--no-replay"]) == 0
-    assert (tmp_path / "figure_eight" / "ideal" / "tsmc.npz").is_file()
+    assert (tmp_path / "figure_eight" / "ideal" / "TSMC.npz").is_file()

@@ -5,10 +5,12 @@ import math
 
 import numpy as np
 import pytest
+from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
-from drake_wmr.scenario import FailureLimits, load_scenario
+from drake_wmr.scenario import FailureLimits, apply_overrides, load_scenario
 from drake_wmr.simulation import (
+    FailureMonitor,
     SimulationFailure,
     add_tracking_loop,
     build_tracking_diagram,
@@ -79,8 +81,9 @@ def test_contact_plant_paper_scenario_fails_clearly():
         assert np.all(np.isfinite(value))
     # The demanded wheel torque is far beyond the traction of 2.45 N m.
     assert np.max(np.abs(result.wheel_torque_demand)) > 10 * 2.45
-    # Traction per wheel, μ m g r / 2, by hand: 1 · 10 · 9.81 · 0.05 / 2.
-    assert result.metadata["traction_limit_Nm"] == pytest.approx(2.4525)
+    # Traction per wheel, μ m g r / 2, by hand, with the scenario's true mass:
+    # the chassis carries (1.1 − 1) m̄ = 1.05 kg more: 1 · 11.05 · 9.81 · 0.05 / 2.
+    assert result.metadata["traction_limit_Nm"] == pytest.approx(2.7100125)
 
 
 def test_failure_limits_stop_at_first_check():
@@ -104,7 +107,73 @@ def test_diagram_parts_are_named():
     controller = loop.controller
     inner = {s.get_name() for s in controller.GetSystems()}
     assert {"kinematic_law", "controller", "torque_map", "reference"} <= inner
-    assert {"mo", "ec", "G_A", "G_OC", "plant_state"} <= set(log.names)
+    assert {"mo", "ec", "G_A", "G_OC", "chassis_height", "chassis_tilt"} <= set(
+        log.names
+    )
+    # The controller samples at the scenario's one period.
+    bel_tsmc = controller.controller()
+    assert bel_tsmc.tsmc().control_period() == scenario.control_period
+
+
+def test_one_sample_period_reaches_every_part():
+    scenario = apply_overrides(load_scenario("field"), ["control_period=0.005"])
+    for name in ("SMC", "TSMC", "BEL-TSMC"):
+        _, loop, _ = build_tracking_diagram(scenario, name)
+        inner = loop.controller.controller()
+        law = inner.tsmc() if name == "BEL-TSMC" else inner
+        assert law.control_period() == 0.005
+        if name == "BEL-TSMC":
+            assert inner.learner().period == 0.005
+
+
+def test_failure_monitor_works_in_a_users_simulator():
+    # A loop of the user's own, with a limit broken at t = 0: the monitor
+    # stops the simulator and says why.
+    scenario = load_scenario("paper")
+    builder = DiagramBuilder()
+    loop = add_tracking_loop(builder, scenario, "TSMC")
+    diagram = builder.Build()
+    context = diagram.CreateDefaultContext()
+    loop.set_initial_state(context)
+    simulator = Simulator(diagram, context)
+    limits = FailureLimits(max_position_error=1.0)
+    monitor = FailureMonitor(diagram, loop.signals, limits, 0.05)
+    simulator.set_monitor(monitor)
+    simulator.AdvanceTo(1.0)  # stops at once: the error is sqrt(2) m
+    assert context.get_time() == 0.0
+    assert monitor.failure[1] == "q"
+    assert "position error 1.4 m exceeded 1 m at t = 0.000 s" in monitor.failure[2]
+    # Without the broken limit it runs to the end and checks every 10 ms.
+    monitor = FailureMonitor(diagram, loop.signals, FailureLimits(), 0.05)
+    context.SetTime(0.0)
+    loop.set_initial_state(context)
+    simulator.Initialize()
+    simulator.set_monitor(monitor)
+    simulator.AdvanceTo(0.1)
+    assert monitor.failure is None and context.get_time() == pytest.approx(0.1)
+
+
+def test_runs_end_on_the_requested_time():
+    result = simulate(load_scenario("paper"), "SMC", duration=0.5)
+    assert result.t[-1] == pytest.approx(0.5, abs=1e-12)
+    assert len(result.t) == 501
+
+
+def test_two_contact_loops_coexist_in_one_builder():
+    scenario = load_scenario("field")
+    builder = DiagramBuilder()
+    first = add_tracking_loop(builder, scenario, "SMC", name="first")
+    second = add_tracking_loop(builder, scenario, "TSMC", name="second")
+    diagram = builder.Build()
+    names = {s.get_name() for s in diagram.GetSystems()}
+    assert {"first_plant", "second_plant", "first_state", "second_state"} <= names
+    context = diagram.CreateDefaultContext()
+    first.set_initial_state(context)
+    second.set_initial_state(context)
+    Simulator(diagram, context).AdvanceTo(0.05)
+    for loop in (first, second):
+        q = loop.signals["q"].Eval(loop.robot.reader.GetMyContextFromRoot(context))
+        assert np.linalg.norm(np.asarray(q) - scenario.initial.q) > 1e-3
 
 
 def test_two_loops_compose_in_one_builder():
