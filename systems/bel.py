@@ -120,6 +120,7 @@ def bel_update(
     Returns:
         ``(G_A, G_OC)`` after the sample, each a list of rows (lists of floats).
     """
+    # Plain loops on floats: this runs at every sample of the learner.
     new_G_A = []
     new_G_OC = []
     for si_i, ec_i, a_i, o_i in zip(si, ec, G_A, G_OC, strict=True):
@@ -131,17 +132,22 @@ def bel_update(
             norm = 1.0
             for x in si_i:
                 norm += x * x
-            scale = 1.0 / norm
-            amygdala_gain *= scale
-            orbitofrontal_gain *= scale
-        row_A = [a + amygdala_gain * x for a, x in zip(a_i, si_i, strict=True)]
-        row_OC = [o + orbitofrontal_gain * x for o, x in zip(o_i, si_i, strict=True)]
+            amygdala_gain *= 1.0 / norm
+            orbitofrontal_gain *= 1.0 / norm
+        # Row lengths were checked (strict) by _channel_outputs.
+        row_A = [a + amygdala_gain * x for a, x in zip(a_i, si_i, strict=False)]
+        row_OC = [o + orbitofrontal_gain * x for o, x in zip(o_i, si_i, strict=False)]
         if weight_bound is not None:
-            row_A = [min(max(a, -weight_bound), weight_bound) for a in row_A]
-            row_OC = [min(max(o, -weight_bound), weight_bound) for o in row_OC]
+            row_A = _clipped(row_A, weight_bound)
+            row_OC = _clipped(row_OC, weight_bound)
         new_G_A.append(row_A)
         new_G_OC.append(row_OC)
     return new_G_A, new_G_OC
+
+
+def _clipped(row, bound):
+    """``row`` clipped to ``[-bound, bound]`` (a NaN stays NaN)."""
+    return [bound if x > bound else (-bound if x < -bound else x) for x in row]
 
 
 def _channel_outputs(si_i, a_i, o_i):
