@@ -202,10 +202,10 @@ class TsmcGains:
 
 
 @dataclasses.dataclass(frozen=True, slots=True)
-class NominalModel:
+class NominalDynamics:
     """The nominal model ``M̄0 V̇ + C̄0 V = τ̄`` as floats, derived terms computed once.
 
-    Build it with :func:`nominal_model` (which validates M̄0 and C̄0). Matrices
+    Build it with :func:`nominal_dynamics` (which validates M̄0 and C̄0). Matrices
     are row-major nested tuples ``((a00, a01), (a10, a11))``.
     """
 
@@ -219,7 +219,7 @@ class NominalModel:
     M0_inverse_norm: float
 
 
-def nominal_model(M0, C0=None) -> NominalModel:
+def nominal_dynamics(M0, C0=None) -> NominalDynamics:
     """Validate M̄0 (and C̄0) and precompute what the laws need from them.
 
     Args:
@@ -227,12 +227,12 @@ def nominal_model(M0, C0=None) -> NominalModel:
         C0: optional nominal 2x2 C̄0 (τ̄ gets + C̄0 V); None means zero.
 
     Returns:
-        A :class:`NominalModel`.
+        A :class:`NominalDynamics`.
     """
     M0 = _validated_inertia(M0)
     C0 = None if C0 is None else _validated_matrix("C0", C0)
     M0_inverse = np.linalg.inv(M0)
-    return NominalModel(
+    return NominalDynamics(
         M0=_nested(M0),
         C0=None if C0 is None else _nested(C0),
         M0_inverse=_nested(M0_inverse),
@@ -367,13 +367,13 @@ def nonsingular_term(e_dot, l, alpha, beta):  # noqa: E741
     )
 
 
-def nominal_force(acceleration, V, model: NominalModel):
+def nominal_force(acceleration, V, model: NominalDynamics):
     """``M̄0 a + C̄0 V``: the nominal model's force for an acceleration a (eq. 13).
 
     Args:
         acceleration: a, pair [m/s², rad/s²].
         V: velocity [v, w], pair [m/s, rad/s] (used only with a C̄0).
-        model: the :class:`NominalModel`.
+        model: the :class:`NominalDynamics`.
 
     Returns:
         τ̄, pair [N, N·m].
@@ -408,7 +408,7 @@ def sign_switching(s, rho):
     )
 
 
-def smoothed_switching(s, model: NominalModel, rho0, eta):
+def smoothed_switching(s, model: NominalDynamics, rho0, eta):
     """Smoothed switching term, eq. (41), read as NOTES item 8.
 
     ``u = M̄0⁻ᵀ s``, ``τ̄_s = ρ0 u ‖s‖ ‖M̄0⁻¹‖ / max(‖u‖, η)²`` with ‖M̄0⁻¹‖ the
@@ -418,7 +418,7 @@ def smoothed_switching(s, model: NominalModel, rho0, eta):
 
     Args:
         s: sliding variable, pair.
-        model: the :class:`NominalModel` (M̄0⁻¹ and its norm).
+        model: the :class:`NominalDynamics` (M̄0⁻¹ and its norm).
         rho0: switching gain ρ0, pair [N, N·m].
         eta: boundary η (> 0), in units of ‖u‖.
 
@@ -436,7 +436,7 @@ def smoothed_switching(s, model: NominalModel, rho0, eta):
     return (rho0[0] * u0 * gain, rho0[1] * u1 * gain)
 
 
-def sliding_mode_control(e, e_dot, V_d_dot, V, model: NominalModel, gains: SmcGains):
+def sliding_mode_control(e, e_dot, V_d_dot, V, model: NominalDynamics, gains: SmcGains):
     """SMC law ``τ̄ = M̄0 (V̇_d + l ė) + C̄0 V + K_r sgn(s)``, s = ė + l e.
 
     The paper names this baseline (K_r = 60 I, l = 5 I) but does not print its
@@ -450,7 +450,7 @@ def sliding_mode_control(e, e_dot, V_d_dot, V, model: NominalModel, gains: SmcGa
         e_dot: its rate ė = V_d − V, pair [m/s, rad/s].
         V_d_dot: V̇_d = Z̈_d, pair [m/s², rad/s²].
         V: measured velocity, pair [m/s, rad/s].
-        model: the :class:`NominalModel`.
+        model: the :class:`NominalDynamics`.
         gains: :class:`SmcGains` (l, K_r).
 
     Returns:
@@ -478,7 +478,7 @@ def terminal_equivalent_control(s, e, e_dot, V_d_dot, V, model, gains: TsmcGains
         e_dot: its rate ė = V_d − V, pair [m/s, rad/s].
         V_d_dot: V̇_d = Z̈_d, pair [m/s², rad/s²].
         V: measured velocity, pair [m/s, rad/s].
-        model: the :class:`NominalModel`.
+        model: the :class:`NominalDynamics`.
         gains: :class:`TsmcGains` (l, K_p, alpha, beta and the bounds).
 
     Returns:
@@ -512,7 +512,7 @@ def nonsingular_equivalent_control(s, e_dot, V_d_dot, V, model, gains: TsmcGains
         e_dot: velocity error ė = V_d − V, pair [m/s, rad/s].
         V_d_dot: V̇_d = Z̈_d, pair [m/s², rad/s²].
         V: measured velocity, pair [m/s, rad/s].
-        model: the :class:`NominalModel`.
+        model: the :class:`NominalDynamics`.
         gains: :class:`TsmcGains` (l, K_p, alpha, beta).
 
     Returns:
@@ -538,7 +538,7 @@ def terminal_sliding_mode_control(e, e_dot, V_d_dot, V, model, gains: TsmcGains)
         e_dot: its rate ė = V_d − V, pair [m/s, rad/s].
         V_d_dot: V̇_d = Z̈_d, pair [m/s², rad/s²].
         V: measured velocity, pair [m/s, rad/s].
-        model: the :class:`NominalModel`.
+        model: the :class:`NominalDynamics`.
         gains: :class:`TsmcGains`.
 
     Returns:
@@ -661,8 +661,8 @@ class _SampledVelocityController(LeafSystem):
         """A copy of M̄0 (2x2 array)."""
         return np.array(self._model.M0)
 
-    def nominal_model(self) -> NominalModel:
-        """The :class:`NominalModel` the law uses (immutable)."""
+    def nominal_dynamics(self) -> NominalDynamics:
+        """The :class:`NominalDynamics` the law uses (immutable)."""
         return self._model
 
     def control_period(self):
@@ -705,7 +705,7 @@ class SlidingModeController(_SampledVelocityController):
     def __init__(self, M0, gains: SmcGains, *, control_period=1e-3, C0=None):
         gains.validate()
         super().__init__(
-            nominal_model(M0, C0),
+            nominal_dynamics(M0, C0),
             gains,
             control_period,
             law=sliding_mode_control,
@@ -764,7 +764,7 @@ class TerminalSlidingModeController(_SampledVelocityController):
     ):
         gains.validate()
         super().__init__(
-            nominal_model(M0, C0),
+            nominal_dynamics(M0, C0),
             gains,
             control_period,
             law=terminal_sliding_mode_control,

@@ -19,7 +19,7 @@ from drake_wmr.systems.sliding_mode import (
     TerminalSlidingModeController,
     TsmcGains,
     linear_surface,
-    nominal_model,
+    nominal_dynamics,
     nonsingular_equivalent_control,
     nonsingular_surface,
     nonsingular_term,
@@ -130,7 +130,7 @@ def test_terminal_equivalent_control_hand_values(C0, expected):
         e_dot=e_dot,
         V_d_dot=[0.5, -1.0],
         V=[3.0, 4.0],
-        model=nominal_model(M0_PAPER, C0),
+        model=nominal_dynamics(M0_PAPER, C0),
         gains=TsmcGains(),  # l = 5, K_p = 4, alpha = 3, beta = 5
     )
     np.testing.assert_allclose(tau0, expected, rtol=1e-12)
@@ -143,7 +143,7 @@ def test_terminal_sliding_mode_control_hand_values():
         [1.0, 2.0],
         [0.5, -1.0],
         [3.0, 4.0],
-        nominal_model(M0_PAPER),
+        nominal_dynamics(M0_PAPER),
         TsmcGains(),
     )
     np.testing.assert_allclose(s, [41.0, -38.0], rtol=1e-12)
@@ -160,7 +160,7 @@ def test_sign_switching_hand_values():
 def test_smoothed_switching_hand_value_above_eta_diagonal():
     # u = M0^-T s = [0.1, 0.2], |u|^2 = 0.05 (|u| > eta), |s| = sqrt(2),
     # |M0^-1| = 0.2: tau_s = 50 u sqrt(2) 0.2 / 0.05 = [20 sqrt 2, 40 sqrt 2].
-    tau_s = smoothed_switching([1.0, 1.0], nominal_model(M0_PAPER), RHO0, 0.01)
+    tau_s = smoothed_switching([1.0, 1.0], nominal_dynamics(M0_PAPER), RHO0, 0.01)
     np.testing.assert_allclose(tau_s, [20 * math.sqrt(2), 40 * math.sqrt(2)])
 
 
@@ -168,7 +168,7 @@ def test_smoothed_switching_hand_value_above_eta_coupled():
     # M0 = [[2, 1], [1, 2]]: eigenvalues 1 and 3, so |M0^-1| = 1, and
     # M0^-1 = [[2, -1], [-1, 2]] / 3. s = [3, 0]: u = [2, -1], |u|^2 = 5,
     # tau_s = u * 3 * 1 / 5 = [1.2, -0.6].
-    model = nominal_model([[2.0, 1.0], [1.0, 2.0]])
+    model = nominal_dynamics([[2.0, 1.0], [1.0, 2.0]])
     assert model.M0_inverse_norm == pytest.approx(1.0, rel=1e-12)
     tau_s = smoothed_switching([3.0, 0.0], model, (1.0, 1.0), 0.01)
     np.testing.assert_allclose(tau_s, [1.2, -0.6], rtol=1e-12)
@@ -176,7 +176,7 @@ def test_smoothed_switching_hand_value_above_eta_coupled():
 
 def test_smoothed_switching_hand_value_below_eta():
     # s = [1e-3, 0]: u = [1e-4, 0] < eta, tau_s = 50 u 1e-3 0.2 / 0.01^2.
-    tau_s = smoothed_switching([1e-3, 0.0], nominal_model(M0_PAPER), RHO0, 0.01)
+    tau_s = smoothed_switching([1e-3, 0.0], nominal_dynamics(M0_PAPER), RHO0, 0.01)
     np.testing.assert_allclose(tau_s, [0.01, 0.0], rtol=1e-12)
 
 
@@ -184,7 +184,7 @@ def test_smoothed_switching_hand_value_below_eta():
 @pytest.mark.parametrize("direction", [(1.0, 0.0), (0.6, -0.8), (-1.0, 2.0)])
 def test_smoothed_switching_continuous_across_eta(M0, direction):
     eta = 0.01
-    model = nominal_model(M0)
+    model = nominal_dynamics(M0)
     d = np.asarray(direction)
     u_of_d = np.linalg.norm(np.linalg.solve(M0.T, d))
     at_eta = d * eta / u_of_d  # ||M0^-T s|| = eta exactly
@@ -208,7 +208,7 @@ def test_sliding_mode_control_hand_values():
         e_dot=[0.5, 0.5],
         V_d_dot=[1.0, 1.0],
         V=[0.0, 0.0],
-        model=nominal_model(M0_PAPER),
+        model=nominal_dynamics(M0_PAPER),
         gains=SmcGains(),  # l = 5, K_r = 60
     )
     np.testing.assert_allclose(s, [5.5, -9.5])
@@ -236,7 +236,7 @@ def test_nonsingular_equivalent_control_hand_values():
         e_dot=[8.0, 8.0],
         V_d_dot=[0.0, 0.0],
         V=[0.0, 0.0],
-        model=nominal_model(M0_PAPER),
+        model=nominal_dynamics(M0_PAPER),
         gains=gains,
     )
     np.testing.assert_allclose(tau0, [1332.0, 666.0], rtol=1e-12)
@@ -378,7 +378,7 @@ def _state(discrete_values):
 def _expected_tsmc(gains, e, e_dot, M0, C0, V=V_MEAS, V_d_dot=V_D_DOT):
     """s and τ̄ of the law for the sampled e, ė (the system's wiring is tested)."""
     return terminal_sliding_mode_control(
-        e, e_dot, V_d_dot, V, nominal_model(M0, C0), gains
+        e, e_dot, V_d_dot, V, nominal_dynamics(M0, C0), gains
     )
 
 
@@ -467,7 +467,7 @@ def test_smc_first_update_feeds_the_law(gains, C0):
         e_dot_expected,
         V_D_DOT,
         V_MEAS,
-        nominal_model(M0_COUPLED, C0),
+        nominal_dynamics(M0_COUPLED, C0),
         gains,
     )
     np.testing.assert_allclose(s, s_expected, rtol=1e-12)
