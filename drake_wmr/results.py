@@ -16,6 +16,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from drake_wmr.controllers import controller_styles
+from drake_wmr.scenario import default_controllers
+
 #: Logged signals: name -> (width, unit, meaning). Order is the CSV's.
 SIGNALS: dict[str, tuple[int, str, str]] = {
     "q": (3, "m, m, rad", "robot pose [x, y, θ] (θ continuous)"),
@@ -159,7 +162,7 @@ def empty_signals(n: int = 0) -> dict[str, np.ndarray]:
 
 
 def make_synthetic_result(
-    controller: str = "tsmc",
+    controller: str = "TSMC",
     plant: str = "ideal",
     scenario: str = "paper",
     duration: float = 2.0,
@@ -169,6 +172,17 @@ def make_synthetic_result(
 
     For tests of plots, replays and reports that should not pay for a
     simulation. Not a physical result: never report it.
+
+    Args:
+        controller: the controller entry's name. For one of the default
+            entries (``"SMC"``, ``"TSMC"``, ``"BEL-TSMC"``) ``metadata`` holds
+            its ``"controller_type"`` and ``"color"`` as
+            :func:`drake_wmr.simulation.simulate` records them; any other name
+            gets neither, like a result from outside the registry.
+        plant: the plant name recorded in the result ("ideal", "contact").
+        scenario: the scenario name recorded in the result.
+        duration: length of the fake log [s].
+        dt: its sample period [s].
     """
     t = np.arange(0.0, duration + 0.5 * dt, dt)
     n = len(t)
@@ -196,7 +210,12 @@ def make_synthetic_result(
     signals["s"] = decay * np.array([1.0, -0.5])
     signals["e"] = decay * np.array([0.2, 0.1])
     signals["chassis_height"] = np.full(n, 0.05)
-    return SimulationResult(scenario, plant, controller, t, signals)
+    metadata = {}
+    entries = default_controllers()
+    if controller in entries:
+        metadata["controller_type"] = type(entries[controller]).__name__
+        metadata["color"] = controller_styles(entries)[controller].color
+    return SimulationResult(scenario, plant, controller, t, signals, metadata=metadata)
 
 
 __all__ = [

@@ -8,10 +8,13 @@ import numpy as np
 import pytest
 
 from drake_wmr import plots
+from drake_wmr.controllers import EXTRA_COLORS, controller_styles
 from drake_wmr.results import SimulationResult, make_synthetic_result
+from drake_wmr.scenario import default_controllers
 
-CONTROLLERS = ("smc", "tsmc", "bel_tsmc")
-LABELS = {"smc": "SMC", "tsmc": "TSMC", "bel_tsmc": "BEL-TSMC"}
+CONTROLLERS = ("SMC", "TSMC", "BEL-TSMC")
+#: The registry's style of each default entry: what a real run records.
+STYLES = controller_styles(default_controllers())
 STUDY_FIGURES = (
     "fig04_xy_path",
     "fig05_x",
@@ -135,11 +138,10 @@ def test_xy_figure_holds_the_paths_the_reference_and_the_starts():
     (ref_start,) = lines_labelled(figure, "reference start")
     assert (ref_start.get_xdata()[0], ref_start.get_ydata()[0]) == (0.0, 0.0)
     for result in results:
-        label = LABELS[result.controller]
-        (path,) = lines_labelled(figure, label)
+        (path,) = lines_labelled(figure, result.controller)
         np.testing.assert_array_equal(path.get_xdata(), result.q[:, 0])
         np.testing.assert_array_equal(path.get_ydata(), result.q[:, 1])
-        assert path.get_color() == plots.CONTROLLER_STYLE[result.controller]["color"]
+        assert path.get_color() == STYLES[result.controller].color
         # The synthetic robot starts 1 m off the reference in x and y.
         starts = [
             line
@@ -153,10 +155,25 @@ def test_xy_figure_holds_the_paths_the_reference_and_the_starts():
     assert set(legend_texts(figure)) >= {"SMC", "TSMC", "BEL-TSMC", "reference"}
 
 
-def test_controller_styles_are_distinct_and_labelled():
-    assert set(plots.CONTROLLER_STYLE) == set(CONTROLLERS)
-    assert {s["label"] for s in plots.CONTROLLER_STYLE.values()} == set(LABELS.values())
-    assert len({s["color"] for s in plots.CONTROLLER_STYLE.values()}) == 3
+def test_figures_use_the_registry_colours_one_per_entry():
+    assert list(STYLES) == list(CONTROLLERS)
+    assert [style.label for style in STYLES.values()] == list(CONTROLLERS)
+    assert len({style.color for style in STYLES.values()}) == 3
+    results = three_runs()
+    runs = plots._runs(results)
+    assert [run.name for run in runs] == list(CONTROLLERS)
+    assert [run.color for run in runs] == [STYLES[c].color for c in CONTROLLERS]
+    for figure in (plots.make_xy_figure(results), plots._coordinate_figure(runs, 0)):
+        for name in CONTROLLERS:
+            (line,) = lines_labelled(figure, name)
+            assert line.get_color() == STYLES[name].color
+
+
+def test_runs_without_a_registry_colour_take_the_extra_colours_in_order():
+    results = [make_synthetic_result(controller=c) for c in ("law A", "law B")]
+    assert all("color" not in result.metadata for result in results)
+    runs = plots._runs([make_synthetic_result("SMC"), *results])
+    assert [run.color for run in runs] == [STYLES["SMC"].color, *EXTRA_COLORS[:2]]
 
 
 def test_failed_run_is_marked_at_its_last_valid_point():
@@ -169,7 +186,7 @@ def test_failed_run_is_marked_at_its_last_valid_point():
     (marker,) = failure_markers(figure)
     assert marker.get_xdata()[0] == q[119, 0]
     assert marker.get_ydata()[0] == q[119, 1]
-    assert marker.get_color() == plots.CONTROLLER_STYLE["tsmc"]["color"]
+    assert marker.get_color() == STYLES["TSMC"].color
     assert "TSMC failed at t = 1.190 s" in marker.get_label()
     assert "tipped" in marker.get_label()
     assert any("failed at t = 1.190 s" in text for text in legend_texts(figure))
@@ -235,7 +252,7 @@ def test_torque_figures_show_applied_torque_of_the_right_wheel():
     for wheel, column in ((plots._RIGHT, 0), (plots._LEFT, 1)):
         figure = plots._torque_figure(runs, wheel)
         for result in results:
-            (line,) = lines_labelled(figure, LABELS[result.controller])
+            (line,) = lines_labelled(figure, result.controller)
             np.testing.assert_array_equal(
                 line.get_ydata(), result.wheel_torque[:, column]
             )
@@ -260,7 +277,7 @@ def test_saturated_torque_shows_demand_faintly_and_the_limit():
         if line.get_label().startswith("TSMC demanded")
     ]
     np.testing.assert_array_equal(
-        demand.get_ydata(), 4.0 * make_synthetic_result("tsmc").wheel_torque[:, 1]
+        demand.get_ydata(), 4.0 * make_synthetic_result("TSMC").wheel_torque[:, 1]
     )
     assert demand.get_alpha() < 0.5
     limit_lines = [
@@ -283,7 +300,7 @@ def test_position_error_is_the_planar_distance_on_a_log_axis():
     (axes,) = figure.axes
     assert axes.get_yscale() == "log"
     for result in results:
-        (line,) = lines_labelled(figure, LABELS[result.controller])
+        (line,) = lines_labelled(figure, result.controller)
         dx = result.q_r[:, 0] - result.q[:, 0]
         dy = result.q_r[:, 1] - result.q[:, 1]
         np.testing.assert_allclose(line.get_ydata(), np.sqrt(dx**2 + dy**2))
@@ -310,6 +327,17 @@ def test_bel_figure_draws_mo_and_ec_of_the_bel_run():
     np.testing.assert_array_equal(mo.get_ydata(), 0.5 * bel.tau_bar[:, 0])
     np.testing.assert_array_equal(ec.get_ydata(), bel.tau_bar[:, 0])
     # Only the BEL run is drawn: two lines (MO, EC) per channel.
+    assert [len(axes.get_lines()) for axes in figure.axes] == [2, 2]
+
+
+def test_bel_figure_follows_the_entry_type_not_the_name():
+    results = three_runs()
+    results[2].controller = "BEL-TSMC (no OC)"  # an ablation variant's name
+    results[2].metadata["color"] = EXTRA_COLORS[0]
+    results[1].controller = "BEL-TSMC"  # a name, but a TSMC entry
+    figure = plots._bel_figure(plots._runs(results))
+    assert lines_labelled(figure, "MO (eq. 1) BEL-TSMC (no OC)")
+    assert not lines_labelled(figure, "MO (eq. 1) BEL-TSMC")
     assert [len(axes.get_lines()) for axes in figure.axes] == [2, 2]
 
 

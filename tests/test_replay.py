@@ -20,16 +20,24 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from matplotlib.colors import rgb_to_hsv
+from matplotlib.colors import rgb_to_hsv, to_rgb
 from matplotlib.image import imread
 from pydrake.geometry import Meshcat, MeshcatParams, Sphere
 
 import drake_wmr.replay as replay
-from drake_wmr.replay import FAILED_COLOR, REPLAY_COLORS, REPLAY_PATH, write_replay
+from drake_wmr import plots
+from drake_wmr.controllers import controller_styles
+from drake_wmr.replay import FAILED_COLOR, REPLAY_PATH, write_replay
 from drake_wmr.results import make_synthetic_result
+from drake_wmr.scenario import default_controllers
 from drake_wmr.systems.validation import ConfigError
 
-CONTROLLERS = ("smc", "tsmc", "bel_tsmc")
+CONTROLLERS = ("SMC", "TSMC", "BEL-TSMC")
+#: The registry's colour of each default entry, as (r, g, b) in [0, 1].
+COLORS = {
+    name: to_rgb(style.color)
+    for name, style in controller_styles(default_controllers()).items()
+}
 FPS = 30
 
 
@@ -62,7 +70,9 @@ def test_replay_is_self_contained_and_holds_the_scene(tmp_path):
 
 def test_geometry_and_colours_match_the_urdf_and_the_controllers(tmp_path):
     runs = [make_synthetic_result(controller=c, duration=0.5) for c in CONTROLLERS]
-    objects = _objects(_write(runs, tmp_path))
+    objects = _objects(_write(runs, tmp_path, trail_segments=2))
+    figure = plots.make_xy_figure(runs)
+    chassis_colours = set()
     for controller in CONTROLLERS:
         robot = f"{REPLAY_PATH}/{controller}/robot"
         chassis = objects[f"{robot}/base_link/chassis"]
@@ -73,23 +83,35 @@ def test_geometry_and_colours_match_the_urdf_and_the_controllers(tmp_path):
             0.4,
             0.08,
         ]
-        _assert_colour(chassis["materials"][0]["color"], REPLAY_COLORS[controller])
+        colour = chassis["materials"][0]["color"]
+        chassis_colours.add(colour)
+        _assert_colour(colour, COLORS[controller])
+        # The same colour as the run's path in the figures.
+        (path,) = [
+            line
+            for line in figure.axes[0].get_lines()
+            if line.get_label() == controller
+        ]
+        _assert_colour(colour, to_rgb(path.get_color()))
         failed = objects[f"{robot}/base_link/chassis_failed"]
         _assert_colour(failed["materials"][0]["color"], FAILED_COLOR)
         marker = objects[f"{robot}/failure_marker"]
-        _assert_colour(marker["materials"][0]["color"], REPLAY_COLORS[controller])
+        _assert_colour(marker["materials"][0]["color"], COLORS[controller])
+        for k in range(2):
+            trail = objects[f"{REPLAY_PATH}/{controller}/trail/{k}"]
+            _assert_colour(trail["materials"][0]["color"], COLORS[controller])
         wheel = objects[f"{robot}/wheel_left/wheel_left_visual"]["geometries"][0]
         assert wheel["type"] == "CylinderGeometry"
         assert wheel["radiusTop"] == wheel["radiusBottom"] == 0.05
         assert wheel["height"] == 0.03
-    assert len(set(REPLAY_COLORS.values())) == 3
+    assert len(chassis_colours) == 3
 
 
 def test_the_robot_follows_the_logged_pose(tmp_path):
-    run = make_synthetic_result(controller="tsmc", duration=1.0, dt=0.01)
+    run = make_synthetic_result(controller="TSMC", duration=1.0, dt=0.01)
     run.signals["chassis_height"] = 0.05 + 0.01 * run.t  # a visible trend
     tracks = _tracks(_write(run, tmp_path))
-    robot = f"{REPLAY_PATH}/tsmc/robot"
+    robot = f"{REPLAY_PATH}/TSMC/robot"
     position = tracks[(robot, ".position")]
     quaternion = tracks[(robot, ".quaternion")]
     assert [key["time"] for key in position] == list(range(FPS + 1))
@@ -104,10 +126,10 @@ def test_the_robot_follows_the_logged_pose(tmp_path):
 
 
 def test_the_wheels_roll_with_the_logged_velocity(tmp_path):
-    run = make_synthetic_result(controller="smc", duration=1.0, dt=0.001)
+    run = make_synthetic_result(controller="SMC", duration=1.0, dt=0.001)
     run.signals["V"] = np.tile([0.5, 1.0], (len(run.t), 1))  # v [m/s], w [rad/s]
     tracks = _tracks(_write(run, tmp_path))
-    robot = f"{REPLAY_PATH}/smc/robot"
+    robot = f"{REPLAY_PATH}/SMC/robot"
     # After 1 s: right wheel (0.5 + 0.25 * 1) / 0.05 = 15 rad, left 5 rad,
     # both about the wheel axis +y, the wheels at y = -0.25 and +0.25.
     for wheel, angle, y in (("wheel_right", 15.0, -0.25), ("wheel_left", 5.0, 0.25)):
@@ -118,10 +140,10 @@ def test_the_wheels_roll_with_the_logged_velocity(tmp_path):
 
 
 def test_the_trail_grows_behind_the_robot(tmp_path):
-    run = make_synthetic_result(controller="bel_tsmc", duration=2.0)
+    run = make_synthetic_result(controller="BEL-TSMC", duration=2.0)
     html = _write(run, tmp_path, trail_segments=7)
     tracks, objects = _tracks(html), _objects(html)
-    root = f"{REPLAY_PATH}/bel_tsmc"
+    root = f"{REPLAY_PATH}/BEL-TSMC"
     position = {k["time"]: k["value"] for k in tracks[(f"{root}/robot", ".position")]}
     shown_at = []
     for k in range(7):
@@ -142,16 +164,16 @@ def test_the_trail_grows_behind_the_robot(tmp_path):
 
 
 def test_a_failed_run_stops_and_turns_grey_at_its_failure_time(tmp_path):
-    run = make_synthetic_result(controller="smc", duration=1.0, dt=0.01)
+    run = make_synthetic_result(controller="SMC", duration=1.0, dt=0.01)
     keep = run.t <= 0.6 + 1e-9
     run.t = run.t[keep]
     run.signals = {name: value[keep] for name, value in run.signals.items()}
     run.signals["q"][-1] = np.nan  # the sample that blew up
     run.status, run.failure, run.failure_time = "failed", "tipped over", 0.6
-    ok = make_synthetic_result(controller="tsmc", duration=1.0, dt=0.01)
+    ok = make_synthetic_result(controller="TSMC", duration=1.0, dt=0.01)
     html = _write([run, ok], tmp_path)
     tracks = _tracks(html)
-    robot = f"{REPLAY_PATH}/smc/robot"
+    robot = f"{REPLAY_PATH}/SMC/robot"
     position = tracks[(robot, ".position")]
     # The last finite sample (t = 0.59 s) is held from frame 18 (0.6 s) on.
     assert position[-1]["time"] == 18
@@ -171,7 +193,7 @@ def test_a_failed_run_stops_and_turns_grey_at_its_failure_time(tmp_path):
     reference = _float32(_objects(html)[f"{REPLAY_PATH}/reference"]).reshape(-1, 3)
     np.testing.assert_allclose(reference[-1, :2], ok.q_r[-1, :2], atol=1e-5)
     # The run that went well keeps its colour to the end.
-    keys = tracks[(f"{REPLAY_PATH}/tsmc/robot/base_link/chassis", ".visible")]
+    keys = tracks[(f"{REPLAY_PATH}/TSMC/robot/base_link/chassis", ".visible")]
     assert keys == [{"time": 0, "value": True}]
 
 
@@ -229,7 +251,7 @@ def test_a_given_meshcat_is_drawn_into_and_left_open(tmp_path):
             str(tmp_path / "r.html"),
             meshcat=meshcat,
         )
-        assert meshcat.HasPath(f"{REPLAY_PATH}/tsmc/robot/base_link/chassis")
+        assert meshcat.HasPath(f"{REPLAY_PATH}/TSMC/robot/base_link/chassis")
         assert not meshcat.HasPath(f"{REPLAY_PATH}/stale")
         socket.create_connection(("localhost", meshcat.port()), timeout=2).close()
     finally:
@@ -255,7 +277,7 @@ def test_an_empty_or_all_nan_run_is_rejected(tmp_path):
         write_replay([], str(tmp_path / "r.html"))
     run = make_synthetic_result()
     run.signals["q"][:] = np.nan
-    with pytest.raises(ConfigError, match=r"paper/ideal/tsmc\.q must"):
+    with pytest.raises(ConfigError, match=r"paper/ideal/TSMC\.q must"):
         write_replay(run, str(tmp_path / "r.html"))
     assert not os.listdir(tmp_path)
 
@@ -357,7 +379,7 @@ def _scene_problems(image: np.ndarray) -> list[str]:
     hsv = rgb_to_hsv(image)
     saturated = (hsv[..., 1] > 0.5) & (hsv[..., 2] > 0.25)
     for controller in CONTROLLERS:
-        hue = rgb_to_hsv(np.array(REPLAY_COLORS[controller]))[0]
+        hue = rgb_to_hsv(np.array(COLORS[controller]))[0]
         distance = np.abs((hsv[..., 0] - hue + 0.5) % 1.0 - 0.5)
         pixels = int(np.sum(saturated & (distance < 0.03)))
         if pixels < 500:

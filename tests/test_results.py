@@ -11,10 +11,12 @@ from drake_wmr.results import (
     atomic_write,
     make_synthetic_result,
 )
+from drake_wmr.scenario import load_scenario
+from drake_wmr.simulation import simulate
 
 
 def test_npz_round_trip(tmp_path):
-    result = make_synthetic_result("bel_tsmc", duration=0.5)
+    result = make_synthetic_result("BEL-TSMC", duration=0.5)
     result.status, result.failure, result.failure_time = "failed", "it tipped", 0.42
     result.metadata["torque_limit"] = 2.0
     path = result.save(str(tmp_path / "run.npz"))
@@ -22,14 +24,18 @@ def test_npz_round_trip(tmp_path):
     assert (loaded.scenario, loaded.plant, loaded.controller) == (
         "paper",
         "ideal",
-        "bel_tsmc",
+        "BEL-TSMC",
     )
     assert (loaded.status, loaded.failure, loaded.failure_time) == (
         "failed",
         "it tipped",
         0.42,
     )
-    assert loaded.metadata == {"torque_limit": 2.0}
+    assert loaded.metadata == {
+        "controller_type": "BelTsmc",
+        "color": "#009E73",
+        "torque_limit": 2.0,
+    }
     np.testing.assert_array_equal(loaded.t, result.t)
     for name in SIGNALS:
         np.testing.assert_array_equal(getattr(loaded, name), result.signals[name])
@@ -63,3 +69,25 @@ def test_failed_write_leaves_nothing_behind(tmp_path):
         atomic_write(str(target), broken, binary=False)
     assert target.read_text() == "old"
     assert os.listdir(tmp_path) == ["out.txt"]
+
+
+@pytest.mark.parametrize("name", ["SMC", "TSMC", "BEL-TSMC"])
+def test_a_synthetic_result_is_named_and_styled_like_a_real_run(name):
+    scenario = load_scenario("paper").with_plant("ideal")
+    real = simulate(scenario, name, duration=0.01)
+    fake = make_synthetic_result(name)
+    assert (fake.scenario, fake.plant, fake.controller) == (
+        real.scenario,
+        real.plant,
+        real.controller,
+    )
+    for key in ("controller_type", "color"):
+        assert fake.metadata[key] == real.metadata[key], key
+    assert set(fake.signals) == set(real.signals) == set(SIGNALS)
+
+
+def test_a_synthetic_result_outside_the_registry_has_no_style():
+    result = make_synthetic_result("my law")
+    assert result.controller == "my law"
+    assert "color" not in result.metadata
+    assert "controller_type" not in result.metadata
