@@ -802,8 +802,13 @@ def add_robot(
         nominal: the model the controllers are told (default: read off the
             shipped, unmodified URDF).
         disturbance: an external τ̄_d(t) acting on the chassis (default none).
-        multibody_plant: with a contact plant, an existing (not finalized)
-            MultibodyPlant to add the robot to; it is finalized here.
+        multibody_plant: with a contact plant, an existing MultibodyPlant.
+            Not finalized: the robot (and a floor) is added to it and it is
+            finalized here. Finalized: the robot is its model instance named
+            ``name``, already added by :func:`add_wmr_plant` (with
+            ``finalize=False``, and ``add_floor=False`` after the first), which
+            is how several robots share one plant; give the same ``plant``
+            config to both calls.
         scene_graph: the scene graph of ``multibody_plant``.
     """
     plant = ContactPlant() if plant is None else plant
@@ -825,15 +830,30 @@ def _add_contact_robot(
     builder, plant, model, name, nominal, disturbance, multibody_plant, scene_graph
 ):
     shared = multibody_plant is not None
-    wmr = add_wmr_plant(
-        builder,
-        plant,
-        urdf=model.urdf,
-        plant=multibody_plant,
-        scene_graph=scene_graph,
-        model_name=name,
-        add_floor=not shared or not multibody_plant.HasBodyNamed("floor_body"),
-    )
+    if shared and multibody_plant.is_finalized():
+        # A finalized plant takes no more models, and the state reader needs
+        # a finalized plant: robots sharing a plant are added before this.
+        require(
+            multibody_plant.HasModelInstanceNamed(name),
+            "name",
+            name,
+            "name a robot already in the finalized multibody_plant (add each "
+            "with add_wmr_plant(..., finalize=False), then finalize)",
+        )
+        if scene_graph is None:
+            fail("scene_graph", scene_graph, "be given with multibody_plant")
+        wmr = WmrPlant(
+            multibody_plant, scene_graph, multibody_plant.GetModelInstanceByName(name)
+        )
+    else:
+        wmr = add_wmr_plant(
+            builder,
+            plant,
+            urdf=model.urdf,
+            plant=multibody_plant,
+            scene_graph=scene_graph,
+            model_name=name,
+        )
     geometry = robot_geometry(wmr)
     mb = wmr.plant
     reader = builder.AddNamedSystem(

@@ -3,7 +3,8 @@
     python examples/drive_open_loop.py [--duration 4] [--torque 0.2 0.15]
 
 Constant wheel torques [τ_R, τ_L] (below traction) from rest at the origin;
-prints the final pose on both plants, their distance, and the peak wheel slip.
+prints the final pose on both plants, their distance, the peak wheel slip and
+the peak chassis tilt.
 """
 
 from __future__ import annotations
@@ -15,18 +16,27 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, VectorLogSink
 
-from drake_wmr.robot import RobotConfig, add_robot
+from drake_wmr.robot import PLANT_NAMES, add_robot, plant_from_name
 
 
 def simulate(*, plant: str, duration: float, torque) -> dict:
-    """Run one open-loop drive; return logged arrays t, q, V, wheel_slip."""
+    """Run one open-loop drive from rest at the origin.
+
+    Args:
+        plant: "contact" or "ideal".
+        duration: simulated time [s].
+        torque: constant wheel torques [τ_R, τ_L] [N m].
+
+    Returns:
+        logged arrays (one row per 10 ms sample): t, q, V, wheel_slip,
+        chassis_height, chassis_tilt.
+    """
     builder = DiagramBuilder()
-    robot = add_robot(builder, RobotConfig(plant=plant))
+    robot = add_robot(builder, plant_from_name(plant))
     source = builder.AddSystem(ConstantVectorSource(np.asarray(torque, float)))
     builder.Connect(source.get_output_port(), robot.wheel_torque)
     sinks = {}
-    for name in ("q", "V", "wheel_slip"):
-        port = getattr(robot, name)
+    for name, port in robot.output_ports().items():
         sinks[name] = builder.AddSystem(VectorLogSink(port.size(), 0.01))
         builder.Connect(port, sinks[name].get_input_port())
     diagram = builder.Build()
@@ -47,14 +57,15 @@ def main(argv=None) -> int:
     )
     args = parser.parse_args(argv)
     ends = {}
-    for plant in ("contact", "ideal"):
+    for plant in PLANT_NAMES:
         result = simulate(plant=plant, duration=args.duration, torque=args.torque)
         x, y, theta = result["q"][-1]
         ends[plant] = result["q"][-1]
         slip = np.max(np.abs(result["wheel_slip"]))
+        tilt = np.max(result["chassis_tilt"])
         print(
             f"{plant:8s} t={result['t'][-1]:.2f} s  x={x:+.3f} m  y={y:+.3f} m  "
-            f"θ={theta:+.3f} rad  peak slip={slip:.4f} m/s"
+            f"θ={theta:+.3f} rad  peak slip={slip:.4f} m/s  peak tilt={tilt:.4f} rad"
         )
     gap = np.linalg.norm(ends["contact"][:2] - ends["ideal"][:2])
     print(f"contact vs ideal end distance: {gap * 100:.2f} cm")

@@ -10,8 +10,15 @@ import pytest
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ConstantVectorSource
 
-from drake_wmr.robot import add_wmr_plant, robot_geometry, set_initial_state
+from drake_wmr.robot import (
+    BASE_LINK,
+    RobotModel,
+    add_robot,
+    add_wmr_plant,
+    plant_from_name,
+)
 from drake_wmr.systems.disturbances import (
     DISTURBANCE_TYPES,
     ChassisDisturbance,
@@ -22,8 +29,6 @@ from drake_wmr.systems.disturbances import (
     SinusoidDisturbance,
     StepDisturbance,
 )
-from drake_wmr.systems.ideal_plant import IdealPlantParameters, IdealWmrPlant
-from drake_wmr.systems.robot_state import RobotStateReader
 from drake_wmr.systems.validation import ConfigError, validate_tree
 
 M_BAR = 10.0 + 2 * 6.25e-4 / 0.05**2  # rolling inertia of the URDF robot [kg]
@@ -158,64 +163,46 @@ def test_bad_configuration_raises_a_clear_error(make, message):
         make()
 
 
-def contact_robot(builder):
-    """The URDF robot on the contact plant, with the reader of q and V."""
+def contact_plant(builder):
+    """The URDF robot on the contact plant and its chassis."""
     wmr = add_wmr_plant(builder)
-    geometry = robot_geometry(wmr)
-    reader = builder.AddSystem(
-        RobotStateReader(wmr.plant, wmr.model_instance, geometry)
-    )
-    builder.Connect(
-        wmr.plant.get_state_output_port(), reader.get_plant_state_input_port()
-    )
-    base = wmr.plant.GetBodyByName("base_link", wmr.model_instance)
-    return wmr, geometry, reader, base
+    return wmr, wmr.plant.GetBodyByName(BASE_LINK, wmr.model_instance)
 
 
 def simulate(plant_kind, disturbance, viscous_friction, q0, V0, T):
     """Roll the robot with zero wheel torque for T seconds; return q(T), V(T)."""
     builder = DiagramBuilder()
-    if plant_kind == "ideal":
-        parameters = IdealPlantParameters(viscous_friction=list(viscous_friction))
-        robot = builder.AddSystem(IdealWmrPlant(parameters))
-        source = builder.AddSystem(DisturbanceSource(disturbance))
-        builder.Connect(
-            source.get_tau_d_output_port(), robot.get_disturbance_input_port()
-        )
-        diagram = builder.Build()
-        context = diagram.CreateDefaultContext()
-        robot_context = robot.GetMyMutableContextFromRoot(context)
-        robot.get_wheel_torque_input_port().FixValue(robot_context, [0.0, 0.0])
-        robot.set_initial_state(robot_context, q0, V0)
-        Simulator(diagram, context).AdvanceTo(T)
-        return (
-            robot.get_q_output_port().Eval(robot_context),
-            robot.get_V_output_port().Eval(robot_context),
-        )
-    wmr, geometry, reader, base = contact_robot(builder)
-    applier = builder.AddSystem(
-        ChassisDisturbance(wmr.plant, base, disturbance, viscous_friction)
+    robot = add_robot(
+        builder,
+        plant_from_name(plant_kind),
+        RobotModel(viscous_friction=list(viscous_friction)),
+        disturbance=disturbance,
     )
-    builder.Connect(reader.get_q_output_port(), applier.get_q_input_port())
-    builder.Connect(reader.get_V_output_port(), applier.get_V_input_port())
-    builder.Connect(
-        applier.get_generalized_force_output_port(),
-        wmr.plant.get_applied_generalized_force_input_port(),
-    )
+    zero = builder.AddSystem(ConstantVectorSource(np.zeros(2)))
+    builder.Connect(zero.get_output_port(), robot.wheel_torque)
     diagram = builder.Build()
     context = diagram.CreateDefaultContext()
-    plant_context = wmr.plant.GetMyMutableContextFromRoot(context)
-    wmr.plant.get_actuation_input_port(wmr.model_instance).FixValue(
-        plant_context, [0.0, 0.0]
-    )
-    set_initial_state(wmr, plant_context, q0, V0, geometry)
-    reader_context = reader.GetMyMutableContextFromRoot(context)
-    reader.set_heading(reader_context, q0[2])
+    robot.set_initial_state(context, q0, V0)
     Simulator(diagram, context).AdvanceTo(T)
-    return (
-        reader.get_q_output_port().Eval(reader_context),
-        reader.get_V_output_port().Eval(reader_context),
-    )
+    output_context = robot.q.get_system().GetMyContextFromRoot(context)
+    return robot.q.Eval(output_context), robot.V.Eval(output_context)
+
+
+@pytest.mark.parametrize("plant_kind", ["contact", "ideal"])
+def test_add_robot_wires_the_profile_as_a_named_system(plant_kind):
+    builder = DiagramBuilder()
+    push = ConstantDisturbance(magnitude=[1.0, 0.5])
+    model = RobotModel(viscous_friction=[2.0, 3.0])
+    add_robot(builder, plant_from_name(plant_kind), model, disturbance=push)
+    diagram = builder.Build()
+    system = diagram.GetSubsystemByName("wmr_disturbance")
+    if plant_kind == "contact":
+        assert isinstance(system, ChassisDisturbance)
+        assert system.viscous_friction == (2.0, 3.0)
+    else:
+        # The ideal plant applies the drag itself, in eq. (8).
+        assert isinstance(system, DisturbanceSource)
+    assert system.disturbance == push and system.disturbance is not push
 
 
 @pytest.mark.parametrize("plant_kind", ["contact", "ideal"])
@@ -273,7 +260,7 @@ def test_contact_plant_matches_the_ideal_plant_under_disturbance_and_drag():
 
 def test_chassis_disturbance_is_the_generalized_force():
     builder = DiagramBuilder()
-    wmr, _, _, base = contact_robot(builder)
+    wmr, base = contact_plant(builder)
     disturbance = SinusoidDisturbance(magnitude=[4.0, 1.5], frequency=0.25)
     applier = ChassisDisturbance(wmr.plant, base, disturbance, (2.0, 3.0))
     names = [applier.get_input_port(i).get_name() for i in range(2)]
@@ -294,7 +281,7 @@ def test_chassis_disturbance_is_the_generalized_force():
 
 def test_chassis_disturbance_needs_the_floating_base_and_sane_friction():
     builder = DiagramBuilder()
-    wmr, _, _, base = contact_robot(builder)
+    wmr, base = contact_plant(builder)
     wheel = wmr.plant.GetBodyByName("wheel_right", wmr.model_instance)
     with pytest.raises(ConfigError, match="base_body must be the floating base"):
         ChassisDisturbance(wmr.plant, wheel, NoDisturbance())

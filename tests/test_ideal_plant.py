@@ -65,6 +65,21 @@ def test_outputs_and_initial_state():
     np.testing.assert_array_equal(plant.get_wheel_slip_output_port().Eval(context), 0)
 
 
+@pytest.mark.parametrize("wheel_radius", [0.05, 0.08])
+def test_chassis_rests_on_its_wheels_level(wheel_radius):
+    # The planar model: the axle at height r and the chassis upright, whatever
+    # the state.
+    plant = IdealWmrPlant(IdealPlantParameters(wheel_radius=wheel_radius))
+    context = plant.CreateDefaultContext()
+    plant.set_initial_state(context, [3.0, -2.0, 2.5], [1.5, -0.7])
+    height = plant.get_chassis_height_output_port()
+    tilt = plant.get_chassis_tilt_output_port()
+    assert (height.get_name(), height.size()) == ("chassis_height", 1)
+    assert (tilt.get_name(), tilt.size()) == ("chassis_tilt", 1)
+    np.testing.assert_array_equal(height.Eval(context), [wheel_radius])
+    np.testing.assert_array_equal(tilt.Eval(context), [0.0])
+
+
 @pytest.mark.parametrize(
     "config, t, expected",
     [

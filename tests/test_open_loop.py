@@ -8,7 +8,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import VectorLogSink
 
-from drake_wmr.robot import RobotConfig, add_robot
+from drake_wmr.robot import add_robot, plant_from_name
 
 
 class SmoothTorque(LeafSystem):
@@ -27,39 +27,20 @@ class SmoothTorque(LeafSystem):
 
 def run_open_loop(kind, duration=4.0):
     builder = DiagramBuilder()
-    robot = add_robot(builder, RobotConfig(plant=kind))
+    robot = add_robot(builder, plant_from_name(kind))
     source = builder.AddSystem(SmoothTorque())
     builder.Connect(source.get_output_port(), robot.wheel_torque)
     logs = {}
-    for name, port in (("q", robot.q), ("V", robot.V), ("slip", robot.wheel_slip)):
-        logs[name] = builder.AddSystem(VectorLogSink(port.size(), 0.01))
+    # Height and tilt every plant step, so that no hop between samples hides.
+    for name, port in robot.output_ports().items():
+        period = 1e-3 if name.startswith("chassis") else 0.01
+        logs[name] = builder.AddSystem(VectorLogSink(port.size(), period))
         builder.Connect(port, logs[name].get_input_port())
     diagram = builder.Build()
     context = diagram.CreateDefaultContext()
     robot.set_initial_state(context, [0.5, -0.2, 0.3], [0.2, 0.1])
-    extra = {}
-    if kind == "contact":
-        plant_context = robot.plant.GetMyContextFromRoot(context)
-        base = robot.plant.GetBodyByName("base_link")
-        heights, tilts = [], []
-
-        def monitor(root_context):
-            X = robot.plant.EvalBodyPoseInWorld(plant_context, base)
-            heights.append(X.translation()[2])
-            tilts.append(math.acos(min(1.0, X.rotation().matrix()[2, 2])))
-            from pydrake.systems.framework import EventStatus
-
-            return EventStatus.Succeeded()
-
-        simulator = Simulator(diagram, context)
-        simulator.set_monitor(monitor)
-        extra = {"heights": heights, "tilts": tilts}
-    else:
-        simulator = Simulator(diagram, context)
-    simulator.AdvanceTo(duration)
-    data = {name: log.FindLog(context).data().T for name, log in logs.items()}
-    data.update(extra)
-    return data
+    Simulator(diagram, context).AdvanceTo(duration)
+    return {name: log.FindLog(context).data().T for name, log in logs.items()}
 
 
 @pytest.fixture(scope="module")
@@ -78,15 +59,16 @@ def test_contact_and_ideal_end_close(runs):
 
 def test_contact_rolls_without_slip_and_stays_down(runs):
     contact, _ = runs
-    assert np.max(np.abs(contact["slip"])) < 0.02
-    heights = np.array(contact["heights"])
-    assert np.all(np.abs(heights - 0.05) < 1e-3)
-    assert max(contact["tilts"]) < 0.02
+    assert np.max(np.abs(contact["wheel_slip"])) < 0.02
+    assert np.all(np.abs(contact["chassis_height"] - 0.05) < 1e-3)
+    assert np.max(contact["chassis_tilt"]) < 0.02
 
 
-def test_ideal_plant_has_no_slip(runs):
+def test_ideal_plant_has_no_slip_and_stays_level(runs):
     _, ideal = runs
-    np.testing.assert_array_equal(ideal["slip"], 0.0)
+    np.testing.assert_array_equal(ideal["wheel_slip"], 0.0)
+    np.testing.assert_array_equal(ideal["chassis_height"], 0.05)
+    np.testing.assert_array_equal(ideal["chassis_tilt"], 0.0)
 
 
 def test_controller_sees_the_current_state_not_the_last_sample():

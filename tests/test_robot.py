@@ -1,21 +1,30 @@
-"""The URDF robot on the contact plant: model facts, nominal model, initial state."""
+"""The URDF robot: model facts, nominal and true model, initial state, add_robot."""
 
 import math
 
 import numpy as np
 import pytest
 from pydrake.multibody.parsing import Parser
-from pydrake.multibody.plant import MultibodyPlant
+from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlant
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ConstantVectorSource
 
 from drake_wmr.robot import (
     BASE_LINK,
     DEFAULT_URDF,
-    PlantConfig,
+    ContactPlant,
+    ContactRobot,
+    IdealPlant,
+    IdealRobot,
+    RobotModel,
+    add_robot,
     add_wmr_plant,
+    apply_true_model,
     configure_parser,
+    default_multibody_config,
     nominal_model,
+    read_nominal_model,
     resolve_model_path,
     robot_geometry,
     set_initial_state,
@@ -26,6 +35,9 @@ from drake_wmr.systems.validation import ConfigError, validate_tree
 # cylinders of radius r): the closed form the plant must reproduce.
 M, I, R, r = 10.0, 5.0, 0.25, 0.05
 I_WHEEL = 0.5 * 0.5 * r**2
+M_BAR = M + 2 * I_WHEEL / r**2  # 10.5 kg
+I_BAR = I + 2 * I_WHEEL * R**2 / r**2  # 5.03125 kg m²
+G = 9.81  # Drake's default gravity [m/s²]
 
 
 def build(config=None):
@@ -50,14 +62,68 @@ def test_model_facts_read_from_plant():
         for i in plant.GetJointActuatorIndices(wmr.model_instance)
     ]
     assert names == ["wheel_right_joint", "wheel_left_joint"]
+    assert plant.get_name() == "wmr_plant"
+    assert wmr.scene_graph.get_name() == "wmr_scene_graph"
 
 
 def test_nominal_model_matches_closed_form():
     wmr, _ = build()
     M0, B = nominal_model(wmr)
-    expected_M0 = np.diag([M + 2 * I_WHEEL / r**2, I + 2 * I_WHEEL * R**2 / r**2])
+    expected_M0 = np.diag([M_BAR, I_BAR])
     np.testing.assert_allclose(M0, expected_M0, atol=1e-12)
     np.testing.assert_allclose(B, np.array([[1, 1], [R, -R]]) / r, atol=1e-12)
+    nominal = read_nominal_model()
+    np.testing.assert_allclose(nominal.M0, expected_M0, atol=1e-12)
+    np.testing.assert_allclose(nominal.B, B, atol=1e-12)
+    assert nominal.geometry == robot_geometry(wmr)
+    # Fresh arrays each call: a caller's edit does not leak into the cache.
+    nominal.M0[0, 0] = 0.0
+    assert read_nominal_model().M0[0, 0] == pytest.approx(M_BAR)
+
+
+def test_true_model_scales_the_projected_inertia_and_moves_the_com():
+    wmr, _ = build()
+    model = RobotModel(mass_scale=1.2, inertia_scale=1.1, com_offset=0.02)
+    context = wmr.plant.CreateDefaultContext()
+    apply_true_model(wmr, context, model, robot_geometry(wmr))
+    M_true, B = nominal_model(wmr, context)
+    expected = np.diag([1.2 * M_BAR, 1.1 * I_BAR])  # diag(12.6, 5.534375)
+    np.testing.assert_allclose(np.diag(M_true), np.diag(expected), rtol=1e-9)
+    assert abs(M_true[0, 1]) < 1e-9 * M_true[0, 0]
+    np.testing.assert_allclose(B, np.array([[1, 1], [R, -R]]) / r, atol=1e-12)
+    # The robot at the origin heading +x: its centre of mass is 2 cm ahead of
+    # the axle midpoint, on the centre line, at axle height.
+    set_initial_state(wmr, context, [0.0, 0.0, 0.0], [0.0, 0.0])
+    com = wmr.plant.CalcCenterOfMassPositionInWorld(context, [wmr.model_instance])
+    np.testing.assert_allclose(com, [0.02, 0.0, r], atol=1e-12)
+    # The plant's default parameters stay the URDF's.
+    np.testing.assert_allclose(
+        nominal_model(wmr)[0], np.diag([M_BAR, I_BAR]), atol=1e-12
+    )
+
+
+def test_no_model_error_leaves_the_plant_as_described():
+    wmr, _ = build()
+    context = wmr.plant.CreateDefaultContext()
+    apply_true_model(wmr, context, RobotModel(), robot_geometry(wmr))
+    np.testing.assert_allclose(
+        nominal_model(wmr, context)[0], np.diag([M_BAR, I_BAR]), atol=1e-12
+    )
+
+
+def test_impossible_mass_scale_names_the_field():
+    # The chassis is 9 kg: mass_scale 0.1 takes 0.9 × 10.5 = 9.45 kg off it.
+    wmr, _ = build()
+    model = RobotModel(mass_scale=0.1)
+    context = wmr.plant.CreateDefaultContext()
+    with pytest.raises(ConfigError, match=r"robot\.mass_scale must leave the chassis"):
+        apply_true_model(wmr, context, model, robot_geometry(wmr))
+    # The same error from the Robot interface, when the true model is applied.
+    builder = DiagramBuilder()
+    robot = add_robot(builder, ContactPlant(), model)
+    diagram = builder.Build()
+    with pytest.raises(ConfigError, match=r"robot\.mass_scale=0\.1"):
+        robot.set_initial_state(diagram.CreateDefaultContext(), [0, 0, 0], [0, 0])
 
 
 def test_package_url_resolves_through_parser():
@@ -114,7 +180,7 @@ def test_initial_state_rolls_and_rests(q0, V0):
 
 
 def traction_test_acceleration(friction, torque):
-    config = PlantConfig(friction=friction)
+    config = ContactPlant(friction=friction)
     wmr, diagram = build(config)
     context = diagram.CreateDefaultContext()
     plant_context = wmr.plant.GetMyMutableContextFromRoot(context)
@@ -130,32 +196,158 @@ def traction_test_acceleration(friction, torque):
 def test_friction_setting_limits_traction():
     # Below traction: a = F / m̄ with F = 2 τ / r (rolling).
     torque = 1.0
-    m_bar = M + 2 * I_WHEEL / r**2
     assert traction_test_acceleration(1.0, torque) == pytest.approx(
-        2 * torque / r / m_bar, rel=0.02
+        2 * torque / r / M_BAR, rel=0.02
     )
     # μ = 0.2: traction μ N r per wheel (0.49 N m) is below the torque, the
     # wheels spin and the chassis accelerates at most μ g.
     a = traction_test_acceleration(0.2, torque)
-    assert a < 0.2 * 9.81 * 1.02
-    assert a > 0.2 * 9.81 * 0.8
+    assert a < 0.2 * G * 1.02
+    assert a > 0.2 * G * 0.8
+
+
+def test_traction_limit_by_hand():
+    # μ (m + (s − 1) m̄) g r / 2 = 0.8 × (10 + 0.2 × 10.5) × 9.81 × 0.05 / 2.
+    builder = DiagramBuilder()
+    contact = add_robot(
+        builder, ContactPlant(friction=0.8), RobotModel(mass_scale=1.2), name="a"
+    )
+    ideal = add_robot(builder, IdealPlant(), name="b")
+    expected = 0.8 * (M + 0.2 * M_BAR) * G * r / 2
+    assert expected == pytest.approx(2.37402)
+    assert contact.traction_limit() == pytest.approx(expected, rel=1e-12)
+    assert ideal.traction_limit() is None
+
+
+def drive_from_rest(builder, robots, torque, duration):
+    """Drive every robot from rest at constant torque; return each q(T)."""
+    source = builder.AddSystem(ConstantVectorSource(np.asarray(torque, float)))
+    for robot in robots:
+        builder.Connect(source.get_output_port(), robot.wheel_torque)
+    diagram = builder.Build()
+    context = diagram.CreateDefaultContext()
+    for robot in robots:
+        robot.set_initial_state(context, [0.0, 0.0, 0.0], [0.0, 0.0])
+    Simulator(diagram, context).AdvanceTo(duration)
+    return [
+        robot.q.Eval(robot.q.get_system().GetMyContextFromRoot(context))
+        for robot in robots
+    ]
+
+
+def test_contact_and_ideal_robots_coexist_in_one_diagram():
+    builder = DiagramBuilder()
+    a = add_robot(builder, name="a")
+    b = add_robot(builder, ContactPlant(), RobotModel(mass_scale=1.2), name="b")
+    c = add_robot(builder, IdealPlant(), name="c")
+    assert (type(a), type(b), type(c)) == (ContactRobot, ContactRobot, IdealRobot)
+    assert a.plant.get_name() == "a_plant" and b.plant.get_name() == "b_plant"
+    assert a.plant is not b.plant
+    assert c.ideal_plant.get_name() == "c"
+    for robot in (a, b, c):
+        np.testing.assert_allclose(robot.M0, np.diag([M_BAR, I_BAR]), atol=1e-12)
+        np.testing.assert_allclose(robot.B, np.array([[1, 1], [R, -R]]) / r)
+        assert robot.geometry.mass == pytest.approx(M)
+    # Equal torques from rest: straight ahead at a = 2 τ / (r m̄), 1.2 m̄ for b.
+    T, tau = 0.1, 0.2
+    q_a, q_b, q_c = drive_from_rest(builder, (a, b, c), [tau, tau], T)
+    x = 0.5 * (2 * tau / r / M_BAR) * T**2  # 3.81 mm
+    np.testing.assert_allclose(q_c, [x, 0.0, 0.0], atol=1e-9)
+    np.testing.assert_allclose(q_a, [x, 0.0, 0.0], rtol=0.05, atol=1e-4)
+    np.testing.assert_allclose(q_b, [x / 1.2, 0.0, 0.0], rtol=0.05, atol=1e-4)
+    assert q_b[0] < q_a[0] - 0.1 * x
+
+
+def test_two_robots_in_one_existing_multibody_plant():
+    builder = DiagramBuilder()
+    plant, scene_graph = AddMultibodyPlant(default_multibody_config(), builder)
+    shared = {"plant": plant, "scene_graph": scene_graph}
+    add_wmr_plant(builder, **shared, model_name="a", finalize=False)
+    add_wmr_plant(builder, **shared, model_name="b", add_floor=False)
+    a = add_robot(builder, name="a", multibody_plant=plant, scene_graph=scene_graph)
+    b = add_robot(builder, name="b", multibody_plant=plant, scene_graph=scene_graph)
+    assert a.plant is b.plant is plant
+    assert plant.num_actuators() == 4
+    assert a.model_instance != b.model_instance
+    # Each robot has its own actuation input: a drives at 0.2 N m along +x,
+    # b at half of it along +y, so b covers half of a's x = τ T² / (r m̄).
+    for robot, tau in ((a, 0.2), (b, 0.1)):
+        source = builder.AddSystem(ConstantVectorSource(np.array([tau, tau])))
+        builder.Connect(source.get_output_port(), robot.wheel_torque)
+    diagram = builder.Build()
+    context = diagram.CreateDefaultContext()
+    a.set_initial_state(context, [0.0, 0.0, 0.0], [0.0, 0.0])
+    b.set_initial_state(context, [0.0, 2.0, math.pi / 2], [0.0, 0.0])
+    Simulator(diagram, context).AdvanceTo(0.1)
+    x = 0.5 * (2 * 0.2 / r / M_BAR) * 0.1**2  # 3.81 mm
+    q_a = a.q.Eval(a.reader.GetMyContextFromRoot(context))
+    q_b = b.q.Eval(b.reader.GetMyContextFromRoot(context))
+    np.testing.assert_allclose(q_a, [x, 0.0, 0.0], rtol=0.05, atol=1e-4)
+    np.testing.assert_allclose(q_b - [0.0, 2.0, math.pi / 2], 0.0, atol=x)
+    assert q_b[1] - 2.0 == pytest.approx(x / 2, rel=0.05)
+
+
+def test_add_robot_into_a_plant_that_lacks_it_is_an_error():
+    builder = DiagramBuilder()
+    wmr = add_wmr_plant(builder, model_name="a")
+    with pytest.raises(ConfigError, match="name must name a robot already in"):
+        add_robot(
+            builder,
+            name="z",
+            multibody_plant=wmr.plant,
+            scene_graph=wmr.scene_graph,
+        )
+    with pytest.raises(ConfigError, match="multibody_plant must be None"):
+        add_robot(builder, IdealPlant(), multibody_plant=wmr.plant)
+
+
+def with_field(config, path, value):
+    *parents, leaf = path.split(".")
+    target = config
+    for name in parents:
+        target = getattr(target, name)
+    setattr(target, leaf, value)
+    return config
 
 
 @pytest.mark.parametrize(
-    "field, value, words",
+    "config_type, path, value, words",
     [
-        ("friction", -1.0, "friction must be positive"),
-        ("contact_approximation", "magic", "contact_approximation must be one of"),
-        ("urdf", "/no/such/robot.urdf", "urdf must name an existing file"),
-        ("time_step", -0.001, "time_step must be non-negative"),
-        ("actuator_effort_limit", 0.0, "actuator_effort_limit must be positive"),
+        (ContactPlant, "friction", -1.0, "friction must be positive"),
+        (
+            ContactPlant,
+            "multibody.discrete_contact_approximation",
+            "magic",
+            "multibody.discrete_contact_approximation must be one of",
+        ),
+        (
+            ContactPlant,
+            "multibody.contact_model",
+            "soft",
+            "multibody.contact_model must be",
+        ),
+        (
+            ContactPlant,
+            "multibody.time_step",
+            -0.001,
+            "multibody.time_step must be non-neg",
+        ),
+        (ContactPlant, "actuator_effort_limit", 0.0, "actuator_effort_limit must be"),
+        (RobotModel, "urdf", "/no/such/robot.urdf", "urdf must name an existing file"),
+        (RobotModel, "mass_scale", 0.0, "mass_scale must be positive"),
+        (RobotModel, "com_offset", math.inf, "com_offset must be a finite number"),
+        (RobotModel, "viscous_friction", [-1.0, 0.0], "viscous_friction must be non"),
     ],
 )
-def test_bad_plant_config_names_field_and_rule(field, value, words):
+def test_bad_config_names_field_and_rule(config_type, path, value, words):
+    head, _, rest = path.partition(".")
+    if rest:
+        kwargs = {head: with_field(default_multibody_config(), rest, value)}
+    else:
+        kwargs = {head: value}
     with pytest.raises(ConfigError, match=words):
-        PlantConfig(**{field: value})
+        config_type(**kwargs)
     # The same rule after fields are set behind __init__ (as YAML loading does).
-    config = PlantConfig()
-    setattr(config, field, value)
-    with pytest.raises(ConfigError, match=f"plant.{words}"):
-        validate_tree(config, "plant")
+    config = with_field(config_type(), path, value)
+    with pytest.raises(ConfigError, match=f"robot.{words}"):
+        validate_tree(config, "robot")

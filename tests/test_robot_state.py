@@ -4,9 +4,10 @@ import math
 
 import numpy as np
 import pytest
+from pydrake.math import RollPitchYaw, RotationMatrix
 from pydrake.systems.framework import DiagramBuilder
 
-from drake_wmr.robot import add_wmr_plant, robot_geometry
+from drake_wmr.robot import BASE_LINK, WHEEL_JOINTS, add_wmr_plant
 from drake_wmr.systems.robot_state import RobotStateReader
 
 R, r = 0.25, 0.05
@@ -18,24 +19,37 @@ def reader_and_state():
     wmr = add_wmr_plant(builder)
     builder.Build()
     plant = wmr.plant
-    reader = RobotStateReader(plant, wmr.model_instance, robot_geometry(wmr))
-    base = plant.GetBodyByName("base_link")
+    base = plant.GetBodyByName(BASE_LINK)
+    joints = [plant.GetJointByName(name) for name in WHEEL_JOINTS]
+    reader = RobotStateReader(plant, base, joints, wheel_radius=r, half_axle=R)
     layout = {
         "quat": base.floating_positions_start(),
         "vel": plant.num_positions() + base.floating_velocities_start_in_v(),
         "wheels": [
             plant.num_positions() + plant.GetJointByName(n).velocity_start()
-            for n in ("wheel_right_joint", "wheel_left_joint")
+            for n in WHEEL_JOINTS
         ],
     }
     return reader, plant.num_multibody_states(), layout
 
 
-def make_state(n, layout, yaw, scale=1.0, xy=(0.0, 0.0), vw=(0.0, 0.0), wheel=(0, 0)):
+def make_state(
+    n,
+    layout,
+    yaw,
+    scale=1.0,
+    xy=(0.0, 0.0),
+    vw=(0.0, 0.0),
+    wheel=(0, 0),
+    roll=0.0,
+    pitch=0.0,
+    z=r,
+):
     x = np.zeros(n)
     i = layout["quat"]
-    x[i : i + 4] = scale * np.array([math.cos(yaw / 2), 0, 0, math.sin(yaw / 2)])
-    x[i + 4 : i + 7] = [xy[0], xy[1], r]
+    rotation = RotationMatrix(RollPitchYaw(roll, pitch, yaw))
+    x[i : i + 4] = scale * rotation.ToQuaternion().wxyz()
+    x[i + 4 : i + 7] = [xy[0], xy[1], z]
     j = layout["vel"]
     v, w = vw
     x[j : j + 6] = [0, 0, w, v * math.cos(yaw), v * math.sin(yaw), 0]
@@ -58,6 +72,20 @@ def test_ports(reader_and_state):
     assert reader.get_q_output_port().get_name() == "q"
     assert reader.get_V_output_port().size() == 2
     assert reader.get_wheel_slip_output_port().get_name() == "wheel_slip"
+    assert reader.get_chassis_height_output_port().get_name() == "chassis_height"
+    assert reader.get_chassis_tilt_output_port().get_name() == "chassis_tilt"
+    assert reader.get_chassis_height_output_port().size() == 1
+    assert reader.get_chassis_tilt_output_port().size() == 1
+
+
+def test_period_must_be_positive():
+    builder = DiagramBuilder()
+    wmr = add_wmr_plant(builder)
+    plant = wmr.plant
+    base = plant.GetBodyByName(BASE_LINK)
+    joints = [plant.GetJointByName(name) for name in WHEEL_JOINTS]
+    with pytest.raises(ValueError, match="period must be positive, got period=0"):
+        RobotStateReader(plant, base, joints, r, R, period=0.0)
 
 
 def test_pose_velocity_and_slip_with_unnormalized_quaternion(reader_and_state):
@@ -93,3 +121,30 @@ def test_heading_is_continuous_past_pi(reader_and_state):
     reader.set_heading(context, -3.0)
     port.FixValue(context, make_state(n, layout, -3.5))
     assert reader.get_q_output_port().Eval(context)[2] == pytest.approx(-3.5)
+
+
+@pytest.mark.parametrize(
+    "roll, pitch, tilt",
+    [
+        (0.0, 0.0, 0.0),
+        (0.1, 0.0, 0.1),
+        (0.0, -0.1, 0.1),
+        # The chassis z axis has world z component cos(roll) cos(pitch).
+        (0.06, 0.08, math.acos(math.cos(0.06) * math.cos(0.08))),
+    ],
+)
+def test_chassis_height_and_tilt_of_a_hand_set_pose(
+    reader_and_state, roll, pitch, tilt
+):
+    reader, n, layout = reader_and_state
+    context = reader.CreateDefaultContext()
+    yaw, z = 1.1, 0.07
+    x = make_state(n, layout, yaw, scale=0.8, roll=roll, pitch=pitch, z=z)
+    reader.get_plant_state_input_port().FixValue(context, x)
+    height = reader.get_chassis_height_output_port().Eval(context)
+    np.testing.assert_allclose(height, [z], atol=1e-12)
+    angle = reader.get_chassis_tilt_output_port().Eval(context)
+    # acos is flat at 0: level reads to sqrt(machine epsilon), a tilt exactly.
+    np.testing.assert_allclose(angle, [tilt], atol=1e-12 if tilt else 1e-7)
+    # The yaw of a tilted chassis is still the heading (Z-Y-X angles).
+    assert reader.get_q_output_port().Eval(context)[2] == pytest.approx(yaw, abs=1e-12)
