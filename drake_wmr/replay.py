@@ -7,9 +7,9 @@ a pure function and the contact and the ideal plant replay the same way.
 :func:`write_replay` draws one scene: the reference path (a static line from
 ``q_r``), and for each result a robot driven by its logged pose ``q`` and a
 trail that grows behind it. With several results (the three controllers) the
-robots drive in the same world frame, each colour-coded
-(the colour the controller registry gave it, as in the figures) with its own trail, around one shared reference. The
-scene is recorded into a Meshcat animation and saved with
+robots drive overlaid in the same world frame, each in the colour the
+controller registry gave it (as in the figures) with its own trail, around
+one shared reference. The scene is recorded into a Meshcat animation and saved with
 ``Meshcat.StaticHtml()``: one HTML file that plays offline in a browser.
 
 Meshcat animations hold only transforms and properties (objects added while

@@ -73,7 +73,7 @@ class TrackingLoop:
 def controller_entry(
     scenario: Scenario, controller: str
 ) -> tuple[str, ControllerEntry]:
-    """(name, entry) of the entry ``controller`` in the scenario's controllers or ablation.
+    """(name, entry) of the scenario's controller (or ablation) entry ``controller``.
 
     Names match ignoring case and the difference of '-' and '_'
     (``bel_tsmc`` is ``BEL-TSMC``); an unknown name is an error listing the
@@ -324,7 +324,7 @@ def simulate(
     raise_on_failure: bool = True,
     meshcat=None,
 ) -> SimulationResult:
-    """Run the controller entry ``controller`` on ``scenario``; return the logged result.
+    """Run the controller entry ``controller`` on ``scenario``; return the result.
 
     Args:
         scenario: the scenario (its ``plant`` is the plant used).

@@ -10,8 +10,8 @@ replaced by a figure-eight of 2 m half-width and a 16 s period.
 import argparse
 import dataclasses
 
-from drake_wmr.scenario import load_scenario
 from drake_wmr.report import summary_table
+from drake_wmr.scenario import load_scenario
 from drake_wmr.study import run_study
 from drake_wmr.systems.trajectories import FigureEightTrajectory
 

@@ -1,4 +1,4 @@
-"""The controller registry: entry types by tag, one style per entry, systems they build."""
+"""The controller registry: entry types, one style per entry, the systems they build."""
 
 import numpy as np
 import pytest
