@@ -47,39 +47,84 @@ class TorqueLimitConfig:
 
 
 def input_matrix(r, R):
-    """B̄ = (1/r) [[1, 1], [R, −R]] of τ̄ = B̄ τ, τ = [τ_R, τ_L] (NOTES "Robot")."""
+    """B̄ = (1/r) [[1, 1], [R, −R]] of τ̄ = B̄ τ, τ = [τ_R, τ_L] (NOTES "Robot").
+
+    Args:
+        r: wheel radius [m].
+        R: half the wheel separation [m].
+    """
     return np.array([[1.0, 1.0], [R, -R]]) / r
 
 
-def wheel_torques(tau_bar, r, R):
-    """τ = B̄⁻¹ τ̄: ``τ_R = (r/2)(F + M/R)``, ``τ_L = (r/2)(F − M/R)``.
+def inverse_input_matrix(B) -> tuple[float, float, float, float]:
+    """The entries (i00, i01, i10, i11) of B̄⁻¹, row-major, as floats.
 
-    ``tau_bar`` is [F, M] or an array of shape (..., 2); returns [τ_R, τ_L].
+    For the paper's B̄ this is τ_R = (r/2)(F + M/R), τ_L = (r/2)(F − M/R).
+
+    Args:
+        B: the 2x2 input matrix B̄ (invertible).
     """
-    tau_bar = np.asarray(tau_bar, dtype=float)
-    force = tau_bar[..., 0]
-    moment = tau_bar[..., 1]
-    return np.stack(
-        [0.5 * r * (force + moment / R), 0.5 * r * (force - moment / R)], axis=-1
+    try:
+        B = np.array(B, dtype=float)
+    except (TypeError, ValueError):
+        fail("B", B, "be an invertible 2x2 matrix")
+    require(
+        B.shape == (2, 2) and bool(np.all(np.isfinite(B))),
+        "B",
+        B.tolist() if B.ndim else B,
+        "be an invertible 2x2 matrix",
     )
+    b00, b01, b10, b11 = (float(x) for x in B.ravel())
+    det = b00 * b11 - b01 * b10
+    require(
+        abs(det) > 1e-12 * max(1.0, float(np.max(np.abs(B)))) ** 2,
+        "B",
+        B.tolist(),
+        "be an invertible 2x2 matrix",
+    )
+    return b11 / det, -b01 / det, -b10 / det, b00 / det
 
 
-def saturate(tau, limit, mode="scale"):
-    """Limit wheel torques ``tau`` (shape (2,) or (..., 2)) to ``|τ_i| <= limit``.
+def wheel_torques(tau_bar, B_inverse) -> tuple[float, float]:
+    """τ = B̄⁻¹ τ̄ = [τ_R, τ_L] for one τ̄ = [F, M] (before any limit).
+
+    Args:
+        tau_bar: [F, M] [N, N·m], a pair of floats.
+        B_inverse: the entries of B̄⁻¹ from :func:`inverse_input_matrix`.
+    """
+    f, m = tau_bar
+    i00, i01, i10, i11 = B_inverse
+    return i00 * f + i01 * m, i10 * f + i11 * m
+
+
+def saturate(tau, limit, mode="scale") -> tuple[float, float, bool]:
+    """Limit wheel torques ``tau`` = [τ_R, τ_L] to ``|τ_i| <= limit``.
 
     ``mode="clip"`` clips each wheel on its own; ``mode="scale"`` multiplies
-    both by ``min(1, limit / max_i |τ_i|)`` (keeps τ_R/τ_L). ``limit=None``
-    returns the torques unchanged.
+    both by ``min(1, limit / max_i |τ_i|)`` (keeps τ_R/τ_L).
+
+    Args:
+        tau: [τ_R, τ_L] [N·m], a pair of floats.
+        limit: per-wheel limit [N·m], or None (unlimited).
+        mode: "scale" or "clip".
+
+    Returns:
+        (τ_R, τ_L, saturated): the applied torques and whether the limit
+        changed them.
     """
-    tau = np.asarray(tau, dtype=float)
+    t0, t1 = tau
     if limit is None:
-        return tau.copy()
-    if mode == "clip":
-        return np.clip(tau, -limit, limit)
+        return t0, t1, False
+    peak = abs(t0) if abs(t0) > abs(t1) else abs(t1)
+    if peak <= limit:
+        return t0, t1, False
     if mode == "scale":
-        peak = np.max(np.abs(tau), axis=-1, keepdims=True)
-        factor = np.where(peak > limit, limit / np.where(peak > 0, peak, 1.0), 1.0)
-        return tau * factor
+        k = limit / peak
+        return t0 * k, t1 * k, True
+    if mode == "clip":
+        t0 = limit if t0 > limit else (-limit if t0 < -limit else t0)
+        t1 = limit if t1 > limit else (-limit if t1 < -limit else t1)
+        return t0, t1, True
     fail("mode", mode, f"be one of {', '.join(SATURATION_MODES)}")
 
 
@@ -108,29 +153,14 @@ class WheelTorqueMap(LeafSystem):
     def __init__(self, B, limit: float | None = None, mode: str = "scale"):
         super().__init__()
         config = TorqueLimitConfig(limit=limit, mode=mode)
-        try:
-            B = np.array(B, dtype=float)
-        except (TypeError, ValueError):
-            fail("B", B, "be an invertible 2x2 matrix")
-        require(
-            B.shape == (2, 2) and bool(np.all(np.isfinite(B))),
-            "B",
-            B.tolist() if B.ndim else B,
-            "be an invertible 2x2 matrix",
-        )
-        det = float(B[0, 0] * B[1, 1] - B[0, 1] * B[1, 0])
-        require(
-            abs(det) > 1e-12 * max(1.0, float(np.max(np.abs(B)))) ** 2,
-            "B",
-            B.tolist(),
-            "be an invertible 2x2 matrix",
-        )
+        inverse = inverse_input_matrix(B)
+        B = np.array(B, dtype=float)
         self._B = B.copy()
         self._limit = config.limit
         self._mode = config.mode
         self._tau_bar = self.DeclareVectorInputPort(name="tau_bar", size=2)
         wheel_torque, saturated, applied_tau_bar, demand = _make_calcs(
-            B, config.limit, config.mode, self._tau_bar.Eval
+            B, inverse, config.limit, config.mode, self._tau_bar.Eval
         )
         # The outputs are functions of tau_bar alone: declaring just that keeps
         # a change of time or of another system's state from recomputing them.
@@ -172,31 +202,16 @@ class WheelTorqueMap(LeafSystem):
         return TorqueLimitConfig(limit=self._limit, mode=self._mode)
 
 
-def _make_calcs(B, limit, mode, eval_tau_bar):
+def _make_calcs(B, inverse, limit, mode, eval_tau_bar):
     """Output callbacks on floats (closures: no LeafSystem attribute lookups)."""
     b00, b01, b10, b11 = (float(x) for x in B.ravel())
-    det = b00 * b11 - b01 * b10
-    i00, i01, i10, i11 = b11 / det, -b01 / det, -b10 / det, b00 / det
-    limited = limit is not None
-    limit = float(limit) if limited else 0.0
-    scale = mode == "scale"
+    limit = None if limit is None else float(limit)
 
     def applied(context):
         """(τ_R, τ_L, saturated) for the current input."""
-        f, m = eval_tau_bar(context).tolist()
-        t0 = i00 * f + i01 * m
-        t1 = i10 * f + i11 * m
-        if not limited:
-            return t0, t1, False
-        peak = abs(t0) if abs(t0) > abs(t1) else abs(t1)
-        if peak <= limit:
-            return t0, t1, False
-        if scale:
-            k = limit / peak
-            return t0 * k, t1 * k, True
-        t0 = limit if t0 > limit else (-limit if t0 < -limit else t0)
-        t1 = limit if t1 > limit else (-limit if t1 < -limit else t1)
-        return t0, t1, True
+        return saturate(
+            wheel_torques(eval_tau_bar(context).tolist(), inverse), limit, mode
+        )
 
     def wheel_torque(context, output):
         t0, t1, _ = applied(context)
@@ -214,9 +229,9 @@ def _make_calcs(B, limit, mode, eval_tau_bar):
         x[1] = b10 * t0 + b11 * t1
 
     def demand(context, output):
-        f, m = eval_tau_bar(context).tolist()
+        t0, t1 = wheel_torques(eval_tau_bar(context).tolist(), inverse)
         x = output.get_mutable_value()
-        x[0] = i00 * f + i01 * m
-        x[1] = i10 * f + i11 * m
+        x[0] = t0
+        x[1] = t1
 
     return wheel_torque, saturated, applied_tau_bar, demand

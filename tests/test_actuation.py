@@ -10,6 +10,7 @@ from drake_wmr.systems.actuation import (
     TorqueLimitConfig,
     WheelTorqueMap,
     input_matrix,
+    inverse_input_matrix,
     saturate,
     wheel_torques,
 )
@@ -17,10 +18,29 @@ from drake_wmr.systems.validation import ConfigError, validate_tree
 
 r, R = 0.05, 0.25  # the paper's wheel radius and half track, m
 B_PAPER = np.array([[20.0, 20.0], [5.0, -5.0]])  # (1/r) [[1, 1], [R, -R]]
+INV = inverse_input_matrix(B_PAPER)
+
+
+def torques(tau_bar):
+    """τ = B̄⁻¹ τ̄ of the paper's robot, row by row, as an array."""
+    rows = np.atleast_2d(tau_bar)
+    return np.array([wheel_torques(row.tolist(), INV) for row in rows]).reshape(
+        np.shape(tau_bar)
+    )
+
+
+def limited(tau, limit, mode):
+    """The applied torques of :func:`saturate`, row by row, as an array."""
+    rows = np.atleast_2d(tau)
+    return np.array([saturate(row.tolist(), limit, mode)[:2] for row in rows]).reshape(
+        np.shape(tau)
+    )
 
 
 def test_input_matrix_hand_values():
     np.testing.assert_allclose(input_matrix(r, R), B_PAPER, rtol=1e-15)
+    # B̄⁻¹ = [[r/2, r/(2R)], [r/2, −r/(2R)]] = [[0.025, 0.1], [0.025, −0.1]].
+    np.testing.assert_allclose(INV, [0.025, 0.1, 0.025, -0.1], rtol=1e-15)
 
 
 @pytest.mark.parametrize(
@@ -33,18 +53,17 @@ def test_input_matrix_hand_values():
     ],
 )
 def test_wheel_torques_hand_values(tau_bar, expected):
-    np.testing.assert_allclose(wheel_torques(tau_bar, r, R), expected, rtol=1e-12)
+    np.testing.assert_allclose(wheel_torques(tau_bar, INV), expected, rtol=1e-12)
 
 
 def test_wheel_torques_invert_the_input_matrix():
     rng = np.random.default_rng(3)
     tau_bar = rng.normal(scale=50.0, size=(20, 2))
-    tau = wheel_torques(tau_bar, r, R)
-    # batch shape kept, and B̄ τ = τ̄ row by row
-    assert tau.shape == (20, 2)
+    tau = torques(tau_bar)
+    # B̄ τ = τ̄ row by row
     np.testing.assert_allclose(tau @ input_matrix(r, R).T, tau_bar, rtol=1e-12)
     np.testing.assert_allclose(
-        wheel_torques(np.array([2.0, 3.0]) @ B_PAPER.T, r, R), [2.0, 3.0]
+        wheel_torques((np.array([2.0, 3.0]) @ B_PAPER.T).tolist(), INV), [2.0, 3.0]
     )
 
 
@@ -53,23 +72,25 @@ def test_wheel_torques_invert_the_input_matrix():
     [("clip", [2.0, 1.0]), ("scale", [2.0, 2.0 / 3.0])],
 )
 def test_saturate_hand_values(mode, expected):
-    np.testing.assert_allclose(saturate([3.0, 1.0], 2.0, mode), expected)
-    np.testing.assert_allclose(saturate([-3.0, -1.0], 2.0, mode), -np.array(expected))
+    assert saturate([3.0, 1.0], 2.0, mode) == pytest.approx((*expected, True))
+    assert saturate([-3.0, -1.0], 2.0, mode)[:2] == pytest.approx(
+        [-x for x in expected]
+    )
 
 
 @pytest.mark.parametrize("mode", ["clip", "scale"])
 def test_saturate_inside_the_limit_or_unlimited_is_identity(mode):
-    np.testing.assert_array_equal(saturate([1.5, -2.0], 2.0, mode), [1.5, -2.0])
-    np.testing.assert_array_equal(saturate([150.0, -2.0], None, mode), [150.0, -2.0])
+    assert saturate([1.5, -2.0], 2.0, mode) == (1.5, -2.0, False)
+    assert saturate([150.0, -2.0], None, mode) == (150.0, -2.0, False)
 
 
-def test_saturate_batches_row_by_row():
+def test_saturate_each_sample_on_its_own():
     tau = np.array([[3.0, 1.0], [0.5, -0.5], [-4.0, 8.0]])
     np.testing.assert_allclose(
-        saturate(tau, 2.0, "scale"), [[2.0, 2.0 / 3.0], [0.5, -0.5], [-1.0, 2.0]]
+        limited(tau, 2.0, "scale"), [[2.0, 2.0 / 3.0], [0.5, -0.5], [-1.0, 2.0]]
     )
     np.testing.assert_allclose(
-        saturate(tau, 2.0, "clip"), [[2.0, 1.0], [0.5, -0.5], [-2.0, 2.0]]
+        limited(tau, 2.0, "clip"), [[2.0, 1.0], [0.5, -0.5], [-2.0, 2.0]]
     )
 
 
@@ -80,10 +101,10 @@ def _direction(tau_bar):
 def test_scale_keeps_the_direction_clip_turns_a_forward_command():
     # Forward and turning left: τ_R = 0.025 (100 + 40) = 3.5, τ_L = 1.5.
     tau_bar = np.array([100.0, 10.0])
-    tau = wheel_torques(tau_bar, r, R)
+    tau = torques(tau_bar)
     np.testing.assert_allclose(tau, [3.5, 1.5])
-    scaled = saturate(tau, 2.0, "scale")
-    clipped = saturate(tau, 2.0, "clip")
+    scaled = limited(tau, 2.0, "scale")
+    clipped = limited(tau, 2.0, "clip")
     assert scaled[0] / scaled[1] == pytest.approx(3.5 / 1.5)
     np.testing.assert_allclose(clipped, [2.0, 1.5])
     # scale: same τ̄ direction; clip: B̄ [2, 1.5] = [70, 2.5], M/F from 0.1 to 0.036
@@ -94,8 +115,8 @@ def test_scale_keeps_the_direction_clip_turns_a_forward_command():
 
 def test_clip_turns_forward_with_a_small_turn_into_a_spin_direction():
     # τ = [10, -1]: clip gives [2, -1] (mostly turning), scale [2, -0.2].
-    clipped_tau_bar = B_PAPER @ saturate([10.0, -1.0], 2.0, "clip")
-    scaled_tau_bar = B_PAPER @ saturate([10.0, -1.0], 2.0, "scale")
+    clipped_tau_bar = B_PAPER @ limited([10.0, -1.0], 2.0, "clip")
+    scaled_tau_bar = B_PAPER @ limited([10.0, -1.0], 2.0, "scale")
     np.testing.assert_allclose(clipped_tau_bar, [20.0, 15.0])
     np.testing.assert_allclose(scaled_tau_bar, [36.0, 11.0])
 
@@ -171,7 +192,7 @@ def test_wheel_torque_map_limits(mode, tau_expected):
 
 def test_wheel_torque_map_default_is_unlimited_scale():
     tau, saturated, _ = _evaluate(WheelTorqueMap(B_PAPER), [1e4, -1e3])
-    np.testing.assert_allclose(tau, wheel_torques([1e4, -1e3], r, R))
+    np.testing.assert_allclose(tau, wheel_torques([1e4, -1e3], INV))
     assert saturated == 0.0
     assert TorqueLimitConfig() == TorqueLimitConfig(limit=None, mode="scale")
 
