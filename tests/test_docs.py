@@ -1,10 +1,12 @@
-"""Every public system is documented: a docstring, and a place in docs/systems.md."""
+"""Every public system and controller entry is documented; the README's code runs."""
 
+import math
 import os
 
 import pytest
 
 import drake_wmr.systems as systems
+from drake_wmr.controllers import controller_types
 
 DOCS = os.path.join(os.path.dirname(os.path.dirname(__file__)), "docs", "systems.md")
 
@@ -15,3 +17,49 @@ def test_public_name_has_docstring_and_docs_entry(name):
     assert obj.__doc__ and len(obj.__doc__.strip()) > 20, name
     with open(DOCS, encoding="utf-8") as handle:
         assert f"`{name}" in handle.read(), f"{name} missing from docs/systems.md"
+
+
+README = os.path.join(os.path.dirname(os.path.dirname(__file__)), "README.md")
+
+
+def _python_blocks(path):
+    blocks, current = [], None
+    with open(path, encoding="utf-8") as handle:
+        for line in handle:
+            if current is None and line.strip() == "```python":
+                current = []
+            elif current is not None and line.strip() == "```":
+                blocks.append("".join(current))
+                current = None
+            elif current is not None:
+                current.append(line)
+    return blocks
+
+
+@pytest.mark.parametrize("index", range(len(_python_blocks(README))))
+def test_readme_python_blocks_run_as_written(index, capsys):
+    code = _python_blocks(README)[index]
+    exec(compile(code, f"README.md block {index}", "exec"), {"__name__": "readme"})
+
+
+def test_readme_diagram_tracks_the_circle(capsys):
+    # The "own diagram" block simulates 2 s of BEL-TSMC on the contact robot
+    # from a quarter of the paper's offset: by then it is on the reference
+    # circle. Check the printed pose is within 5 cm of that circle.
+    blocks = [b for b in _python_blocks(README) if "Simulator(" in b]
+    assert blocks, "the README has no block that simulates"
+    exec(compile(blocks[0], "README.md", "exec"), {"__name__": "readme"})
+    printed = capsys.readouterr().out
+    x = float(printed.split("x = ")[1].split(" m")[0])
+    y = float(printed.split("y = ")[1].split(" m")[0])
+    # CircleTrajectory(): radius v/w = 2 m, centre q_r(0) + 2 (−sin, cos)(π/4).
+    cx, cy = -2 * math.sin(math.pi / 4), 2 * math.cos(math.pi / 4)
+    assert abs(math.hypot(x - cx, y - cy) - 2.0) < 0.05
+
+
+@pytest.mark.parametrize("cls", controller_types())
+def test_every_controller_entry_has_a_docs_entry(cls):
+    with open(DOCS, encoding="utf-8") as handle:
+        text = handle.read()
+    assert f"### `!{cls.__name__}`" in text, f"!{cls.__name__} missing from docs"
+    assert cls.__doc__ and cls.label and cls.color.startswith("#")
