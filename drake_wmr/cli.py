@@ -36,6 +36,17 @@ SCENARIO_CHOICES = {name: [name] for name in BUILT_IN} | {"all": list(BUILT_IN)}
 
 
 def main(argv=None) -> int:
+    """The ``drake-wmr`` command: parse ``argv``, run the subcommand.
+
+    Returns the exit status: the subcommand's; 2 when no subcommand is given
+    (the help is printed) or for a configuration, value or missing-file error
+    (printed to stderr); 130 when interrupted. Errors argparse finds in the
+    arguments exit with status 2 instead (``SystemExit``).
+
+    Args:
+        argv: the arguments after the program name, e.g.
+            ``["paper", "--out", "results"]``; None for ``sys.argv[1:]``.
+    """
     parser = build_parser()
     args = parser.parse_args(argv)
     if not hasattr(args, "handler"):

@@ -290,21 +290,36 @@ def iae_after(t: Any, err: Any, t0: float | None = None) -> float | list[float]:
 
 
 def final_value(x: Any) -> float | list[float]:
-    """Last sample of ``x`` (N,) or (N, k), per column; nan if empty."""
+    """Last sample of ``x`` (N,) or (N, k), per column; nan if empty.
+
+    Args:
+        x: signal (N,) or (N, k), any unit (the result has the same); a
+            float for (N,), a list of k floats for (N, k).
+    """
     x, one_d = _columns("x", x, None)
     values = x[-1].tolist() if x.shape[0] else [math.nan] * x.shape[1]
     return _per_column(values, one_d)
 
 
 def peak_abs(u: Any) -> float | list[float]:
-    """max |u| of ``u`` (N,) or (N, k), per column; nan if empty (or NaN in u)."""
+    """max |u| of ``u`` (N,) or (N, k), per column; nan if empty (or NaN in u).
+
+    Args:
+        u: signal (N,) or (N, k), e.g. wheel torques in N m; the result has
+            its unit, a float for (N,), a list of k floats for (N, k).
+    """
     u, one_d = _columns("u", u, None)
     values = np.abs(u).max(axis=0).tolist() if u.shape[0] else [math.nan] * u.shape[1]
     return _per_column(values, one_d)
 
 
 def peak_wheel_slip(slip: Any) -> float | list[float]:
-    """Peak |wheel slip| per wheel, m/s (:func:`peak_abs` of ``slip``)."""
+    """Peak |wheel slip| per wheel, m/s (:func:`peak_abs` of ``slip``).
+
+    Args:
+        slip: wheel slip (N, 2) [right, left], m/s (the ``wheel_slip``
+            signal), or (N,) for one wheel.
+    """
     return peak_abs(slip)
 
 

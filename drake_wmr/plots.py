@@ -135,19 +135,41 @@ def plot_overview(
     Left: the X-Y path with the reference; right, stacked on one time axis:
     the position error (log scale, 1 cm band), right and left wheel torque.
     Meant for the README. Returns ``path``.
+
+    Args:
+        results: the runs to overlay (at least one), failed runs included;
+            each is coloured by its ``metadata["color"]``, as in
+            :func:`plot_study`.
+        path: the PNG file to write; its directory is created if missing.
+        title: the figure title; empty for the default
+            ``"Trajectory tracking: SMC, TSMC, BEL-TSMC"``.
     """
     return save_figure(make_overview_figure(results, title=title), path)
 
 
 def make_xy_figure(results: Sequence[SimulationResult]) -> Figure:
-    """The X-Y path figure (Figure 4) of ``results``, not saved."""
+    """The X-Y path figure (Figure 4) of ``results``, not saved.
+
+    Args:
+        results: the runs to overlay (at least one), failed runs included;
+            each is coloured by its ``metadata["color"]``, as in
+            :func:`plot_study`.
+    """
     return _xy_figure(_runs(results))
 
 
 def make_overview_figure(
     results: Sequence[SimulationResult], *, title: str = ""
 ) -> Figure:
-    """The figure of :func:`plot_overview`, not saved."""
+    """The figure of :func:`plot_overview`, not saved.
+
+    Args:
+        results: the runs to overlay (at least one), failed runs included;
+            each is coloured by its ``metadata["color"]``, as in
+            :func:`plot_study`.
+        title: the figure title; empty for the default
+            ``"Trajectory tracking: SMC, TSMC, BEL-TSMC"``.
+    """
     runs = _runs(results)
     figure = _new_figure((12.0, 6.0))
     grid = figure.add_gridspec(3, 2, width_ratios=(1.0, 1.3))
@@ -168,7 +190,12 @@ def make_overview_figure(
 
 
 def save_figure(figure: Figure, path: str) -> str:
-    """Write ``figure`` to ``path`` as PNG, atomically; return ``path``."""
+    """Write ``figure`` to ``path`` as PNG, atomically; return ``path``.
+
+    Args:
+        figure: a matplotlib Figure (given an Agg canvas if it has none).
+        path: the PNG file to write; its directory is created if missing.
+    """
     if figure.canvas is None or not isinstance(figure.canvas, FigureCanvasAgg):
         FigureCanvasAgg(figure)
 

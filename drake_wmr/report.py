@@ -8,7 +8,24 @@ from drake_wmr.runs import RunSummary, fmt, max_of, mean_of
 
 
 def write_report(runs, verdicts, scenarios, out, wall, ablations=()) -> str:
-    """Write ``out/report.md``: metrics tables, verdicts, figures, failures."""
+    """Write ``out/report.md``: metrics tables, verdicts, figures, failures.
+
+    Args:
+        runs: the :class:`~drake_wmr.runs.RunSummary` of every non-ablation
+            run; grouped by (scenario, plant) in order of first appearance,
+            one section each. The first run of a group carries the group's
+            figure and replay paths in ``files``.
+        verdicts: ``"<scenario>/<plant>"`` -> the
+            :func:`~drake_wmr.claims.judge_claims` verdicts of that group;
+            one entry for every group of ``runs``.
+        scenarios: the scenarios studied; only their ``name`` and
+            ``description`` are read.
+        out: the study's output directory; the report is written there and
+            figure links are made relative to it.
+        wall: wall-clock time of the whole study [s].
+        ablations: the RunSummary of every ablation run, shown in each
+            group's ablation table.
+    """
     lines = [
         "# drake-wmr study report",
         "",
@@ -55,7 +72,12 @@ def write_report(runs, verdicts, scenarios, out, wall, ablations=()) -> str:
 
 
 def finite_time_table(runs: list[RunSummary]) -> str:
-    """Eq. (34) per channel: time from reaching |s| ≤ band to |e| ≤ tol."""
+    """Eq. (34) per channel: time from reaching |s| ≤ band to |e| ≤ tol.
+
+    Args:
+        runs: the runs of one group; only successful runs with a
+            ``finite_time`` metric (the terminal controllers) get rows.
+    """
     lines = [
         "Finite-time check, eq. (34): once the sliding variable is in its band "
         "(t_reach), |e| should reach zero within t_s = β/(l(β−α)) "
@@ -83,7 +105,15 @@ def finite_time_table(runs: list[RunSummary]) -> str:
 
 
 def ablation_table(runs: list[RunSummary], ablations: list[RunSummary]) -> str:
-    """TSMC, BEL-TSMC and their variants side by side (what causes what)."""
+    """TSMC, BEL-TSMC and their variants side by side (what causes what).
+
+    Args:
+        runs: the scenario's runs of one group; those with a
+            ``finite_time`` metric (the terminal controllers) are the
+            baseline rows.
+        ablations: the ablation runs of the same group, one row each,
+            described by their entry's ``description``.
+    """
     lines = [
         "Ablation: where the chattering reduction and the speed come from.",
         "",
@@ -112,7 +142,13 @@ def ablation_table(runs: list[RunSummary], ablations: list[RunSummary]) -> str:
 
 
 def failure_story(run: RunSummary) -> str:
-    """What happened to a failed run, with the traction numbers of the contact plant."""
+    """What happened to a failed run, with the traction numbers of the contact plant.
+
+    Args:
+        run: a failed run (``failure_time`` and ``failure`` set); traction
+            and slip are told when its metrics hold ``traction_limit_Nm``
+            and ``peak_torque_demand_Nm``.
+    """
     m = run.metrics
     text = (
         f"{run.controller} **failed** at t = {run.failure_time:.3f} s: {run.failure}."
@@ -136,7 +172,13 @@ def failure_story(run: RunSummary) -> str:
 
 
 def summary_table(runs: list[RunSummary], *, markdown: bool = False) -> str:
-    """The metrics that matter, one row per run (Markdown or plain text)."""
+    """The metrics that matter, one row per run (Markdown or plain text).
+
+    Args:
+        runs: the runs to list, in row order.
+        markdown: a Markdown table if True; otherwise plain text with
+            space-padded columns.
+    """
     header = [
         "scenario",
         "plant",

@@ -80,7 +80,13 @@ class SimulationResult:
         return {"t": self.t, **self.signals}
 
     def save(self, path: str) -> str:
-        """Write ``path`` (.npz) atomically; return the path."""
+        """Write ``path`` (.npz) atomically; return the path.
+
+        Args:
+            path: file to write, normally ending in ``.npz`` (numpy appends
+                nothing: the name is used as given); its directory is
+                created if missing. :meth:`load` reads it back.
+        """
         header = {
             "scenario": self.scenario,
             "plant": self.plant,
@@ -100,6 +106,11 @@ class SimulationResult:
 
     @classmethod
     def load(cls, path: str) -> SimulationResult:
+        """Read a result written by :meth:`save`.
+
+        Args:
+            path: the ``.npz`` file :meth:`save` wrote.
+        """
         with np.load(path, allow_pickle=False) as data:
             header = json.loads(str(data["header"]))
             signals = {
@@ -111,7 +122,13 @@ class SimulationResult:
         return cls(t=t, signals=signals, **header)
 
     def save_csv(self, path: str) -> str:
-        """Write one row per sample (t, then each signal's columns) atomically."""
+        """Write one row per sample (t, then each signal's columns) atomically.
+
+        Args:
+            path: the ``.csv`` file to write; its directory is created if
+                missing. Columns are ``t``, then ``<signal>`` or
+                ``<signal>_<i>`` per column, in SI units as in :data:`SIGNALS`.
+        """
         columns = ["t"]
         blocks = [self.t[:, None]]
         for name, value in self.signals.items():
@@ -132,7 +149,15 @@ class SimulationResult:
 
 
 def atomic_write(path: str, writer, *, binary: bool) -> str:
-    """Call ``writer(handle)`` on a temporary file beside ``path``, then rename."""
+    """Call ``writer(handle)`` on a temporary file beside ``path``, then rename.
+
+    Args:
+        path: the file to produce; its directory is created if missing, and
+            an existing file is replaced only once ``writer`` has succeeded.
+        writer: a callable taking the open handle of the temporary file and
+            writing the whole content to it.
+        binary: open the handle in binary (``"wb"``) rather than text mode.
+    """
     directory = os.path.dirname(os.path.abspath(path))
     os.makedirs(directory, exist_ok=True)
     fd, tmp = tempfile.mkstemp(
@@ -154,7 +179,12 @@ def atomic_write(path: str, writer, *, binary: bool) -> str:
 
 
 def empty_signals(n: int = 0) -> dict[str, np.ndarray]:
-    """All of :data:`SIGNALS` as zero arrays of ``n`` samples."""
+    """All of :data:`SIGNALS` as zero arrays of ``n`` samples.
+
+    Args:
+        n: the number of samples N; width-1 signals get shape (N,), the
+            others (N, width).
+    """
     return {
         name: np.zeros((n, width)) if width > 1 else np.zeros(n)
         for name, (width, _, _) in SIGNALS.items()

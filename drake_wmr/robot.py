@@ -286,7 +286,12 @@ class WmrGeometry:
 
 
 def configure_parser(parser: Parser) -> Parser:
-    """Register the ``drake_wmr`` package so ``package://drake_wmr/...`` resolves."""
+    """Register the ``drake_wmr`` package so ``package://drake_wmr/...`` resolves.
+
+    Args:
+        parser: a Drake ``Parser``; its package map gains ``drake_wmr``
+            unless it already has it. Returned, for chaining.
+    """
     package_map = parser.package_map()
     if not package_map.Contains("drake_wmr"):
         package_map.AddPackageXml(os.path.join(_PACKAGE_DIR, "package.xml"))
@@ -294,7 +299,13 @@ def configure_parser(parser: Parser) -> Parser:
 
 
 def resolve_model_path(url: str) -> str:
-    """File path of a ``package://drake_wmr/...`` URL, or ``url`` itself."""
+    """File path of a ``package://drake_wmr/...`` URL, or ``url`` itself.
+
+    Args:
+        url: a ``package://drake_wmr/...`` URL (resolved inside the
+            installed package) or anything else (returned unchanged, e.g.
+            a file path).
+    """
     prefix = "package://drake_wmr/"
     if url.startswith(prefix):
         return os.path.join(_PACKAGE_DIR, url[len(prefix) :])
@@ -371,6 +382,12 @@ def robot_geometry(wmr: WmrPlant) -> WmrGeometry:
     r is the radius of the wheel's sphere collision geometry (from the scene
     graph), R half the distance between the wheel joints; mass and inertia
     are summed over the model instance's bodies.
+
+    Args:
+        wmr: the robot's plant, scene graph and model instance (as
+            :func:`add_wmr_plant` returns them); the plant finalized. The
+            default parameters are read, so a model error applied in a
+            context (:func:`apply_true_model`) is not seen.
     """
     plant, model_instance = wmr.plant, wmr.model_instance
     context = plant.CreateDefaultContext()
@@ -460,6 +477,15 @@ def set_initial_state(
     zero penetration; the point contact then settles by about 0.1 mm within
     10 ms), and the wheels spin at the rolling rates ω_R = (v + R w)/r,
     ω_L = (v − R w)/r, so nothing drops or slips at t = 0.
+
+    Args:
+        wmr: the robot's plant, scene graph and model instance (finalized).
+        plant_context: the plant's own context (not the diagram's), whose
+            state is set.
+        q0: pose [x, y, θ] [m, m, rad].
+        V0: velocity [v, w] [m/s, rad/s].
+        geometry: the robot's :class:`WmrGeometry` (r and R are used); None
+            reads it with :func:`robot_geometry`.
     """
     plant, model_instance = wmr.plant, wmr.model_instance
     geometry = geometry or robot_geometry(wmr)
@@ -667,6 +693,18 @@ class Robot:
     plant_name: ClassVar[str] = ""
 
     def __init__(self, name, ports, nominal: NominalModel, geometry, model):
+        """Made by :func:`add_robot`, which adds the systems and wires the ports.
+
+        Args:
+            name: the robot's name (its systems are named after it).
+            ports: the six ports (wheel_torque, q, V, wheel_slip,
+                chassis_height, chassis_tilt), in that order, as described
+                in the class docstring.
+            nominal: the :class:`NominalModel` the controllers are told.
+            geometry: the robot's :class:`WmrGeometry`, read off its URDF
+                (before the model error of ``model``).
+            model: the true robot (:class:`RobotModel`).
+        """
         self.name = name
         (
             self.wheel_torque,
@@ -725,6 +763,24 @@ class ContactRobot(Robot):
     plant_name = "contact"
 
     def __init__(self, name, ports, nominal, geometry, model, wmr, reader, friction):
+        """Made by :func:`add_robot`, which adds the systems and wires the ports.
+
+        Args:
+            name: the robot's name (its systems are named after it).
+            ports: the six ports (wheel_torque, q, V, wheel_slip,
+                chassis_height, chassis_tilt), in that order, as described
+                in the class docstring.
+            nominal: the :class:`NominalModel` the controllers are told.
+            geometry: the robot's :class:`WmrGeometry`, read off its URDF
+                (before the model error of ``model``).
+            model: the true robot (:class:`RobotModel`).
+            wmr: the :class:`WmrPlant` (plant, scene graph, model instance)
+                holding the robot; the plant finalized.
+            reader: the robot's :class:`RobotStateReader` (the output ports
+                are its ports; :meth:`set_initial_state` sets its heading).
+            friction: the wheel-floor Coulomb friction coefficient μ [-],
+                for :meth:`traction_limit`.
+        """
         super().__init__(name, ports, nominal, geometry, model)
         self.plant, self.scene_graph, self.model_instance = wmr
         self.reader = reader
@@ -761,6 +817,19 @@ class IdealRobot(Robot):
     plant_name = "ideal"
 
     def __init__(self, name, ports, nominal, geometry, model, ideal_plant):
+        """Made by :func:`add_robot`, which adds the systems and wires the ports.
+
+        Args:
+            name: the robot's name (its systems are named after it).
+            ports: the six ports (wheel_torque, q, V, wheel_slip,
+                chassis_height, chassis_tilt), in that order, as described
+                in the class docstring.
+            nominal: the :class:`NominalModel` the controllers are told.
+            geometry: the robot's :class:`WmrGeometry`, read off its URDF
+                (before the model error of ``model``).
+            model: the true robot (:class:`RobotModel`).
+            ideal_plant: the robot's :class:`IdealWmrPlant` in the builder.
+        """
         super().__init__(name, ports, nominal, geometry, model)
         self.ideal_plant = ideal_plant
 

@@ -38,6 +38,16 @@ class SimulationFailure(RuntimeError):
     """A run blew up; ``time``, ``signal`` and the partial ``result`` say how."""
 
     def __init__(self, message: str, time: float, signal: str, result=None):
+        """
+        Args:
+            message: what went wrong, for a user (the result's ``failure``).
+            time: simulated time of the failing check [s].
+            signal: the signal whose limit broke (``"q"``, ``"V"``, ``"e"``,
+                ``"chassis_tilt"``, ...), or ``"simulator"`` when Drake
+                itself stopped.
+            result: the partial :class:`~drake_wmr.results.SimulationResult`
+                up to the failure, or None.
+        """
         super().__init__(message)
         self.time = time
         self.signal = signal

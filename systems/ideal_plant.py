@@ -103,6 +103,12 @@ class IdealWmrPlant(LeafSystem):
     """
 
     def __init__(self, parameters: IdealPlantParameters | None = None):
+        """
+        Args:
+            parameters: the true parameters of eq. (8) (validated again
+                here); None for the defaults, which equal the URDF robot's
+                nominal model.
+        """
         super().__init__()
         self.parameters = parameters or IdealPlantParameters()
         self.parameters.validate()
@@ -165,11 +171,24 @@ class IdealWmrPlant(LeafSystem):
         return self.disturbance_input
 
     def set_initial_state(self, context, q0, V0) -> None:
-        """Start at pose ``q0`` = [x, y, θ] with velocity ``V0`` = [v, w]."""
+        """Start at pose ``q0`` = [x, y, θ] with velocity ``V0`` = [v, w].
+
+        Args:
+            context: this system's context, whose continuous state is set.
+            q0: initial pose [x, y, θ] [m, m, rad], three numbers.
+            V0: initial velocity [v, w] [m/s, rad/s], two numbers.
+        """
         state = np.concatenate([np.asarray(q0, float), np.asarray(V0, float)])
         context.SetContinuousState(state)
 
     def DoCalcTimeDerivatives(self, context, derivatives):
+        """Eq. (8)-(9): d/dt [x, y, θ, v, w] (the LeafSystem override).
+
+        Args:
+            context: this system's context (state and input ports).
+            derivatives: the ContinuousState to fill with
+                [ẋ, ẏ, θ̇, v̇, ẇ] [m/s, m/s, rad/s, m/s², rad/s²].
+        """
         self._derivatives(context, derivatives)
 
     def _calc_q(self, context, output: BasicVector):

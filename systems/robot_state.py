@@ -127,7 +127,14 @@ class RobotStateReader(LeafSystem):
         return self.chassis_tilt_output
 
     def set_heading(self, context, theta: float) -> None:
-        """Choose the branch of θ: the next output is the yaw nearest ``theta``."""
+        """Choose the branch of θ: the next output is the yaw nearest ``theta``.
+
+        Args:
+            context: this system's context (e.g. from
+                ``GetMyMutableContextFromRoot``), whose heading state is set.
+            theta: the heading to unwrap around [rad], e.g. the initial θ
+                of the scenario; any real value (not wrapped).
+        """
         context.get_mutable_discrete_state(self._heading).SetAtIndex(0, float(theta))
 
 
