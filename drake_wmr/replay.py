@@ -39,8 +39,8 @@ from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.systems.framework import DiagramBuilder
 
 from drake_wmr.results import SimulationResult, atomic_write
-from drake_wmr.robot import BASE_LINK, add_wmr_plant, robot_geometry
 from drake_wmr.systems.validation import fail, require, require_positive
+from drake_wmr.wmr_plant import BASE_LINK, add_wmr_plant, robot_geometry
 
 #: Chassis colour of a result that carries no colour (the URDF's blue).
 DEFAULT_COLOR = (0.20, 0.40, 0.80)

@@ -1,14 +1,13 @@
-"""The paper's robot: its description, the plants that simulate it, the Robot interface.
+"""The paper's robot: the true robot, the plant that simulates it, the Robot interface.
 
 Three things are kept apart, as they are on a real robot:
 
-- the **true robot** (:class:`RobotModel`): the URDF (``urdf/wmr.urdf``, shipped
-  as ``package://drake_wmr/wmr.urdf``) and the model error applied to it
-  (mass and inertia scale, centre-of-mass offset, viscous drag);
+- the **true robot** (:class:`RobotModel`): the URDF and the model error
+  applied to it (mass and inertia scale, centre-of-mass offset, viscous drag);
 - the **plant** that simulates it: :class:`ContactPlant` (a MultibodyPlant with
-  wheel-ground contact, Drake's own :class:`MultibodyPlantConfig` for its
-  settings) or :class:`IdealPlant` (the paper's reduced model, eq. 8-9, with
-  the same true parameters);
+  wheel-ground contact, Drake's own ``MultibodyPlantConfig`` for its settings;
+  see :mod:`drake_wmr.wmr_plant`) or :class:`IdealPlant` (the paper's reduced
+  model, eq. 8-9, with the same true parameters);
 - the **nominal model** the controllers are told (:class:`NominalModel`,
   M̄0 and B̄ read off the unmodified URDF by :func:`read_nominal_model`).
 
@@ -17,32 +16,13 @@ a :class:`Robot`: the same ports (wheel torque in; q, V, wheel slip, chassis
 height and tilt out) and the same nominal model, whichever plant it is.
 """
 
-import copyreg
 import functools
-import math
-import os
 from dataclasses import dataclass, field
 from typing import ClassVar, NamedTuple, Union
 
 import numpy as np
-from pydrake.geometry import (
-    Box,
-    ProximityProperties,
-    RoleAssign,
-    SceneGraph,
-    Sphere,
-)
-from pydrake.math import RigidTransform, RotationMatrix
-from pydrake.multibody.math import SpatialVelocity
-from pydrake.multibody.parsing import Parser
-from pydrake.multibody.plant import (
-    AddMultibodyPlant,
-    CoulombFriction,
-    MultibodyPlant,
-    MultibodyPlantConfig,
-)
-from pydrake.multibody.tree import ModelInstanceIndex, RotationalInertia, SpatialInertia
-from pydrake.systems.analysis import SimulatorConfig
+from pydrake.geometry import SceneGraph
+from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.framework import DiagramBuilder
 
 from drake_wmr.systems.disturbances import (
@@ -62,47 +42,20 @@ from drake_wmr.systems.validation import (
     require_positive,
     require_vector,
 )
-
-#: The robot's URDF, as a ``package://`` URL (resolved by :func:`configure_parser`).
-DEFAULT_URDF = "package://drake_wmr/wmr.urdf"
-
-#: Names in the URDF that the library relies on.
-BASE_LINK = "base_link"
-WHEEL_JOINTS = ("wheel_right_joint", "wheel_left_joint")  # order of τ = [τ_R, τ_L]
-WHEEL_LINKS = ("wheel_right", "wheel_left")
-
-CONTACT_APPROXIMATIONS = ("lagged", "similar", "sap", "tamsi")
-CONTACT_MODELS = ("point", "hydroelastic", "hydroelastic_with_fallback")
-
-_PACKAGE_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "urdf")
-
-
-def _config_from_fields(cls, fields: dict):
-    return cls(**fields)
-
-
-def _reduce_config(config):
-    fields = {f.name: getattr(config, f.name) for f in type(config).__fields__}
-    return _config_from_fields, (type(config), fields)
-
-
-# Drake's config structs do not pickle (nor deepcopy) on their own; scenarios
-# holding them go to worker processes, so teach pickle their fields.
-for _cls in (MultibodyPlantConfig, SimulatorConfig):
-    copyreg.pickle(_cls, _reduce_config)
-
-
-def _require_urdf(name: str, urdf) -> None:
-    require(
-        isinstance(urdf, str) and bool(urdf),
-        name,
-        urdf,
-        "be a non-empty path or package:// URL",
-    )
-    path = resolve_model_path(urdf)
-    require(
-        os.path.isfile(path), name, urdf, f"name an existing file (resolved to {path})"
-    )
+from drake_wmr.wmr_plant import (
+    BASE_LINK,
+    DEFAULT_URDF,
+    WHEEL_JOINTS,
+    ContactPlant,
+    WmrGeometry,
+    WmrPlant,
+    add_wmr_plant,
+    apply_true_model,
+    nominal_model,
+    require_urdf,
+    robot_geometry,
+    set_initial_state,
+)
 
 
 @dataclass
@@ -133,7 +86,7 @@ class RobotModel:
         self.validate()
 
     def validate(self):
-        _require_urdf("urdf", self.urdf)
+        require_urdf("urdf", self.urdf)
         require_positive("mass_scale", self.mass_scale)
         require_positive("inertia_scale", self.inertia_scale)
         require_finite("com_offset", self.com_offset)
@@ -162,71 +115,7 @@ class NominalModelConfig:
         self.validate()
 
     def validate(self):
-        _require_urdf("urdf", self.urdf)
-
-
-def default_multibody_config() -> MultibodyPlantConfig:
-    """The contact plant's Drake settings, each measured here (DESIGN.md).
-
-    A discrete plant at 1 ms with point contact and the ``lagged`` discrete
-    approximation (slides correctly under wheel slip; SAP makes a spinning
-    wheel hop), and unsampled output ports: sampled ports report the state of
-    the previous step, so a controller sampling at the plant's instants would
-    see the pose one step late (measured: a steady along-track lag of v_r h,
-    2 mm at 2 m/s and 1 ms).
-    """
-    return MultibodyPlantConfig(
-        time_step=1e-3,
-        contact_model="point",
-        discrete_contact_approximation="lagged",
-        penetration_allowance=1e-3,
-        stiction_tolerance=1e-4,
-        use_sampled_output_ports=False,
-    )
-
-
-@dataclass
-class ContactPlant:
-    """The URDF robot on a MultibodyPlant with wheel-ground contact (the real thing).
-
-    Rubber on concrete is μ ≈ 1 (dry). ``multibody`` is Drake's own
-    ``MultibodyPlantConfig`` (time step, contact model and approximation,
-    penetration allowance, stiction tolerance), with the defaults of
-    :func:`default_multibody_config`.
-    """
-
-    # Wheel-floor Coulomb friction coefficient μ (static = dynamic) [-].
-    friction: float = 1.0
-    # Drake's plant settings (time_step 0 gives a continuous plant, ~100x slower).
-    multibody: MultibodyPlantConfig = field(default_factory=default_multibody_config)
-    # Hardware clip of each wheel motor [N m]; Drake clips here silently, so it
-    # stays above any limit a scenario applies visibly in WheelTorqueMap.
-    actuator_effort_limit: float = 1000.0
-
-    name: ClassVar[str] = "contact"
-
-    def __post_init__(self):
-        self.validate()
-
-    def validate(self):
-        require_positive("friction", self.friction)
-        m = self.multibody
-        require(
-            isinstance(m, MultibodyPlantConfig),
-            "multibody",
-            m,
-            "be a MultibodyPlantConfig",
-        )
-        require_nonnegative("multibody.time_step", m.time_step)
-        require_choice("multibody.contact_model", m.contact_model, CONTACT_MODELS)
-        require_choice(
-            "multibody.discrete_contact_approximation",
-            m.discrete_contact_approximation,
-            CONTACT_APPROXIMATIONS,
-        )
-        require_positive("multibody.penetration_allowance", m.penetration_allowance)
-        require_positive("multibody.stiction_tolerance", m.stiction_tolerance)
-        require_positive("actuator_effort_limit", self.actuator_effort_limit)
+        require_urdf("urdf", self.urdf)
 
 
 @dataclass
@@ -260,318 +149,6 @@ def plant_from_name(name: str) -> Plant:
     return {cls.name: cls for cls in PLANT_TYPES}[name]()
 
 
-class WmrPlant(NamedTuple):
-    """What :func:`add_wmr_plant` returns."""
-
-    plant: MultibodyPlant
-    scene_graph: SceneGraph
-    model_instance: ModelInstanceIndex
-
-
-@dataclass(frozen=True)
-class WmrGeometry:
-    """Geometry read from a plant (never from constants).
-
-    ``wheel_radius`` r [m], ``half_axle`` R [m] (half the wheel separation),
-    ``mass`` total mass of the model instance [kg], ``yaw_inertia`` about the
-    vertical axis through the axle midpoint, wheels included [kg m²],
-    ``wheel_spin_inertia`` of one wheel about its axle [kg m²].
-    """
-
-    wheel_radius: float
-    half_axle: float
-    mass: float
-    yaw_inertia: float
-    wheel_spin_inertia: float
-
-
-def configure_parser(parser: Parser) -> Parser:
-    """Register the ``drake_wmr`` package so ``package://drake_wmr/...`` resolves.
-
-    Args:
-        parser: a Drake ``Parser``; its package map gains ``drake_wmr``
-            unless it already has it. Returned, for chaining.
-    """
-    package_map = parser.package_map()
-    if not package_map.Contains("drake_wmr"):
-        package_map.AddPackageXml(os.path.join(_PACKAGE_DIR, "package.xml"))
-    return parser
-
-
-def resolve_model_path(url: str) -> str:
-    """File path of a ``package://drake_wmr/...`` URL, or ``url`` itself.
-
-    Args:
-        url: a ``package://drake_wmr/...`` URL (resolved inside the
-            installed package) or anything else (returned unchanged, e.g.
-            a file path).
-    """
-    prefix = "package://drake_wmr/"
-    if url.startswith(prefix):
-        return os.path.join(_PACKAGE_DIR, url[len(prefix) :])
-    return url
-
-
-def add_wmr_plant(
-    builder: DiagramBuilder,
-    config: ContactPlant | None = None,
-    *,
-    urdf: str = DEFAULT_URDF,
-    plant: MultibodyPlant | None = None,
-    scene_graph: SceneGraph | None = None,
-    model_name: str = "wmr",
-    add_floor: bool = True,
-    finalize: bool = True,
-) -> "WmrPlant":
-    """Add the robot (and a floor) to ``builder``; return plant, scene graph, model.
-
-    Args:
-        builder: the user's builder.
-        config: contact plant settings; defaults to :class:`ContactPlant`.
-        urdf: the robot's URDF (package:// URL or path).
-        plant: an existing plant (not finalized) to add the robot to,
-            composing it with other models; give ``scene_graph`` with it.
-            Its own time step and contact settings are kept.
-        scene_graph: the scene graph of ``plant``.
-        model_name: model instance name, distinct for several robots; a plant
-            made here is named ``<model_name>_plant`` and its scene graph
-            ``<model_name>_scene_graph``, so several coexist in one diagram.
-        add_floor: register the floor (a box whose top face is z = 0, with
-            the config's μ); pass False for a second robot in one plant.
-        finalize: finalize the plant; pass False to add more models first.
-    """
-    config = config or ContactPlant()
-    config.validate()
-    _require_urdf("urdf", urdf)
-    if (plant is None) != (scene_graph is None):
-        fail("plant", plant, "be given together with scene_graph")
-    if plant is None:
-        plant, scene_graph = AddMultibodyPlant(config.multibody, builder)
-        plant.set_name(f"{model_name}_plant")
-        scene_graph.set_name(f"{model_name}_scene_graph")
-    parser = configure_parser(Parser(plant))
-    parser.SetAutoRenaming(True)
-    try:
-        (model_instance,) = parser.AddModels(resolve_model_path(urdf))
-    except (RuntimeError, ValueError) as error:
-        fail("urdf", urdf, f"be a URDF Drake can parse ({error})")
-    if model_name != plant.GetModelInstanceName(model_instance):
-        plant.RenameModelInstance(model_instance, model_name)
-    for name in (BASE_LINK, *WHEEL_LINKS):
-        require(
-            plant.HasBodyNamed(name, model_instance),
-            "urdf",
-            urdf,
-            f"have a link named {name!r}",
-        )
-    _set_wheel_friction(plant, scene_graph, model_instance, config.friction)
-    for actuator_index in _wheel_actuator_indices(plant, model_instance):
-        plant.get_joint_actuator(actuator_index).set_effort_limit(
-            config.actuator_effort_limit
-        )
-    if add_floor:
-        _add_floor(plant, config.friction)
-    if finalize:
-        plant.Finalize()
-    return WmrPlant(plant, scene_graph, model_instance)
-
-
-def robot_geometry(wmr: WmrPlant) -> WmrGeometry:
-    """Read r, R, total mass, yaw inertia and wheel spin inertia off the model.
-
-    r is the radius of the wheel's sphere collision geometry (from the scene
-    graph), R half the distance between the wheel joints; mass and inertia
-    are summed over the model instance's bodies.
-
-    Args:
-        wmr: the robot's plant, scene graph and model instance (as
-            :func:`add_wmr_plant` returns them); the plant finalized. The
-            default parameters are read, so a model error applied in a
-            context (:func:`apply_true_model`) is not seen.
-    """
-    plant, model_instance = wmr.plant, wmr.model_instance
-    context = plant.CreateDefaultContext()
-    right = plant.GetJointByName(WHEEL_JOINTS[0], model_instance)
-    left = plant.GetJointByName(WHEEL_JOINTS[1], model_instance)
-    p_right = right.frame_on_parent().GetFixedPoseInBodyFrame().translation()
-    p_left = left.frame_on_parent().GetFixedPoseInBodyFrame().translation()
-    half_axle = 0.5 * float(np.linalg.norm(p_left - p_right))
-    wheel_radius = _wheel_collision_radius(wmr)
-    bodies = plant.GetBodyIndices(model_instance)
-    base = plant.GetBodyByName(BASE_LINK, model_instance)
-    mass = sum(plant.get_body(b).default_mass() for b in bodies)
-    # Yaw inertia of every body about the base frame's z axis (axle midpoint).
-    yaw_inertia = 0.0
-    for body_index in bodies:
-        body = plant.get_body(body_index)
-        X_BA = plant.CalcRelativeTransform(
-            context, base.body_frame(), body.body_frame()
-        )
-        M_AAo_A = body.default_spatial_inertia()
-        M_ABo_B = M_AAo_A.ReExpress(X_BA.rotation()).Shift(-X_BA.translation())
-        yaw_inertia += M_ABo_B.CalcRotationalInertia().get_moments()[2]
-    wheel = plant.GetBodyByName(WHEEL_LINKS[0], model_instance)
-    spin_axis = np.asarray(right.revolute_axis())
-    inertia = wheel.default_rotational_inertia().CopyToFullMatrix3()
-    wheel_spin_inertia = float(spin_axis @ inertia @ spin_axis)
-    return WmrGeometry(
-        wheel_radius=wheel_radius,
-        half_axle=half_axle,
-        mass=float(mass),
-        yaw_inertia=float(yaw_inertia),
-        wheel_spin_inertia=wheel_spin_inertia,
-    )
-
-
-def nominal_model(
-    wmr: WmrPlant, context=None, geometry: WmrGeometry | None = None
-) -> tuple[np.ndarray, np.ndarray]:
-    """M̄ and B̄ (eq. 8-10) of the robot, computed from the plant.
-
-    The plant's mass matrix M (nv × nv) and actuation matrix B_u (nv × 2) are
-    projected on the rolling velocities: with S (nv × 2) the generalized
-    velocity produced by V = [v, w] while rolling without slip (wheel rates
-    (v ± R w)/r), M̄0 = Sᵀ M S and B̄ = Sᵀ B_u, so τ̄ = [F, M] = B̄ τ. For the
-    paper's robot this is M̄0 = diag(m + 2 I_w/r², I + 2 I_w R²/r²) and
-    B̄ = (1/r) [[1, 1], [R, −R]] (wheel spin inertia I_w included).
-
-    Args:
-        wmr: the robot's plant (finalized).
-        context: a plant context whose parameters to use (its state is
-            overwritten); default: a new default context (the URDF as is).
-        geometry: the robot's geometry, if already read.
-
-    Returns:
-        (M0, B): two 2×2 arrays.
-    """
-    plant, model_instance = wmr.plant, wmr.model_instance
-    context = plant.CreateDefaultContext() if context is None else context
-    geometry = robot_geometry(wmr) if geometry is None else geometry
-    columns = []
-    for V in ([1.0, 0.0], [0.0, 1.0]):
-        set_initial_state(wmr, context, [0, 0, 0], V, geometry)
-        columns.append(plant.GetVelocities(context))
-    S = np.array(columns).T
-    set_initial_state(wmr, context, [0, 0, 0], [0, 0], geometry)
-    mass_matrix = plant.CalcMassMatrix(context)
-    actuation = plant.MakeActuationMatrix()
-    actuated = [
-        plant.get_joint_actuator(i).input_start()
-        for i in _wheel_actuator_indices(plant, model_instance)
-    ]
-    M0 = S.T @ mass_matrix @ S
-    B = S.T @ actuation[:, actuated]
-    return 0.5 * (M0 + M0.T), B
-
-
-def set_initial_state(
-    wmr: WmrPlant,
-    plant_context,
-    q0,
-    V0,
-    geometry: WmrGeometry | None = None,
-) -> None:
-    """Place the robot at ``q0`` = [x, y, θ] moving with ``V0`` = [v, w].
-
-    The chassis is level with its wheels touching the floor (axle at height r,
-    zero penetration; the point contact then settles by about 0.1 mm within
-    10 ms), and the wheels spin at the rolling rates ω_R = (v + R w)/r,
-    ω_L = (v − R w)/r, so nothing drops or slips at t = 0.
-
-    Args:
-        wmr: the robot's plant, scene graph and model instance (finalized).
-        plant_context: the plant's own context (not the diagram's), whose
-            state is set.
-        q0: pose [x, y, θ] [m, m, rad].
-        V0: velocity [v, w] [m/s, rad/s].
-        geometry: the robot's :class:`WmrGeometry` (r and R are used); None
-            reads it with :func:`robot_geometry`.
-    """
-    plant, model_instance = wmr.plant, wmr.model_instance
-    geometry = geometry or robot_geometry(wmr)
-    x, y, theta = (float(value) for value in q0)
-    v, w = (float(value) for value in V0)
-    r, R = geometry.wheel_radius, geometry.half_axle
-    base = plant.GetBodyByName(BASE_LINK, model_instance)
-    z = r
-    X_WB = RigidTransform(RotationMatrix.MakeZRotation(theta), [x, y, z])
-    plant.SetFreeBodyPose(plant_context, base, X_WB)
-    plant.SetFreeBodySpatialVelocity(
-        plant_context,
-        base,
-        SpatialVelocity(
-            w=[0.0, 0.0, w], v=[v * math.cos(theta), v * math.sin(theta), 0.0]
-        ),
-    )
-    for joint_name, rate in zip(
-        WHEEL_JOINTS, ((v + R * w) / r, (v - R * w) / r), strict=True
-    ):
-        joint = plant.GetJointByName(joint_name, model_instance)
-        joint.set_angle(plant_context, 0.0)
-        joint.set_angular_rate(plant_context, rate)
-
-
-def _wheel_actuator_indices(plant: MultibodyPlant, model_instance) -> list:
-    indices = []
-    for joint_name in WHEEL_JOINTS:
-        joint = plant.GetJointByName(joint_name, model_instance)
-        for actuator_index in plant.GetJointActuatorIndices(model_instance):
-            if plant.get_joint_actuator(actuator_index).joint().index() == (
-                joint.index()
-            ):
-                indices.append(actuator_index)
-    return indices
-
-
-def _wheel_collision_radius(wmr: WmrPlant) -> float:
-    inspector = wmr.scene_graph.model_inspector()
-    wheel = wmr.plant.GetBodyByName(WHEEL_LINKS[0], wmr.model_instance)
-    radii = []
-    for geometry_id in wmr.plant.GetCollisionGeometriesForBody(wheel):
-        shape = inspector.GetShape(geometry_id)
-        if isinstance(shape, Sphere):
-            radii.append(shape.radius())
-    if not radii:
-        fail("urdf", WHEEL_LINKS[0], "give the wheel a sphere collision geometry")
-    return float(radii[0])
-
-
-def _set_wheel_friction(plant, scene_graph, model_instance, friction: float) -> None:
-    """Give the wheels' collision geometry Coulomb μ = ``friction``.
-
-    The floor gets the same μ; Drake combines two coefficients as
-    2 μ1 μ2 / (μ1 + μ2), which is μ again.
-    """
-    inspector = scene_graph.model_inspector()
-    for link in WHEEL_LINKS:
-        body = plant.GetBodyByName(link, model_instance)
-        for geometry_id in plant.GetCollisionGeometriesForBody(body):
-            props = ProximityProperties(inspector.GetProximityProperties(geometry_id))
-            props.UpdateProperty(
-                "material", "coulomb_friction", CoulombFriction(friction, friction)
-            )
-            scene_graph.AssignRole(
-                plant.get_source_id(), geometry_id, props, RoleAssign.kReplace
-            )
-
-
-def _add_floor(plant: MultibodyPlant, friction: float) -> None:
-    # A thick box rather than a HalfSpace: Drake warns that half spaces do not
-    # support deformable contact. Its top face is z = 0.
-    world = plant.world_body()
-    X_WF = RigidTransform([0.0, 0.0, -0.5])
-    plant.RegisterCollisionGeometry(
-        world, X_WF, Box(40.0, 40.0, 1.0), "floor", CoulombFriction(friction, friction)
-    )
-    plant.RegisterVisualGeometry(
-        world,
-        RigidTransform([0.0, 0.0, -0.005]),
-        Box(12.0, 12.0, 0.01),
-        "floor_visual",
-        np.array([0.85, 0.85, 0.80, 1.0]),
-    )
-
-
 # ---------------------------------------------------------------------------
 # The nominal model and the true model
 # ---------------------------------------------------------------------------
@@ -599,7 +176,7 @@ def read_nominal_model(urdf: str = DEFAULT_URDF) -> NominalModel:
     Args:
         urdf: a ``package://drake_wmr/...`` URL or a file path.
     """
-    _require_urdf("urdf", urdf)
+    require_urdf("urdf", urdf)
     M0, B, geometry = _read_nominal(urdf)
     return NominalModel(np.array(M0), np.array(B), geometry)
 
@@ -609,65 +186,6 @@ def _read_nominal(urdf: str):
     wmr = add_wmr_plant(DiagramBuilder(), urdf=urdf)
     M0, B = nominal_model(wmr)
     return tuple(map(tuple, M0)), tuple(map(tuple, B)), robot_geometry(wmr)
-
-
-def apply_true_model(wmr: WmrPlant, plant_context, model: RobotModel, geometry) -> None:
-    """Give the chassis of the robot in ``plant_context`` the model error of ``model``.
-
-    The chassis (``base_link``) carries the change, as a payload would: its
-    mass grows by (mass_scale − 1) m̄, its centre of mass moves so that the
-    robot's lies ``com_offset`` ahead of the axle, and its inertia about its
-    centre of mass grows by the (ΔI/2, ΔI/2, ΔI) that brings the rolling yaw
-    inertia to inertia_scale × Ī (the principal moments stay a valid
-    inertia). Then M̄ of the plant, projected as in :func:`nominal_model`, is
-    diag(mass_scale m̄, inertia_scale Ī). Viscous drag is applied by
-    :class:`~drake_wmr.systems.disturbances.ChassisDisturbance`.
-
-    Args:
-        wmr: the robot's plant (finalized).
-        plant_context: its context (the parameters are set there).
-        model: the true robot.
-        geometry: the robot's :class:`WmrGeometry`.
-    """
-    if (model.mass_scale, model.inertia_scale, model.com_offset) == (1.0, 1.0, 0.0):
-        return
-    plant, model_instance = wmr.plant, wmr.model_instance
-    base = plant.GetBodyByName(BASE_LINK, model_instance)
-    M0, _ = nominal_model(wmr, plant.CreateDefaultContext(), geometry)
-    m_bar, I_bar = float(M0[0, 0]), float(M0[1, 1])
-    total = sum(
-        plant.get_body(b).default_mass() for b in plant.GetBodyIndices(model_instance)
-    )
-    M_BBo_B = base.default_spatial_inertia()
-    m_base = M_BBo_B.get_mass()
-    p_BoBcm = np.array(M_BBo_B.get_com())
-    G_cm = M_BBo_B.Shift(p_BoBcm).CalcRotationalInertia().CopyToFullMatrix3()
-    new_mass = m_base + (model.mass_scale - 1.0) * m_bar
-    require(
-        new_mass > 0.0,
-        "robot.mass_scale",
-        model.mass_scale,
-        f"leave the chassis a positive mass (it has {m_base:g} kg)",
-    )
-    new_total = total + (new_mass - m_base)
-    # The robot's centre of mass (the wheels sit on the axle) at com_offset ahead.
-    new_com = p_BoBcm.copy()
-    new_com[0] = model.com_offset * new_total / new_mass
-    shift = new_mass * (new_com[0] ** 2 + new_com[1] ** 2) - m_base * (
-        p_BoBcm[0] ** 2 + p_BoBcm[1] ** 2
-    )
-    delta = (model.inertia_scale - 1.0) * I_bar - shift
-    moments = np.diag(G_cm) + np.array([0.5 * delta, 0.5 * delta, delta])
-    try:
-        inertia = RotationalInertia(*moments, *G_cm[[0, 0, 1], [1, 2, 2]])
-        M_new = SpatialInertia.MakeFromCentralInertia(new_mass, new_com, inertia)
-    except RuntimeError as error:
-        fail(
-            "robot.inertia_scale",
-            model.inertia_scale,
-            f"leave the chassis a physically valid inertia ({error})",
-        )
-    base.SetSpatialInertiaInBodyFrame(plant_context, M_new)
 
 
 # ---------------------------------------------------------------------------
@@ -1003,11 +521,8 @@ def _add_ideal_robot(builder, model, name, nominal, disturbance):
 
 
 __all__ = [
-    "BASE_LINK",
-    "CONTACT_APPROXIMATIONS",
     "ContactPlant",
     "ContactRobot",
-    "DEFAULT_URDF",
     "IdealPlant",
     "IdealRobot",
     "NominalModel",
@@ -1017,19 +532,7 @@ __all__ = [
     "Plant",
     "Robot",
     "RobotModel",
-    "WHEEL_JOINTS",
-    "WHEEL_LINKS",
-    "WmrGeometry",
-    "WmrPlant",
     "add_robot",
-    "add_wmr_plant",
-    "apply_true_model",
-    "configure_parser",
-    "default_multibody_config",
-    "nominal_model",
     "plant_from_name",
     "read_nominal_model",
-    "resolve_model_path",
-    "robot_geometry",
-    "set_initial_state",
 ]

@@ -12,13 +12,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
-from drake_wmr.robot import (
-    BASE_LINK,
-    RobotModel,
-    add_robot,
-    add_wmr_plant,
-    plant_from_name,
-)
+from drake_wmr.robot import RobotModel, add_robot, plant_from_name
 from drake_wmr.systems.disturbances import (
     DISTURBANCE_TYPES,
     ChassisDisturbance,
@@ -30,6 +24,7 @@ from drake_wmr.systems.disturbances import (
     StepDisturbance,
 )
 from drake_wmr.systems.validation import ConfigError, validate_tree
+from drake_wmr.wmr_plant import BASE_LINK, add_wmr_plant
 
 M_BAR = 10.0 + 2 * 6.25e-4 / 0.05**2  # rolling inertia of the URDF robot [kg]
 I_BAR = 5.0 + 2 * 6.25e-4 * 0.25**2 / 0.05**2  # its yaw inertia, wheels [kg m²]

@@ -11,20 +11,22 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
 from drake_wmr.robot import (
-    BASE_LINK,
-    DEFAULT_URDF,
-    ContactPlant,
     ContactRobot,
     IdealPlant,
     IdealRobot,
     RobotModel,
     add_robot,
+    read_nominal_model,
+)
+from drake_wmr.wmr_plant import (
+    BASE_LINK,
+    DEFAULT_URDF,
+    ContactPlant,
     add_wmr_plant,
     apply_true_model,
     configure_parser,
     default_multibody_config,
     nominal_model,
-    read_nominal_model,
     resolve_model_path,
     robot_geometry,
     set_initial_state,

@@ -7,8 +7,8 @@ import pytest
 from pydrake.math import RollPitchYaw, RotationMatrix
 from pydrake.systems.framework import DiagramBuilder
 
-from drake_wmr.robot import BASE_LINK, WHEEL_JOINTS, add_wmr_plant
 from drake_wmr.systems.robot_state import RobotStateReader
+from drake_wmr.wmr_plant import BASE_LINK, WHEEL_JOINTS, add_wmr_plant
 
 R, r = 0.25, 0.05
 

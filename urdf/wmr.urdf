@@ -23,7 +23,7 @@
   wheel-torque vector tau = [tau_R, tau_L] everywhere in drake-wmr. The effort
   limit here is a hardware safety clip far above what a controller should ask
   for; the motor limit of a scenario is applied visibly by WheelTorqueMap, and
-  PlantConfig.actuator_effort_limit overrides this value.
+  ContactPlant.actuator_effort_limit overrides this value.
 -->
 <robot name="wmr" xmlns:drake="http://drake.mit.edu">
   <material name="chassis_blue"><color rgba="0.20 0.40 0.80 1"/></material>
