@@ -2,8 +2,9 @@
 # (rubber on concrete, mu = 1). Each change from the paper, and why:
 #
 # - Motor limit 2 N m per wheel, saturating by one common factor ("scale"):
-#   traction is mu m g r / 2 = 2.45 N m per wheel, so a 2 N m motor can never
-#   spin the wheels; scaling keeps the direction of tau_bar (clipping each
+#   traction is mu m g r / 2 = 2.45 N m per wheel for the 10 kg URDF robot
+#   (2.71 N m with this scenario's +10 % mass), so a 2 N m motor can never
+#   spin the wheels on a level floor; scaling keeps the direction of tau_bar (clipping each
 #   wheel alone turns a forward command into a spin).
 # - Switching gains / 10 (SMC K_r = 6, TSMC rho = 6, BEL-TSMC rho0 = 5):
 #   rho = 60 alone asks (r/2)(rho + rho/R) = 7.5 N m per wheel, three times
@@ -26,7 +27,7 @@
 name: field
 description: >-
   The comparison made feasible on the 10 kg contact robot (mu = 1): 2 N m
-  motor limit (traction 2.45 N m) with direction-keeping saturation, switching
+  motor limit (traction 2.71 N m) with direction-keeping saturation, switching
   gains / 10, a quarter of the paper's initial offset, anti-windup, the
   singular term capped at 10 m/s^2, BEL with a normalized, bounded step.
   Same circle, model error, disturbance and run length as the paper scenario.
