@@ -18,6 +18,7 @@ from drake_wmr.robot import (
     add_robot,
     read_nominal_model,
 )
+from drake_wmr.systems.validation import ConfigError, validate_tree
 from drake_wmr.wmr_plant import (
     BASE_LINK,
     DEFAULT_URDF,
@@ -31,7 +32,6 @@ from drake_wmr.wmr_plant import (
     robot_geometry,
     set_initial_state,
 )
-from drake_wmr.systems.validation import ConfigError, validate_tree
 
 # The paper's robot (section 5) and the wheels of the URDF (0.5 kg solid
 # cylinders of radius r): the closed form the plant must reproduce.
