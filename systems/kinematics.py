@@ -25,10 +25,8 @@ import math
 
 from pydrake.systems.framework import LeafSystem
 
+from drake_wmr.systems.angles import wrap_angle
 from drake_wmr.systems.validation import require_positive
-
-_PI = math.pi
-_TWO_PI = 2.0 * math.pi
 
 
 @dataclasses.dataclass
@@ -186,18 +184,6 @@ def _make_calcs(gains, q_r_port, V_r_port, V_r_dot_port, q_port, V_port):
         value[1] = w_d_dot
 
     return calc_V_d, calc_V_d_dot, calc_pose_error
-
-
-def wrap_angle(angle):
-    """Wrap an angle to (−π, π]: π stays π, −π maps to π.
-
-    Args:
-        angle: the angle [rad], a float.
-
-    Returns:
-        The wrapped angle [rad], a float.
-    """
-    return _PI - (_PI - angle) % _TWO_PI
 
 
 def pose_error(q_r, q):

@@ -17,6 +17,7 @@ import math
 
 import numpy as np
 
+from drake_wmr.systems.angles import wrap_angle
 from drake_wmr.systems.validation import fail, require, require_vector
 
 #: One sample of a unicycle reference: (q = (x, y, θ), V = (v, w), V̇ = (v̇, ẇ)).
@@ -175,7 +176,7 @@ class SplineCurve:
         )
         j = int(tau / self._widths[i] * self._HEADING_SAMPLES + 0.5)
         reference = self._headings[i][min(max(j, 0), self._HEADING_SAMPLES)]
-        theta = reference + _wrap(math.atan2(y1, x1) - reference) + heading_offset
+        theta = reference + wrap_angle(math.atan2(y1, x1) - reference) + heading_offset
         return (x, y, theta), (v, w), (v_dot, w_dot)
 
     def _build_headings(self, coefficients, widths, points):
@@ -313,10 +314,6 @@ def _checked_points(points, closed: bool, name: str) -> np.ndarray:
             + ")",
         )
     return array
-
-
-def _wrap(angle: float) -> float:
-    return math.pi - (math.pi - angle) % _TWO_PI
 
 
 def _unit(vector: tuple[float, float]) -> tuple[float, float]:

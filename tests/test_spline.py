@@ -158,5 +158,12 @@ def test_the_module_is_plain_numpy():
             imported.update(alias.name for alias in node.names)
         elif isinstance(node, ast.ImportFrom):
             imported.add(node.module)
-    assert imported == {"bisect", "math", "numpy", "drake_wmr.systems.validation"}
+    # Pure modules only: validation and angles import no Drake either.
+    assert imported == {
+        "bisect",
+        "math",
+        "numpy",
+        "drake_wmr.systems.angles",
+        "drake_wmr.systems.validation",
+    }
     assert os.path.basename(spline.__file__) == "spline.py"

@@ -1,0 +1,30 @@
+"""wrap_angle: (−π, π], the one wrap the kinematic law and the splines share."""
+
+import math
+
+import pytest
+
+from drake_wmr.systems import kinematics, spline
+from drake_wmr.systems.angles import wrap_angle
+
+
+@pytest.mark.parametrize(
+    "angle, expected",
+    [
+        (0.0, 0.0),
+        (math.pi, math.pi),
+        (-math.pi, math.pi),
+        (3 * math.pi / 2, -math.pi / 2),
+        (-3 * math.pi / 2, math.pi / 2),
+        (7.0, 7.0 - 2 * math.pi),
+        (-100.0, -100.0 + 32 * math.pi),
+    ],
+)
+def test_wrap_hand_values(angle, expected):
+    assert wrap_angle(angle) == pytest.approx(expected, abs=1e-12)
+    assert -math.pi < wrap_angle(angle) <= math.pi
+
+
+def test_one_wrap_serves_the_kinematic_law_and_the_splines():
+    assert kinematics.wrap_angle is wrap_angle
+    assert spline.wrap_angle is wrap_angle
