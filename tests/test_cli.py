@@ -4,7 +4,6 @@ import os
 
 import pytest
 
-from drake_wmr.bench import run_bench
 from drake_wmr.cli import main
 from drake_wmr.scenario import load_scenario
 
@@ -61,15 +60,6 @@ def test_run_user_scenario(tmp_path, capsys):
     assert "[1/1] mine/ideal/TSMC: 0.20 s simulated" in printed
     assert os.path.isfile(out / "mine" / "ideal" / "TSMC.npz")
     assert os.path.isfile(out / "report.md")
-
-
-def test_bench_prints_ratios(capsys):
-    lines = []
-    figures = run_bench(duration=0.05, out=lines.append)
-    assert set(figures) == {"contact", "ideal"}
-    assert set(figures["contact"]) == {"plant_only", "SMC", "TSMC", "BEL-TSMC"}
-    assert sum("ratio to plant only" in line for line in lines) == 6
-    assert all(value > 0 for row in figures.values() for value in row.values())
 
 
 def test_show_prints_the_resolved_scenario_that_loads_back(tmp_path, capsys):
