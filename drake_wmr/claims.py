@@ -13,16 +13,13 @@ SIMILAR = 0.25
 #: MO "approximates f" when RMS(EC − MO) is below this share of RMS(EC).
 APPROXIMATES = 0.5
 
-#: The paper's controllers, found among the runs by their entry type.
-ROLES = {"Smc": "smc", "Tsmc": "tsmc", "BelTsmc": "bel_tsmc"}
-
 
 def judge_claims(runs: list[RunSummary]) -> dict:
     """The paper's claims checked on one (scenario, plant) group of runs.
 
-    The paper's three controllers are found by type: the first run of an
-    ``!Smc``, ``!Tsmc`` and ``!BelTsmc`` entry (named whatever the scenario
-    calls them); ablation runs are not part of ``runs``.
+    The paper's three controllers are found by their entry's ``paper_role``:
+    the first run of an ``!Smc``, ``!Tsmc`` and ``!BelTsmc`` entry (named
+    whatever the scenario calls them); ablation runs are not part of ``runs``.
 
     Args:
         runs: the runs of one group.
@@ -42,7 +39,7 @@ def judge_claims(runs: list[RunSummary]) -> dict:
     """
     by = {}
     for run in runs:  # the first entry of each of the paper's controller types
-        role = ROLES.get(run.controller_type)
+        role = run.paper_role
         if role is not None and role not in by:
             by[role] = run
     label = {role: run.controller for role, run in by.items()}
@@ -166,4 +163,4 @@ CLAIM_TEXT = {
     "bel_learns_f": "BEL's output MO approximates the lumped uncertainty f",
 }
 
-__all__ = ["APPROXIMATES", "CLAIM_TEXT", "ROLES", "SIMILAR", "judge_claims"]
+__all__ = ["APPROXIMATES", "CLAIM_TEXT", "SIMILAR", "judge_claims"]

@@ -541,7 +541,7 @@ def _sliding_figure(runs: list[_Run]) -> Figure:
 
 
 def _bel_figure(runs: list[_Run]) -> Figure | None:
-    bel = [r for r in runs if r.result.metadata.get("controller_type") == "BelTsmc"]
+    bel = [r for r in runs if r.result.metadata.get("learner")]
     if not bel:
         return None
     figure = _new_figure((8.0, 6.0))

@@ -243,7 +243,10 @@ def make_synthetic_result(
     metadata = {}
     entries = default_controllers()
     if controller in entries:
-        metadata["controller_type"] = type(entries[controller]).__name__
+        entry_type = type(entries[controller])
+        metadata["controller_type"] = entry_type.__name__
+        metadata["paper_role"] = entry_type.paper_role
+        metadata["learner"] = entry_type.learner
         metadata["color"] = controller_styles(entries)[controller].color
     return SimulationResult(scenario, plant, controller, t, signals, metadata=metadata)
 

@@ -9,7 +9,9 @@ class RunSummary:
     """One run of a study: where its files are and what it measured.
 
     ``controller`` is the entry's name (its label), ``controller_type`` the
-    entry's type name (``"Tsmc"``); ``variant`` is True for an ablation entry.
+    entry's type name (``"Tsmc"``), ``paper_role`` which of the paper's
+    controllers it is (``"tsmc"``, or None); ``variant`` is True for an
+    ablation entry.
     """
 
     scenario: str
@@ -26,6 +28,8 @@ class RunSummary:
     variant: bool = False
     # The entry's description (shown in the ablation table).
     description: str = ""
+    # "smc", "tsmc" or "bel_tsmc" for the paper's controllers, else None.
+    paper_role: str | None = None
 
 
 def max_of(values):

@@ -72,9 +72,9 @@ Controller = typing.Union[CONTROLLER_TYPES]  # noqa: UP007 (pydrake's YAML reads
 
 
 def default_controllers() -> dict:
-    """The paper's three controllers with the paper's gains: SMC, TSMC, BEL-TSMC."""
-    by_label = {cls.label: cls for cls in CONTROLLER_TYPES}
-    return {label: by_label[label]() for label in ("SMC", "TSMC", "BEL-TSMC")}
+    """The paper's three controllers with the paper's gains (the entry types with a
+    ``paper_role``): SMC, TSMC, BEL-TSMC."""
+    return {cls.label: cls() for cls in CONTROLLER_TYPES if cls.paper_role}
 
 
 @dataclasses.dataclass

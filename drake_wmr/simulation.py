@@ -407,6 +407,8 @@ def _collect(scenario, loop, log, context, failure):
     metadata = {
         "duration_requested_s": scenario.duration,
         "controller_type": type(loop.entry).__name__,
+        "paper_role": type(loop.entry).paper_role,
+        "learner": type(loop.entry).learner,
         "color": style.color,
         "random_seed": scenario.random_seed,
         "torque_limit": limit.limit,

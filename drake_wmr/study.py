@@ -229,7 +229,7 @@ def _summarize(result: SimulationResult, folder: str, entry, variant: bool):
     metrics = compute_metrics(result.as_mapping(), **(surface or {}))
     if surface is None:  # eq. (34) is about terminal surfaces only
         metrics["finite_time"] = None
-    if result.metadata.get("controller_type") != "BelTsmc":
+    if not result.metadata.get("learner"):  # no MO, EC: no BEL metrics
         metrics["bel_rms_approx_error"] = None
         metrics["bel_rms_approx_error_full"] = None
     metrics["traction_limit_Nm"] = result.metadata.get("traction_limit_Nm")
@@ -254,6 +254,7 @@ def _summarize(result: SimulationResult, folder: str, entry, variant: bool):
         wall_time_s=result.metadata.get("wall_time_s", math.nan),
         variant=variant,
         description=entry.description,
+        paper_role=result.metadata.get("paper_role"),
     )
 
 

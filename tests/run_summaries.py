@@ -20,4 +20,14 @@ def run(controller, settle, tv, status="ok", failure_time=None, approx=(0.1, 1.0
     }
     failure = None if status == "ok" else "the robot tipped over"
     name, kind = NAMES[controller]
-    return RunSummary("s", "ideal", name, kind, status, failure, failure_time, metrics)
+    return RunSummary(
+        "s",
+        "ideal",
+        name,
+        kind,
+        status,
+        failure,
+        failure_time,
+        metrics,
+        paper_role=controller,
+    )

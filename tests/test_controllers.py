@@ -57,6 +57,13 @@ def test_each_entry_builds_a_controller_with_the_standard_ports(cls):
         assert system.GetOutputPort(name).size() == 2
 
 
+def test_the_papers_three_are_marked_by_role_and_only_bel_tsmc_learns():
+    roles = {cls.paper_role: cls for cls in controller_types() if cls.paper_role}
+    assert roles == {"smc": Smc, "tsmc": Tsmc, "bel_tsmc": BelTsmc}
+    assert [cls for cls in controller_types() if cls.learner] == [BelTsmc]
+    assert list(default_controllers()) == ["SMC", "TSMC", "BEL-TSMC"]
+
+
 def test_only_terminal_surfaces_get_the_finite_time_check():
     assert Smc().terminal_surface() is None
     assert Tsmc(l=[4.0, 6.0]).terminal_surface() == {

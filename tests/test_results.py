@@ -33,6 +33,8 @@ def test_npz_round_trip(tmp_path):
     )
     assert loaded.metadata == {
         "controller_type": "BelTsmc",
+        "paper_role": "bel_tsmc",
+        "learner": True,
         "color": "#009E73",
         "torque_limit": 2.0,
     }
@@ -81,7 +83,7 @@ def test_a_synthetic_result_is_named_and_styled_like_a_real_run(name):
         real.plant,
         real.controller,
     )
-    for key in ("controller_type", "color"):
+    for key in ("controller_type", "paper_role", "learner", "color"):
         assert fake.metadata[key] == real.metadata[key], key
     assert set(fake.signals) == set(real.signals) == set(SIGNALS)
 

@@ -56,6 +56,11 @@ class ControllerEntry:
         color: its colour in figures and replays (``#rrggbb``).
         order: position among the entry types (the first is the type YAML
             assumes when a ``controllers`` entry has no tag).
+        paper_role: "smc", "tsmc" or "bel_tsmc" for the paper's three
+            controllers (the default comparison, and whom the paper's claims
+            are about); None for every other entry.
+        learner: True if the controller has a learner with outputs ``mo``
+            and ``ec`` (its BEL figure and metrics apply).
     """
 
     # What this entry is or isolates, in one line (shown in the report).
@@ -64,6 +69,8 @@ class ControllerEntry:
     label: ClassVar[str] = ""
     color: ClassVar[str] = "#000000"
     order: ClassVar[int] = 100
+    paper_role: ClassVar[str | None] = None
+    learner: ClassVar[bool] = False
 
     def build(self, M0, *, control_period: float) -> System:
         """The controller system, for nominal inertia ``M0``, sampled periodically.

@@ -21,6 +21,8 @@ class BelTsmc(BelTsmcGains, ControllerEntry):
     label = "BEL-TSMC"
     color = "#009E73"
     order = 20
+    paper_role = "bel_tsmc"
+    learner = True
 
     def build(self, M0, *, control_period: float):
         """A :class:`BelTsmcController` with these gains.

@@ -17,6 +17,7 @@ class Smc(SmcGains, ControllerEntry):
     label = "SMC"
     color = "#0072B2"
     order = 0
+    paper_role = "smc"
 
     def build(self, M0, *, control_period: float):
         """A :class:`SlidingModeController` with these gains.

@@ -17,6 +17,7 @@ class Tsmc(TsmcGains, ControllerEntry):
     label = "TSMC"
     color = "#D55E00"
     order = 10
+    paper_role = "tsmc"
 
     def build(self, M0, *, control_period: float):
         """A :class:`TerminalSlidingModeController` with these gains.
