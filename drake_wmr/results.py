@@ -4,7 +4,9 @@ A :class:`SimulationResult` is plain data (picklable, no Drake objects), so
 studies of many runs can ship results between processes. It saves to ``.npz``
 (everything, loadable again) and to ``.csv`` (one row per sample, for a
 spreadsheet); both are written to a temporary file first and renamed, so a
-crash never leaves a half-written file behind.
+crash never leaves a half-written file behind. :meth:`SimulationResult.to_dataframe`
+gives the same table as the CSV, with the same column names
+(:data:`SIGNAL_COLUMNS`).
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ import tempfile
 from dataclasses import dataclass, field
 
 import numpy as np
+import pandas as pd
 
 from drake_wmr.controllers import controller_styles
 from drake_wmr.scenario import default_controllers
@@ -40,6 +43,33 @@ SIGNALS: dict[str, tuple[int, str, str]] = {
     "chassis_height": (1, "m", "height of the axle midpoint above the floor"),
     "chassis_tilt": (1, "rad", "angle between the chassis z axis and vertical"),
 }
+
+#: Column names of each signal in the CSV and the DataFrame, one per column of
+#: :data:`SIGNALS` (weights channel-major: ``G_A_v0`` is channel v, input 0).
+SIGNAL_COLUMNS: dict[str, tuple[str, ...]] = {
+    "q": ("x", "y", "theta"),
+    "q_r": ("x_r", "y_r", "theta_r"),
+    "V": ("v", "w"),
+    "V_d": ("v_d", "w_d"),
+    "pose_error": ("e1", "e2", "e3"),
+    "e": ("e_v", "e_w"),
+    "s": ("s_v", "s_w"),
+    "tau_bar": ("F", "M"),
+    "wheel_torque_demand": ("tau_R_demand", "tau_L_demand"),
+    "wheel_torque": ("tau_R", "tau_L"),
+    "saturated": ("saturated",),
+    "wheel_slip": ("slip_R", "slip_L"),
+    "mo": ("mo_v", "mo_w"),
+    "ec": ("ec_v", "ec_w"),
+    "G_A": ("G_A_v0", "G_A_v1", "G_A_w0", "G_A_w1"),
+    "G_OC": ("G_OC_v0", "G_OC_v1", "G_OC_w0", "G_OC_w1"),
+    "chassis_height": ("chassis_height",),
+    "chassis_tilt": ("chassis_tilt",),
+}
+
+# Rows per block written to the CSV: a few MB of text at most, never the
+# whole table at once.
+_CSV_ROWS_PER_BLOCK = 4096
 
 
 @dataclass
@@ -74,6 +104,18 @@ class SimulationResult:
     @property
     def label(self) -> str:
         return f"{self.scenario}/{self.plant}/{self.controller}"
+
+    def __repr__(self) -> str:
+        if self.ok:
+            status = "ok"
+        elif self.failure_time is None:
+            status = self.status
+        else:
+            status = f"{self.status} at {self.failure_time:.3f} s"
+        n = len(self.t)
+        span = f", {self.t[0]:.3f}-{self.t[-1]:.3f} s" if n else ""
+        samples = "1 sample" if n == 1 else f"{n} samples"
+        return f"<SimulationResult {self.label}: {status}, {samples}{span}>"
 
     def as_mapping(self) -> dict[str, np.ndarray]:
         """``{"t": t, **signals}``, the input of :func:`drake_wmr.metrics`."""
@@ -121,31 +163,69 @@ class SimulationResult:
             t = data["t"]
         return cls(t=t, signals=signals, **header)
 
+    def to_dataframe(self) -> pd.DataFrame:
+        """One row per sample: index ``t`` [s], the columns of :data:`SIGNAL_COLUMNS`.
+
+        The signals present appear in the order of :data:`SIGNALS`, in SI
+        units as documented there; :meth:`save_csv` writes the same table.
+
+        Raises:
+            ValueError: a signal is not one of :data:`SIGNALS` or has the
+                wrong number of columns or rows.
+        """
+        columns, blocks = self._table()
+        table = np.column_stack(blocks) if blocks else np.zeros((len(self.t), 0))
+        index = pd.Index(self.t, name="t")
+        return pd.DataFrame(table, index=index, columns=columns)
+
     def save_csv(self, path: str) -> str:
-        """Write one row per sample (t, then each signal's columns) atomically.
+        """Write one row per sample (``t``, then the signals) atomically.
 
         Args:
             path: the ``.csv`` file to write; its directory is created if
-                missing. Columns are ``t``, then ``<signal>`` or
-                ``<signal>_<i>`` per column, in SI units as in :data:`SIGNALS`.
+                missing. Columns are ``t`` [s], then those of
+                :data:`SIGNAL_COLUMNS` as in :meth:`to_dataframe`, with 9
+                significant digits.
+
+        Raises:
+            ValueError: as :meth:`to_dataframe`.
         """
-        columns = ["t"]
-        blocks = [self.t[:, None]]
-        for name, value in self.signals.items():
-            value = value.reshape(len(self.t), -1)
-            columns += (
-                [name]
-                if value.shape[1] == 1
-                else [f"{name}_{i}" for i in range(value.shape[1])]
-            )
-            blocks.append(value)
-        table = np.hstack(blocks) if len(self.t) else np.zeros((0, len(columns)))
+        columns, blocks = self._table()
+        t = self.t[:, None]
 
         def write(handle):
-            handle.write(",".join(columns) + "\n")
-            np.savetxt(handle, table, delimiter=",", fmt="%.9g")
+            handle.write(",".join(["t", *columns]) + "\n")
+            for start in range(0, len(t), _CSV_ROWS_PER_BLOCK):
+                rows = slice(start, start + _CSV_ROWS_PER_BLOCK)
+                block = np.hstack([t[rows], *(b[rows] for b in blocks)])
+                np.savetxt(handle, block, delimiter=",", fmt="%.9g")
 
         return atomic_write(path, write, binary=False)
+
+    def _table(self) -> tuple[list[str], list[np.ndarray]]:
+        """Column names and (N, width) blocks of the signals, in SIGNALS order."""
+        unknown = sorted(set(self.signals) - set(SIGNAL_COLUMNS))
+        if unknown:
+            raise ValueError(
+                f"{self.label}: signals {unknown} are not in "
+                f"drake_wmr.results.SIGNALS; known: {list(SIGNALS)}"
+            )
+        columns, blocks = [], []
+        for name, names in SIGNAL_COLUMNS.items():
+            if name not in self.signals:
+                continue
+            value = np.asarray(self.signals[name])
+            if value.ndim == 1:
+                value = value[:, None]
+            if value.shape != (len(self.t), len(names)):
+                raise ValueError(
+                    f"{self.label}: signal {name} must have shape "
+                    f"({len(self.t)}, {len(names)}) (samples, columns "
+                    f"{', '.join(names)}), got {value.shape}"
+                )
+            columns += names
+            blocks.append(value)
+        return columns, blocks
 
 
 def atomic_write(path: str, writer, *, binary: bool) -> str:
@@ -253,6 +333,7 @@ def make_synthetic_result(
 
 __all__ = [
     "SIGNALS",
+    "SIGNAL_COLUMNS",
     "SimulationResult",
     "atomic_write",
     "empty_signals",

@@ -3,9 +3,11 @@
 import os
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from drake_wmr.results import (
+    SIGNAL_COLUMNS,
     SIGNALS,
     SimulationResult,
     atomic_write,
@@ -43,20 +45,91 @@ def test_npz_round_trip(tmp_path):
         np.testing.assert_array_equal(getattr(loaded, name), result.signals[name])
 
 
-def test_csv_has_one_row_per_sample(tmp_path):
-    result = make_synthetic_result(duration=0.2, dt=0.1)
+def test_every_signal_has_one_readable_name_per_column():
+    assert list(SIGNAL_COLUMNS) == list(SIGNALS)
+    for name, (width, _, _) in SIGNALS.items():
+        assert len(SIGNAL_COLUMNS[name]) == width, name
+    names = [c for columns in SIGNAL_COLUMNS.values() for c in columns]
+    assert len(set(names)) == len(names) and "t" not in names
+    assert SIGNAL_COLUMNS["G_A"] == ("G_A_v0", "G_A_v1", "G_A_w0", "G_A_w1")
+
+
+def test_dataframe_has_one_row_per_sample_and_named_columns():
+    result = make_synthetic_result("BEL-TSMC", duration=0.2, dt=0.1)
+    result.signals["G_A"] = np.arange(12.0).reshape(3, 4)
+    frame = result.to_dataframe()
+    assert frame.index.name == "t"
+    np.testing.assert_array_equal(frame.index, result.t)
+    assert list(frame.columns[:8]) == ["x", "y", "theta", "x_r", "y_r", "theta_r"] + [
+        "v",
+        "w",
+    ]
+    assert len(frame.columns) == sum(width for width, _, _ in SIGNALS.values())
+    np.testing.assert_array_equal(frame[["x", "y", "theta"]], result.q)
+    np.testing.assert_array_equal(frame[["tau_R", "tau_L"]], result.wheel_torque)
+    np.testing.assert_array_equal(frame["chassis_height"], result.chassis_height)
+    # Channel-major: row 1 of the log, channel w, input 0.
+    assert frame["G_A_w0"].iloc[1] == result.G_A[1, 2] == 6.0
+
+
+def test_csv_is_the_dataframe_to_nine_digits(tmp_path):
+    result = make_synthetic_result("BEL-TSMC", duration=0.5, dt=0.01)
+    result.signals["saturated"][::7] = 1.0
     path = result.save_csv(str(tmp_path / "run.csv"))
-    with open(path) as handle:
-        lines = handle.read().splitlines()
-    header = lines[0].split(",")
-    assert header[:4] == ["t", "q_0", "q_1", "q_2"]
-    assert "saturated" in header  # one column, no index
-    assert len(header) == 1 + sum(width for width, _, _ in SIGNALS.values())
-    assert len(lines) == 1 + len(result.t)
-    table = np.loadtxt(path, delimiter=",", skiprows=1)
-    np.testing.assert_allclose(table[:, 0], result.t)
-    np.testing.assert_allclose(table[:, 1:4], result.q, rtol=1e-8)
+    read = pd.read_csv(path, index_col="t")
+    frame = result.to_dataframe()
+    assert list(read.columns) == list(frame.columns)
+    assert len(read) == len(result.t)
+    pd.testing.assert_frame_equal(
+        read, frame, check_dtype=False, check_exact=False, rtol=1e-8, atol=1e-12
+    )
     assert oct(os.stat(path).st_mode & 0o777) != oct(0o600)
+
+
+def test_csv_is_written_in_blocks(tmp_path, monkeypatch):
+    monkeypatch.setattr("drake_wmr.results._CSV_ROWS_PER_BLOCK", 7)
+    result = make_synthetic_result(duration=0.3, dt=0.01)  # 31 rows: 5 blocks
+    read = pd.read_csv(result.save_csv(str(tmp_path / "run.csv")), index_col="t")
+    pd.testing.assert_frame_equal(
+        read, result.to_dataframe(), check_dtype=False, rtol=1e-8, atol=1e-12
+    )
+
+
+def test_an_empty_result_has_a_header_and_no_rows(tmp_path):
+    result = make_synthetic_result(duration=0.1)
+    result.t = result.t[:0]
+    result.signals = {k: v[:0] for k, v in result.signals.items()}
+    path = result.save_csv(str(tmp_path / "run.csv"))
+    read = pd.read_csv(path, index_col="t")
+    assert len(read) == 0 and list(read.columns) == list(result.to_dataframe())
+
+
+def test_a_signal_of_the_wrong_width_or_name_is_named():
+    result = make_synthetic_result(duration=0.1)
+    result.signals["V"] = result.V[:, :1]
+    with pytest.raises(ValueError, match=r"signal V must have shape \(11, 2\)"):
+        result.to_dataframe()
+    result = make_synthetic_result(duration=0.1)
+    result.signals["torque"] = result.wheel_torque
+    with pytest.raises(ValueError, match=r"signals \['torque'\] are not in"):
+        result.to_dataframe()
+
+
+@pytest.mark.parametrize(
+    ("status", "failure_time", "n", "expected"),
+    [
+        ("ok", None, 1001, "ok, 1001 samples, 0.000-10.000 s"),
+        ("failed", 0.18, 19, "failed at 0.180 s, 19 samples, 0.000-0.180 s"),
+        ("failed", None, 0, "failed, 0 samples"),
+    ],
+)
+def test_repr_is_one_short_line(status, failure_time, n, expected):
+    result = make_synthetic_result(duration=10.0, dt=0.01)
+    result.t = result.t[:n] if status == "failed" else result.t
+    result.signals = {k: v[: len(result.t)] for k, v in result.signals.items()}
+    result.status, result.failure_time = status, failure_time
+    result.failure = None if status == "ok" else "chassis tilt 0.9 rad > 0.5 rad"
+    assert repr(result) == f"<SimulationResult paper/ideal/TSMC: {expected}>"
 
 
 def test_failed_write_leaves_nothing_behind(tmp_path):
