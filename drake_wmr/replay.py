@@ -9,8 +9,16 @@ a pure function and the contact and the ideal plant replay the same way.
 trail that grows behind it. With several results (the three controllers) the
 robots drive overlaid in the same world frame, each in the colour the
 controller registry gave it (as in the figures) with its own trail, around
-one shared reference. The scene is recorded into a Meshcat animation and saved with
-``Meshcat.StaticHtml()``: one HTML file that plays offline in a browser.
+one shared reference, on a light-grey floor. The scene is recorded into a
+Meshcat animation and saved with ``Meshcat.StaticHtml()``: one HTML file that
+plays offline in a browser.
+
+Meshcat draws no text, so the page gets an HTML overlay (inline, nothing
+fetched): a legend naming each run's controller in its colour (and when a run
+failed), and a clock showing the simulated time of the frame on screen (the
+animation's time). The overlay's script also sets ``window.replayReady`` to
+true once the browser has handled every embedded scene command and drawn a
+frame after the last, so a program that screenshots the page can wait for it.
 
 Meshcat animations hold only transforms and properties (objects added while
 recording are not recorded), so every object exists from the start and the
@@ -21,13 +29,16 @@ the time the robot has driven them.
 from __future__ import annotations
 
 import gc
+import html as html_text
 import math
+import re
 import traceback
 from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
 from pydrake.geometry import (
+    Box,
     Meshcat,
     MeshcatAnimation,
     MeshcatParams,
@@ -57,6 +68,17 @@ _CHASSIS_VISUAL = "chassis"
 # trails sit above the reference so both stay visible where they coincide.
 _REFERENCE_Z = 0.004
 _TRAIL_Z = 0.008
+# The floor: light grey, its top just below Meshcat's grid (z = 0) so the grid
+# stays visible on it; thickness [m].
+_FLOOR_COLOR = (0.85, 0.85, 0.85)
+_FLOOR_THICKNESS = 0.01
+_FLOOR_TOP = -0.001
+# Margin [m] around every path and robot: holds a robot (0.5 m x 0.53 m) at
+# the edge.
+_SCENE_MARGIN = 0.5
+# How StaticHtml embeds each scene command: a fetch of a data: URL whose
+# bytes go to the viewer.
+_EMBEDDED_COMMAND = 'fetch("data:application/octet-binary;base64,'
 # A few thousand vertices draw any path smoothly; a 1 kHz log has more.
 _MAX_REFERENCE_VERTICES = 2000
 # Robots at the same pose would flicker (coplanar faces); robot i is lifted
@@ -77,7 +99,8 @@ def write_replay(
 
     Args:
         results: one run, or several (e.g. the three controllers on one
-            scenario and plant) to drive side by side in one scene.
+            scenario and plant) to drive overlaid in one scene (one world
+            frame), each robot in its run's ``metadata["color"]``.
         path: the HTML file to write (atomically: a temporary file beside it,
             then a rename); its folder is created if missing.
         meshcat: a Meshcat to draw into: the folder :data:`REPLAY_PATH` is
@@ -94,7 +117,9 @@ def write_replay(
     Returns:
         ``path``.
 
-    A robot is placed at the logged [x, y, θ] of its run, at the logged
+    The page shows a legend (each run's controller in its colour, and when
+    a failed run failed) and a clock with the simulated time of the frame on
+    screen. A robot is placed at the logged [x, y, θ] of its run, at the logged
     ``chassis_height`` (the axle midpoint above the floor; the wheel radius
     when absent); its wheels roll with the logged ``V``. The chassis tilt is
     not shown (the log has its magnitude, not its axis). A failed run's robot
@@ -167,6 +192,8 @@ def _record(meshcat, runs, tracks, fps, trail_segments, show_reference) -> str:
     model = _robot_model()
     meshcat.Delete(REPLAY_PATH)
     names = _unique_names([run.controller for run in runs])
+    low, high = _scene_box(runs, tracks)
+    _add_floor(meshcat, low, high)
     q_r = _longest_reference(runs)
     if show_reference and len(q_r):
         stride = max(1, math.ceil(len(q_r) / _MAX_REFERENCE_VERTICES))
@@ -178,8 +205,10 @@ def _record(meshcat, runs, tracks, fps, trail_segments, show_reference) -> str:
             line_width=3.0,
             rgba=Rgba(0.1, 0.1, 0.1, 1.0),
         )
-    for index, (run, name, track) in enumerate(zip(runs, names, tracks, strict=True)):
-        color = _rgb(run.metadata.get("color"))
+    colors = [_rgb(run.metadata.get("color")) for run in runs]
+    for index, (name, track, color) in enumerate(
+        zip(names, tracks, colors, strict=True)
+    ):
         _add_robot(meshcat, f"{REPLAY_PATH}/{name}/robot", model, color)
         _add_trail(meshcat, f"{REPLAY_PATH}/{name}/trail", track, color, trail_segments)
         _set_initial_pose(meshcat, f"{REPLAY_PATH}/{name}", model, track, index)
@@ -191,8 +220,9 @@ def _record(meshcat, runs, tracks, fps, trail_segments, show_reference) -> str:
         _animate_trail(animation, f"{root}/trail", track, trail_segments)
         _animate_failure(animation, f"{root}/robot", track)
     meshcat.SetAnimation(animation)
-    _aim_camera(meshcat, runs, tracks)
-    return meshcat.StaticHtml()
+    _aim_camera(meshcat, low, high)
+    duration = max(float(track.times[-1]) for track in tracks)
+    return _with_overlay(meshcat.StaticHtml(), runs, tracks, colors, duration)
 
 
 def _robot_track(run: SimulationResult, fps: float) -> _Track:
@@ -351,21 +381,131 @@ def _animate_failure(animation, root, track: _Track) -> None:
         animation.SetProperty(frame, path, "visible", not visible)
 
 
-def _aim_camera(meshcat, runs, tracks) -> None:
-    """Look down at about 60° onto the box around every path and robot."""
+def _scene_box(runs, tracks) -> tuple[np.ndarray, np.ndarray]:
+    """Lower and upper (x, y) corners [m] of every path and robot, with margin."""
     points = [track.pose[:, :2] for track in tracks]
     for run in runs:
         rows = _finite_rows(run, "q_r")
         if rows.size:
             points.append(run.signals["q_r"][rows, :2])
     xy = np.vstack(points)
-    low, high = xy.min(axis=0), xy.max(axis=0)
-    # Half a metre of margin all round holds a robot (0.5 m x 0.53 m) at the edge.
-    extent = float(np.max(high - low)) + 1.0
+    return xy.min(axis=0) - _SCENE_MARGIN, xy.max(axis=0) + _SCENE_MARGIN
+
+
+def _add_floor(meshcat, low, high) -> None:
+    """A light-grey slab under the scene box, wider by the box's own size.
+
+    Wider so the floor, not the background, fills the camera's view.
+    """
+    size = high - low
+    meshcat.SetObject(
+        f"{REPLAY_PATH}/floor",
+        Box(2.0 * size[0], 2.0 * size[1], _FLOOR_THICKNESS),
+        Rgba(*_FLOOR_COLOR, 1.0),
+    )
+    center = [*(0.5 * (low + high)), _FLOOR_TOP - 0.5 * _FLOOR_THICKNESS]
+    meshcat.SetTransform(f"{REPLAY_PATH}/floor", RigidTransform(center))
+
+
+def _aim_camera(meshcat, low, high) -> None:
+    """Look down at about 60° onto the scene box."""
+    extent = float(np.max(high - low))
     target = np.array([*(0.5 * (low + high)), 0.0])
     # At 0.8 extents the 75° field of view spans the box with a little room.
     camera = target + extent * np.array([0.0, -0.4, 0.7])
     meshcat.SetCameraPose(camera, target)
+
+
+def _with_overlay(page: str, runs, tracks, colors, duration: float) -> str:
+    """``page`` (Meshcat's StaticHtml) with the legend, the clock, the flag.
+
+    The script goes into Meshcat's own, just before its first embedded
+    command: a script of its own could run after some commands were handled
+    (the browser may run their fetches between two scripts), and the count
+    behind ``window.replayReady`` would never be reached.
+    """
+    commands = page.count(_EMBEDDED_COMMAND)
+    body = re.search(r"<body\b[^>]*>", page)
+    if commands == 0 or body is None:
+        raise RuntimeError(
+            "Meshcat's StaticHtml page has no <body> or no embedded command "
+            f"({_EMBEDDED_COMMAND}...): this pydrake writes a page that "
+            "drake_wmr.replay does not know how to annotate"
+        )
+    entries = []
+    for run, track, color in zip(runs, tracks, colors, strict=True):
+        swatch = _hex(color)
+        note = ""
+        if track.failed_at is not None:
+            why = f": {run.failure}" if run.failure else ""
+            text = html_text.escape(f"failed at {track.failed_at:.2f} s{why}")
+            note = f' <span class="replay-failed">{text}</span>'
+        entries.append(
+            f'<li data-color="{swatch}"><span class="replay-swatch" '
+            f'style="background:{swatch}"></span>'
+            f"{html_text.escape(run.controller)}{note}</li>"
+        )
+    overlay = _OVERLAY.format(entries="\n    ".join(entries), duration=duration)
+    script = _OVERLAY_SCRIPT.replace("EXPECTED_COMMANDS", str(commands))
+    at = page.index(_EMBEDDED_COMMAND)
+    page = page[:at] + script + page[at:]
+    return page[: body.end()] + overlay + page[body.end() :]
+
+
+# Fixed over the top-left corner (Meshcat's controls are top right), above the
+# canvas; inline so the page stays self-contained.
+_OVERLAY = """
+  <style>
+    #replay-overlay {{
+      position: fixed; left: 12px; top: 12px; z-index: 1000;
+      padding: 6px 10px; border-radius: 4px;
+      background: rgba(255, 255, 255, 0.85); color: #222;
+      font: 14px/1.5 sans-serif; pointer-events: none;
+    }}
+    #replay-clock {{ font-weight: bold; font-variant-numeric: tabular-nums; }}
+    #replay-legend {{ list-style: none; margin: 0; padding: 0; }}
+    .replay-swatch {{
+      display: inline-block; width: 14px; height: 14px; margin-right: 6px;
+      vertical-align: -2px; border-radius: 2px;
+    }}
+    .replay-failed {{ color: #737373; }}
+  </style>
+  <div id="replay-overlay">
+    <div id="replay-clock">t = <span id="replay-time">0.00</span> s
+      of {duration:.2f} s</div>
+    <ul id="replay-legend">
+    {entries}
+    </ul>
+  </div>
+"""
+
+# The animation's time is the simulated time: keyframe k is at k / fps s.
+_OVERLAY_SCRIPT = """
+    // drake-wmr replay overlay: the clock, and window.replayReady once every
+    // embedded command is handled and a frame is drawn after the last.
+    window.replayReady = false;
+    window.replayCommandsHandled = 0;
+    (function () {
+      const expected = EXPECTED_COMMANDS;
+      const handle = viewer.handle_command_bytearray.bind(viewer);
+      viewer.handle_command_bytearray = function (bytes) {
+        handle(bytes);
+        window.replayCommandsHandled += 1;
+        if (window.replayCommandsHandled === expected) {
+          requestAnimationFrame(() => requestAnimationFrame(() => {
+            window.replayReady = true;
+          }));
+        }
+      };
+      const time = document.getElementById("replay-time");
+      function tick() {
+        time.textContent = viewer.animator.time.toFixed(2);
+        requestAnimationFrame(tick);
+      }
+      requestAnimationFrame(tick);
+    })();
+
+"""
 
 
 def _base_pose(track: _Track, i: int, index: int) -> RigidTransform:
@@ -456,6 +596,11 @@ __all__ = [
     "REPLAY_PATH",
     "write_replay",
 ]
+
+
+def _hex(rgb) -> str:
+    """``#rrggbb`` of (r, g, b) in [0, 1]."""
+    return "#" + "".join(f"{round(255 * c):02x}" for c in rgb)
 
 
 def _rgb(color: str | None) -> tuple[float, float, float]:
