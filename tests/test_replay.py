@@ -7,16 +7,21 @@ the animation's keyframes, against values computed here from the log.
 """
 
 import base64
+import fcntl
 import gc
+import io
+import json
 import math
 import os
 import re
+import select
 import shutil
 import signal
 import socket
 import struct
-import subprocess
+import time
 from pathlib import Path
+from xml.etree import ElementTree
 
 import numpy as np
 import pytest
@@ -66,6 +71,79 @@ def test_replay_is_self_contained_and_holds_the_scene(tmp_path):
         assert {f"{root}/trail/{k}" for k in range(4)} <= paths
         assert f"{root}/trail/4" not in paths
     assert not [name for name in os.listdir(tmp_path / "sub") if name != "all.html"]
+
+
+def test_the_legend_names_each_run_in_its_colour(tmp_path):
+    runs = [make_synthetic_result(controller=c, duration=1.0) for c in CONTROLLERS]
+    runs.append(make_synthetic_result(controller="a <law> & co", duration=1.0))
+    html = _write(runs, tmp_path)
+    legend = _overlay(html).find("ul")
+    assert legend.get("id") == "replay-legend"
+    entries = legend.findall("li")
+    assert ["".join(li.itertext()).strip() for li in entries] == [
+        *CONTROLLERS,
+        "a <law> & co",
+    ]
+    objects = _objects(html)
+    names = replay._unique_names([run.controller for run in runs])
+    for li, name in zip(entries, names, strict=True):
+        swatch = li.find("span")
+        assert swatch.get("class") == "replay-swatch"
+        assert swatch.get("style") == f"background:{li.get('data-color')}"
+        # The chassis's colour, which for the registry's entries is theirs.
+        chassis = objects[f"{REPLAY_PATH}/{name}/robot/base_link/chassis"]
+        _assert_colour(chassis["materials"][0]["color"], to_rgb(li.get("data-color")))
+    for li, controller in zip(entries, CONTROLLERS, strict=False):
+        np.testing.assert_allclose(
+            to_rgb(li.get("data-color")), COLORS[controller], atol=1.01 / 255
+        )
+    assert to_rgb(entries[-1].get("data-color")) == pytest.approx(
+        replay.DEFAULT_COLOR, abs=1.01 / 255
+    )
+
+
+def test_the_clock_and_the_ready_flag_hook_into_meshcat(tmp_path):
+    runs = [
+        make_synthetic_result(controller=c, duration=d)
+        for c, d in [("SMC", 1.0), ("TSMC", 2.5)]
+    ]
+    html = _write(runs, tmp_path)
+    clock = _overlay(html).find("div")
+    assert clock.get("id") == "replay-clock"
+    assert clock.find("span").get("id") == "replay-time"
+    # The longest run's end, the time the animation stops at.
+    assert " ".join("".join(clock.itertext()).split()) == "t = 0.00 s of 2.50 s"
+    # The script counts every embedded command, and is in place before the
+    # first one can be handled: inside Meshcat's script, just ahead of it.
+    commands = html.count(replay._EMBEDDED_COMMAND)
+    assert commands == len(_messages(html))
+    script = html[: html.index(replay._EMBEDDED_COMMAND)]
+    assert script.rstrip().endswith("})();")
+    assert f"const expected = {commands};" in script
+    assert "viewer.animator.time" in script and "window.replayReady = true" in script
+    assert script.rindex("<script") > script.index('<div id="meshcat-pane">')
+
+
+def test_the_floor_lies_under_every_path(tmp_path):
+    runs = [make_synthetic_result(controller=c, duration=2.0) for c in CONTROLLERS]
+    runs[0].signals["q"] = runs[0].q + [3.0, -2.0, 0.0]  # far away
+    html = _write(runs, tmp_path)
+    floor = _objects(html)[f"{REPLAY_PATH}/floor"]
+    (geometry,) = floor["geometries"]
+    assert geometry["type"] == "BoxGeometry"
+    _assert_colour(floor["materials"][0]["color"], (0.85, 0.85, 0.85))
+    (matrix,) = [
+        m["matrix"]
+        for m in _messages(html)
+        if m["type"] == "set_transform" and m["path"] == f"{REPLAY_PATH}/floor"
+    ]
+    center = np.asarray(matrix)[12:15]
+    half = 0.5 * np.array([geometry["width"], geometry["height"], geometry["depth"]])
+    assert center[2] + half[2] < 0  # under the grid and the wheels
+    assert center[2] + half[2] > -0.01  # but not far under
+    xy = np.vstack([run.q[:, :2] for run in runs] + [run.q_r[:, :2] for run in runs])
+    assert np.all(xy - 0.5 >= center[:2] - half[:2])
+    assert np.all(xy + 0.5 <= center[:2] + half[:2])
 
 
 def test_geometry_and_colours_match_the_urdf_and_the_controllers(tmp_path):
@@ -192,6 +270,11 @@ def test_a_failed_run_stops_and_turns_grey_at_its_failure_time(tmp_path):
     # The shared reference is the longest one, the failed log's ends early.
     reference = _float32(_objects(html)[f"{REPLAY_PATH}/reference"]).reshape(-1, 3)
     np.testing.assert_allclose(reference[-1, :2], ok.q_r[-1, :2], atol=1e-5)
+    # The legend says so, in grey, and what happened.
+    smc, tsmc = _overlay(html).find("ul").findall("li")
+    (note,) = smc.findall("span[@class='replay-failed']")
+    assert note.text == "failed at 0.60 s: tipped over"
+    assert not tsmc.findall("span[@class='replay-failed']")
     # The run that went well keeps its colour to the end.
     keys = tracks[(f"{REPLAY_PATH}/TSMC/robot/base_link/chassis", ".visible")]
     assert keys == [{"time": 0, "value": True}]
@@ -287,9 +370,10 @@ def test_an_empty_or_all_nan_run_is_rejected(tmp_path):
 
 #: Flags that render WebGL in headless Chromium on a machine without a GPU
 #: (SwiftShader, opted in explicitly: the silent fallback is deprecated).
-#: ``--timeout`` (real time) and not ``--virtual-time-budget``: with the
-#: latter, Chromium 156 hangs before the screenshot in about one run of six
-#: on a Meshcat page (its render loop never lets virtual time run out).
+#: The test drives Chromium over the DevTools protocol (on a pipe) and waits
+#: for the page's own ``window.replayReady``; neither ``--timeout`` (real
+#: time: too short on a loaded machine, "smc: only 8 pixels") nor
+#: ``--virtual-time-budget`` (Chromium 156 hangs on Meshcat's render loop).
 CHROMIUM_FLAGS = [
     "--headless",
     "--no-sandbox",
@@ -301,9 +385,12 @@ CHROMIUM_FLAGS = [
     "--disable-background-networking",
     "--disable-component-update",
     "--disable-sync",
-    "--window-size=800,600",
-    "--timeout=4000",
+    "--remote-debugging-pipe",
 ]
+
+#: A guard against a hung browser, not a speed requirement: on a loaded
+#: machine a replay takes seconds to draw, here it may take minutes.
+BROWSER_TIMEOUT = 300.0
 
 
 def test_the_replay_renders_in_headless_chromium(tmp_path):
@@ -313,61 +400,207 @@ def test_the_replay_renders_in_headless_chromium(tmp_path):
             pytest.fail("DRAKE_WMR_REQUIRE_BROWSER=1 but chromium is not on PATH")
         pytest.skip("headless Chromium not found: apt-get install chromium")
     runs = [make_synthetic_result(controller=c, duration=0.5) for c in CONTROLLERS]
-    for i, run in enumerate(runs):  # three robots side by side, 0.7 m apart
+    for i, run in enumerate(runs):  # apart by 0.7 m, so each robot shows
         run.signals["q"] = run.q + [0.0, 0.7 * (i - 1), 0.0]
     html = write_replay(runs, str(tmp_path / "all.html"))
-    png = tmp_path / "shot.png"
-    _screenshot(chromium, html, png, tmp_path / "profile")
-    image = imread(str(png))[:, :, :3]
+    with _DevTools(chromium, html, tmp_path / "profile") as page:
+        page.wait_for("window.replayReady === true")
+        # The clock follows the animation: it leaves 0 as the robots drive.
+        page.wait_for('document.getElementById("replay-time").textContent > "0.00"')
+        left, top, right, bottom = page.evaluate(
+            "(() => { const r = document.getElementById('replay-overlay')"
+            ".getBoundingClientRect(); return [r.left, r.top, r.right, r.bottom]; })()"
+        )
+        image = page.screenshot()
     assert image.shape[:2] == (600, 800)
-    problems = _scene_problems(image)
+    overlay = np.zeros(image.shape[:2], dtype=bool)
+    overlay[int(top) : math.ceil(bottom), int(left) : math.ceil(right)] = True
+    assert 0 < overlay.sum() < 0.1 * overlay.size  # a small legend in a corner
+    problems = _scene_problems(image, ~overlay)
     assert not problems, problems
+    # The legend's swatches are on screen, in the controllers' colours.
+    for controller in CONTROLLERS:
+        pixels = _colour_pixels(image, overlay, COLORS[controller])
+        assert pixels >= 100, f"legend: {pixels} pixels of {controller}'s colour"
 
 
 @pytest.mark.parametrize("background", [1.0, 0.5])  # white page, grey page
 def test_the_screenshot_check_sees_an_empty_page(background):
     image = np.full((600, 800, 3), background)
     image[10:30, 550:800] = 0.0  # the "Open Controls" bar of the Meshcat page
-    problems = " ".join(_scene_problems(image))
+    everywhere = np.ones(image.shape[:2], dtype=bool)
+    problems = " ".join(_scene_problems(image, everywhere))
     assert "distinct colours" in problems
     for controller in CONTROLLERS:
         assert f"{controller}: only 0 pixels" in problems
 
 
-def _screenshot(chromium, html, png, profile) -> None:
-    """Run headless Chromium on ``html``; retry once if it hangs."""
-    command = [
-        chromium,
-        *CHROMIUM_FLAGS,
-        f"--user-data-dir={profile}",
-        f"--screenshot={png}",
-        f"file://{html}",
-    ]
-    for _ in range(2):
-        process = subprocess.Popen(
-            command,
-            stdout=subprocess.DEVNULL,
-            stderr=subprocess.PIPE,
-            start_new_session=True,  # its helpers go with it when killed
-        )
+def test_the_screenshot_check_ignores_the_legend():
+    """A legend's swatches alone are not a rendered scene."""
+    image = np.full((600, 800, 3), 0.5)
+    for k, controller in enumerate(CONTROLLERS):
+        image[10 + 40 * k : 40 + 40 * k, 10:40] = COLORS[controller]
+    scene = np.ones(image.shape[:2], dtype=bool)
+    scene[:200, :100] = False
+    for controller in CONTROLLERS:
+        assert f"{controller}: only 0 pixels" in " ".join(_scene_problems(image, scene))
+
+
+class _DevTools:
+    """Headless Chromium on ``html``, driven over the DevTools protocol.
+
+    The protocol runs on a pipe (``--remote-debugging-pipe``: the browser
+    reads commands on its fd 3 and writes answers on fd 4, JSON messages
+    ending in NUL), so nothing listens on a port and no client library is
+    needed. Every wait ends at one deadline, :data:`BROWSER_TIMEOUT` from the
+    start; the browser and its helpers (one process group) are killed on exit.
+    """
+
+    def __init__(self, chromium, html, profile):
+        self.deadline = time.monotonic() + BROWSER_TIMEOUT
+        self.stderr = profile.parent / "chromium.stderr"
+        to_browser, self._send_fd = os.pipe()
+        self._receive_fd, from_browser = os.pipe()
+        # Above 4, so that placing them on fds 3 and 4 cannot overwrite one.
+        child = [
+            fcntl.fcntl(fd, fcntl.F_DUPFD_CLOEXEC, 10)
+            for fd in (to_browser, from_browser)
+        ]
+        os.close(to_browser)
+        os.close(from_browser)
+        argv = [
+            chromium,
+            *CHROMIUM_FLAGS,
+            f"--user-data-dir={profile}",
+            f"file://{html}",
+        ]
         try:
-            _, stderr = process.communicate(timeout=60)
-        except subprocess.TimeoutExpired:
-            os.killpg(process.pid, signal.SIGKILL)
-            process.communicate()
-            continue
-        tail = stderr.decode(errors="replace")[-2000:]
-        assert process.returncode == 0 and png.exists(), tail
-        return
-    pytest.fail("headless Chromium hung twice (60 s each)")
+            self.pid = os.posix_spawn(
+                chromium,
+                argv,
+                os.environ,
+                file_actions=[
+                    (os.POSIX_SPAWN_DUP2, child[0], 3),
+                    (os.POSIX_SPAWN_DUP2, child[1], 4),
+                    (os.POSIX_SPAWN_OPEN, 1, os.devnull, os.O_WRONLY, 0),
+                    (
+                        os.POSIX_SPAWN_OPEN,
+                        2,
+                        str(self.stderr),
+                        os.O_WRONLY | os.O_CREAT,
+                        0o600,
+                    ),
+                ],
+                setsid=True,  # its helpers go with it when killed
+            )
+        finally:
+            for fd in child:
+                os.close(fd)
+        self._buffer = b""
+        self._next_id = 0
+        self.session = None
+
+    def __enter__(self):
+        try:
+            while True:
+                targets = self.call("Target.getTargets")["targetInfos"]
+                pages = [t for t in targets if t["type"] == "page"]
+                if pages:
+                    break
+                self._pause()
+            (page,) = pages
+            self.session = self.call(
+                "Target.attachToTarget", targetId=page["targetId"], flatten=True
+            )["sessionId"]
+            # The window's viewport is smaller than --window-size: set it.
+            self.call(
+                "Emulation.setDeviceMetricsOverride",
+                width=800,
+                height=600,
+                deviceScaleFactor=1,
+                mobile=False,
+            )
+        except BaseException:
+            self.__exit__()
+            raise
+        return self
+
+    def __exit__(self, *exc_info):
+        try:
+            self.session = None
+            self.call("Browser.close")
+        except (AssertionError, OSError):
+            pass
+        finally:
+            try:
+                os.killpg(self.pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+            os.waitpid(self.pid, 0)
+            os.close(self._send_fd)
+            os.close(self._receive_fd)
+
+    def evaluate(self, expression: str):
+        """The value of a JavaScript ``expression`` in the page."""
+        answer = self.call(
+            "Runtime.evaluate", expression=expression, returnByValue=True
+        )
+        assert "exceptionDetails" not in answer, answer["exceptionDetails"]
+        return answer["result"].get("value")
+
+    def wait_for(self, expression: str) -> None:
+        """Until ``expression`` is true in the page (or the deadline)."""
+        while not self.evaluate(expression):
+            handled = self.evaluate("window.replayCommandsHandled")
+            self._pause(f"waiting for {expression} (commands handled: {handled})")
+
+    def screenshot(self) -> np.ndarray:
+        """The page's viewport as RGB floats in [0, 1]."""
+        data = self.call("Page.captureScreenshot", format="png")["data"]
+        return imread(io.BytesIO(base64.b64decode(data)), format="png")[:, :, :3]
+
+    def call(self, method: str, **params) -> dict:
+        self._next_id += 1
+        message = {"id": self._next_id, "method": method, "params": params}
+        if self.session is not None:
+            message["sessionId"] = self.session
+        os.write(self._send_fd, json.dumps(message).encode() + b"\0")
+        while True:
+            answer = json.loads(self._receive())
+            if answer.get("id") == self._next_id:
+                assert "error" not in answer, f"{method}: {answer['error']}"
+                return answer["result"]
+
+    def _receive(self) -> bytes:
+        while b"\0" not in self._buffer:
+            left = self.deadline - time.monotonic()
+            ready, _, _ = select.select([self._receive_fd], [], [], max(0.0, left))
+            if not ready:
+                self._fail("no answer from the browser")
+            chunk = os.read(self._receive_fd, 1 << 20)
+            if not chunk:
+                self._fail("the browser closed its DevTools pipe")
+            self._buffer += chunk
+        message, self._buffer = self._buffer.split(b"\0", 1)
+        return message
+
+    def _pause(self, doing: str = "waiting for the page") -> None:
+        if time.monotonic() > self.deadline:
+            self._fail(doing)
+        time.sleep(0.2)
+
+    def _fail(self, doing: str):
+        tail = self.stderr.read_text(errors="replace")[-2000:]
+        pytest.fail(f"headless Chromium, {BROWSER_TIMEOUT:.0f} s: {doing}\n{tail}")
 
 
-def _scene_problems(image: np.ndarray) -> list[str]:
+def _scene_problems(image: np.ndarray, scene: np.ndarray) -> list[str]:
     """What says an RGB screenshot (floats in [0, 1]) shows no rendered scene.
 
-    The scene is grey (floor, grid, background); colour is the robots and
-    their trails, so each controller's colour must cover a robot-sized patch.
-    Shading changes brightness, not hue: pixels are matched by hue.
+    ``scene`` marks the pixels to judge (not the legend, whose swatches are
+    in the controllers' colours too). The scene is grey (floor, grid,
+    background); colour is the robots and their trails, so each controller's
+    colour must cover a robot-sized patch.
     """
     problems = []
     if image.std() < 0.05:
@@ -376,15 +609,23 @@ def _scene_problems(image: np.ndarray) -> list[str]:
     distinct = np.unique((rgb[..., 0] << 16) | (rgb[..., 1] << 8) | rgb[..., 2])
     if len(distinct) < 200:
         problems.append(f"only {len(distinct)} distinct colours")
-    hsv = rgb_to_hsv(image)
-    saturated = (hsv[..., 1] > 0.5) & (hsv[..., 2] > 0.25)
     for controller in CONTROLLERS:
-        hue = rgb_to_hsv(np.array(COLORS[controller]))[0]
-        distance = np.abs((hsv[..., 0] - hue + 0.5) % 1.0 - 0.5)
-        pixels = int(np.sum(saturated & (distance < 0.03)))
+        pixels = _colour_pixels(image, scene, COLORS[controller])
         if pixels < 500:
             problems.append(f"{controller}: only {pixels} pixels of its colour")
     return problems
+
+
+def _colour_pixels(image: np.ndarray, where: np.ndarray, colour) -> int:
+    """How many pixels at ``where`` have the hue of ``colour``.
+
+    Shading changes brightness, not hue: pixels are matched by hue.
+    """
+    hsv = rgb_to_hsv(image)
+    saturated = (hsv[..., 1] > 0.5) & (hsv[..., 2] > 0.25)
+    hue = rgb_to_hsv(np.array(colour))[0]
+    distance = np.abs((hsv[..., 0] - hue + 0.5) % 1.0 - 0.5)
+    return int(np.sum(where & saturated & (distance < 0.03)))
 
 
 # ------------------------------------------------------------- helpers
@@ -393,6 +634,12 @@ def _scene_problems(image: np.ndarray) -> list[str]:
 def _write(results, tmp_path, **kwargs) -> str:
     path = write_replay(results, str(tmp_path / "replay.html"), **kwargs)
     return Path(path).read_text(encoding="utf-8")
+
+
+def _overlay(html: str) -> ElementTree.Element:
+    """The page's legend and clock (well-formed markup, or this fails)."""
+    (markup,) = re.findall(r'<div id="replay-overlay">.*?</ul>\s*</div>', html, re.S)
+    return ElementTree.fromstring(markup)
 
 
 def _messages(html: str) -> list[dict]:
