@@ -10,18 +10,30 @@ the colours the controller registry gave each run (``metadata["color"]``,
 ``fig05_x``, ``fig06_y``  x(t), y(t) with the reference
 ``fig07_x_error``         x_r - x (world frame)
 ``fig08_y_error``         y_r - y (world frame)
-``fig09_left_torque``     applied left wheel torque (demand faint if clipped)
-``fig10_right_torque``    applied right wheel torque (demand faint if clipped)
+``fig09_left_torque``     applied left wheel torque (demand faint if clipped),
+                          and below it a zoom on the steady window
+``fig10_right_torque``    the same for the right wheel
 ``sliding_variables``     s_v and s_w, eq. (18)
 ``bel_mo_vs_ec``          BEL model output MO against emotional cue EC
                           (only if a BEL-TSMC run is present)
-``wheel_slip``            rim minus ground speed per wheel (noted "rolling
-                          enforced" for runs on the ideal plant)
+``wheel_slip``            rim minus ground speed per wheel (only if some
+                          run slips: not written for the ideal plant alone,
+                          where rolling is enforced and slip is identically
+                          zero; ideal runs among slipping ones are noted)
 ``position_error``        ||(x_r - x, y_r - y)||, log scale, with the band
 ========================  ==================================================
 
+The steady window is 0.5 s of the steady part, common to all runs, where a
+switching law's chattering is visible (on the whole run it is a solid band):
+from the latest time a successful run enters the position-error band for good
+(:func:`drake_wmr.metrics.settling_time`), or from the middle of the runs if
+none does; moved back to end at the last sample if the runs end sooner. The
+zoom's title gives the window and how it was chosen, and the window is shaded
+on the full-length torque plot.
+
 :func:`plot_overview` draws one compact figure (path, position error, wheel
-torques) for the README.
+torques and their steady-window zooms) for the README, titled
+"<scenario> scenario, <plant> plant" like the study figures.
 
 Failed runs and garbage: every curve is drawn from the run's valid part only,
 the samples before the first non-finite value of ``t``, ``q``, ``q_r`` or
@@ -46,6 +58,7 @@ import math
 import os
 import textwrap
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -61,6 +74,12 @@ REFERENCE_STYLE = {"color": "black", "linestyle": "--", "linewidth": 1.2}
 #: Size of the study figures, inches, and their resolution, dots per inch.
 FIGSIZE = (8.0, 5.0)
 DPI = 120
+#: Size of the torque figures (the full run above its steady-window zoom) and
+#: of the overview, inches.
+TORQUE_FIGSIZE = (8.0, 7.0)
+OVERVIEW_FIGSIZE = (14.0, 7.0)
+#: Length of the steady window the torque zooms show, s.
+STEADY_WINDOW = 0.5
 
 # Line styles of repeated controller kinds (same kind on two plants, say).
 _REPEAT_LINESTYLES = ("-", "-.", ":")
@@ -68,6 +87,8 @@ _REPEAT_LINESTYLES = ("-", "-.", ":")
 # and the width failure labels are wrapped to, characters.
 _LEGEND_CHARS_PER_INCH = 16
 _WRAP = 48
+# Width the overview's steady-window note is wrapped to, characters.
+_NOTE_WRAP = 34
 # Longest failure reason shown in a legend, characters.
 _REASON_CHARS = 70
 # Errors below this are drawn at it on the log-scale position error, m.
@@ -92,12 +113,14 @@ def plot_study(
         out_dir: directory of the figures, created if missing.
         title_prefix: text put before every figure title (for example
             ``"paper / contact"``; joined to the title by a colon).
-        band: position-error band drawn on ``position_error``, m (> 0).
+        band: position-error band drawn on ``position_error``, m (> 0); the
+            steady window of the torque zooms starts when runs settle in it.
 
     Returns:
         Figure name -> path of its PNG file (``<out_dir>/<name>.png``), in the
         order of the table in the module docstring; ``bel_mo_vs_ec`` is
-        missing when no run is a BEL-TSMC run.
+        missing when no run is a learner (BEL-TSMC) run, ``wheel_slip`` when
+        no run slips (all on the ideal plant).
     """
     if not (isinstance(band, int | float) and math.isfinite(band) and band > 0):
         raise ValueError(f"band must be a finite number > 0, got band={band!r}")
@@ -108,8 +131,8 @@ def plot_study(
         "fig06_y": lambda: _coordinate_figure(runs, 1),
         "fig07_x_error": lambda: _coordinate_error_figure(runs, 0),
         "fig08_y_error": lambda: _coordinate_error_figure(runs, 1),
-        "fig09_left_torque": lambda: _torque_figure(runs, _LEFT),
-        "fig10_right_torque": lambda: _torque_figure(runs, _RIGHT),
+        "fig09_left_torque": lambda: _torque_figure(runs, _LEFT, band),
+        "fig10_right_torque": lambda: _torque_figure(runs, _RIGHT, band),
         "sliding_variables": lambda: _sliding_figure(runs),
         "bel_mo_vs_ec": lambda: _bel_figure(runs),
         "wheel_slip": lambda: _slip_figure(runs),
@@ -132,17 +155,18 @@ def plot_overview(
 ) -> str:
     """Write one compact figure (path, position error, wheel torques) to ``path``.
 
-    Left: the X-Y path with the reference; right, stacked on one time axis:
-    the position error (log scale, 1 cm band), right and left wheel torque.
-    Meant for the README. Returns ``path``.
+    Left: the X-Y path with the reference; middle, stacked on one time axis:
+    the position error (log scale, 1 cm band), right and left wheel torque;
+    right of each torque, its zoom on the steady window (module doc). Meant
+    for the README. Returns ``path``.
 
     Args:
         results: the runs to overlay (at least one), failed runs included;
             each is coloured by its ``metadata["color"]``, as in
             :func:`plot_study`.
         path: the PNG file to write; its directory is created if missing.
-        title: the figure title; empty for the default
-            ``"Trajectory tracking: SMC, TSMC, BEL-TSMC"``.
+        title: the figure title; empty for the runs' scenario and plant,
+            ``"<scenario> scenario, <plant> plant: tracking overview"``.
     """
     return save_figure(make_overview_figure(results, title=title), path)
 
@@ -167,25 +191,44 @@ def make_overview_figure(
         results: the runs to overlay (at least one), failed runs included;
             each is coloured by its ``metadata["color"]``, as in
             :func:`plot_study`.
-        title: the figure title; empty for the default
-            ``"Trajectory tracking: SMC, TSMC, BEL-TSMC"``.
+        title: the figure title; empty for the runs' scenario and plant,
+            ``"<scenario> scenario, <plant> plant: tracking overview"``.
     """
     runs = _runs(results)
-    figure = _new_figure((12.0, 6.0))
-    grid = figure.add_gridspec(3, 2, width_ratios=(1.0, 1.3))
+    band = 0.01
+    window = _steady_window(runs, band)
+    figure = _new_figure(OVERVIEW_FIGSIZE)
+    grid = figure.add_gridspec(3, 3, width_ratios=(1.0, 1.3, 0.6))
     xy = figure.add_subplot(grid[:, 0])
     _draw_xy(xy, runs)
     _legend(figure, xy)
     error = figure.add_subplot(grid[0, 1])
     right = figure.add_subplot(grid[1, 1], sharex=error)
     left = figure.add_subplot(grid[2, 1], sharex=error)
-    _draw_position_error(error, runs, 0.01)
-    for axes, wheel in ((right, _RIGHT), (left, _LEFT)):
+    _draw_position_error(error, runs, band)
+    for row, (axes, wheel) in enumerate(((right, _RIGHT), (left, _LEFT)), start=1):
         _draw_torque(axes, runs, wheel, with_demand=False)
+        if window is not None:
+            _shade_window(axes, window, label=False)
+            zoom = figure.add_subplot(grid[row, 2])
+            _draw_torque_zoom(zoom, runs, wheel, window, title=window.span)
+    if window is not None:
+        # The zooms' column is narrow: their window is explained above them.
+        note = figure.add_subplot(grid[0, 2])
+        note.set_axis_off()
+        why = textwrap.fill(f"({window.why})", _NOTE_WRAP)
+        note.text(
+            0.0,
+            0.5,
+            f"Below: each torque over the\nsteady window {window.span}\n{why}",
+            transform=note.transAxes,
+            va="center",
+            fontsize="small",
+        )
     for axes in (error, right):
         axes.tick_params(labelbottom=False)
         axes.set_xlabel("")
-    figure.suptitle(title or "Trajectory tracking: SMC, TSMC, BEL-TSMC")
+    figure.suptitle(title or f"{_group_name(runs)}: tracking overview")
     return figure
 
 
@@ -327,6 +370,71 @@ def _runs(results: Sequence[SimulationResult]) -> list[_Run]:
     return runs
 
 
+def _group_name(runs: list[_Run]) -> str:
+    """ "<scenario> scenario, <plant> plant", as the study's figure titles."""
+    scenarios = list(dict.fromkeys(run.result.scenario for run in runs))
+    plants = list(dict.fromkeys(run.result.plant for run in runs))
+    return (
+        f"{' / '.join(scenarios)} scenario{'s' if len(scenarios) > 1 else ''}, "
+        f"{' / '.join(plants)} plant{'s' if len(plants) > 1 else ''}"
+    )
+
+
+def _settling_time(run: _Run, band: float) -> float | None:
+    """When a successful run's position error enters ``band`` for good."""
+    n = run.valid()
+    if run.failed or not n:
+        return None
+    t = run.result.t[:n]
+    error = position_error(t, run.signal("q")[:n], run.signal("q_r")[:n])
+    return settling_time(t, error, band)
+
+
+@dataclass(frozen=True)
+class _Window:
+    """A time window of the steady part, and how it was chosen."""
+
+    start: float  # s
+    end: float  # s
+    why: str  # for the zoom's title
+
+    @property
+    def span(self) -> str:
+        return f"t = {self.start:.2f}–{self.end:.2f} s"
+
+    @property
+    def label(self) -> str:
+        return f"steady window {self.span} ({self.why})"
+
+
+def _steady_window(runs: list[_Run], band: float) -> _Window | None:
+    """:data:`STEADY_WINDOW` s of the steady part (module doc); None if no time."""
+    spans = [run.result.t[: run.valid()] for run in runs]
+    spans = [np.asarray(t, dtype=float) for t in spans if len(t)]
+    if not spans:
+        return None
+    first = min(float(t[0]) for t in spans)
+    last = max(float(t[-1]) for t in spans)
+    if last <= first:
+        return None
+    settled = [t for run in runs if (t := _settling_time(run, band)) is not None]
+    width = min(STEADY_WINDOW, last - first)
+    if settled:
+        start = max(settled)
+        why = f"{width:g} s from the latest {band * 100:g} cm settling time"
+    else:
+        start = first + 0.5 * (last - first)
+        why = f"no run settles in the {band * 100:g} cm band: second half"
+    if start + width > last:
+        start = last - width
+        why = f"the last {width:g} s" + (
+            f"; latest {band * 100:g} cm settling time {max(settled):.2f} s"
+            if settled
+            else f"; no run settles in the {band * 100:g} cm band"
+        )
+    return _Window(start, start + width, why)
+
+
 def _reference_run(runs: list[_Run]) -> _Run:
     """The run with the longest valid reference (failed runs end early)."""
     return max(runs, key=lambda run: run.valid("q_r"))
@@ -458,14 +566,65 @@ def _coordinate_error_figure(runs: list[_Run], column: int) -> Figure:
     return figure
 
 
-def _torque_figure(runs: list[_Run], wheel: int) -> Figure:
-    figure = _new_figure()
-    axes = figure.add_subplot()
+def _torque_figure(runs: list[_Run], wheel: int, band: float = 0.01) -> Figure:
+    """The whole run above, the steady window's zoom below (if there is time)."""
+    window = _steady_window(runs, band)
+    figure = _new_figure(TORQUE_FIGSIZE)
+    if window is None:
+        axes = figure.add_subplot()
+    else:
+        axes, zoom = figure.subplots(2, 1, height_ratios=(1.5, 1.0))
     _draw_torque(axes, runs, wheel, with_demand=True)
+    if window is not None:
+        _shade_window(axes, window, label=True)
+        _draw_torque_zoom(zoom, runs, wheel, window)
     _legend(figure, axes)
     number = 9 if wheel == _LEFT else 10
     figure.suptitle(f"{_WHEEL_NAME[wheel].capitalize()} wheel torque (Fig. {number})")
     return figure
+
+
+def _shade_window(axes, window: _Window, *, label: bool):
+    # Above the lines, translucent: a chattering band would hide it from below.
+    axes.axvspan(
+        window.start,
+        window.end,
+        facecolor="0.5",
+        alpha=0.3,
+        edgecolor="black",
+        lw=0.8,
+        zorder=4,
+        label="steady window (zoomed)" if label else None,
+    )
+
+
+def _draw_torque_zoom(
+    axes, runs: list[_Run], wheel: int, window: _Window, *, title: str = ""
+):
+    """Applied torque of each run over ``window``, y scaled to what is in it.
+
+    Only the samples in the window (and one beyond each edge, so the lines
+    reach the edges) are drawn: the y range then fits the chattering, not
+    the transient; a run that ended before the window gets an empty line.
+    The demand is left out, it would set the scale again. Titled ``title``,
+    or the window's label if empty.
+    """
+    for run in runs:
+        t, applied = run.series("wheel_torque", wheel)
+        first = max(int(np.searchsorted(t, window.start, side="right")) - 1, 0)
+        stop = int(np.searchsorted(t, window.end, side="left")) + 1
+        if not len(t) or t[-1] < window.start or t[0] > window.end:
+            first = stop = 0  # ended before the window (a failed run): no line
+        axes.plot(
+            t[first:stop],
+            applied[first:stop],
+            color=run.color,
+            linestyle=run.linestyle,
+            lw=1.0,
+        )
+    axes.set_xlim(window.start, window.end)
+    axes.set_title(title or window.label, fontsize="small")
+    _finish(axes, "t [s]", f"τ_{_WHEEL_NAME[wheel][0].upper()} [N·m]")
 
 
 def _draw_torque(axes, runs: list[_Run], wheel: int, *, with_demand: bool):
@@ -570,7 +729,10 @@ def _bel_figure(runs: list[_Run]) -> Figure | None:
     return figure
 
 
-def _slip_figure(runs: list[_Run]) -> Figure:
+def _slip_figure(runs: list[_Run]) -> Figure | None:
+    """None if no run slips: a figure of zeros says nothing."""
+    if not any(_slips(run) for run in runs):
+        return None
     figure = _new_figure((8.0, 6.0))
     top = figure.add_subplot(2, 1, 1)
     bottom = figure.add_subplot(2, 1, 2, sharex=top)
@@ -596,6 +758,13 @@ def _slip_figure(runs: list[_Run]) -> Figure:
     _legend(figure, top)
     figure.suptitle("Wheel slip: rim speed minus ground speed")
     return figure
+
+
+def _slips(run: _Run) -> bool:
+    """True if the run's valid part holds a nonzero wheel slip sample."""
+    return any(
+        np.any(run.series("wheel_slip", wheel)[1] != 0) for wheel in (_RIGHT, _LEFT)
+    )
 
 
 def _position_error_figure(runs: list[_Run], band: float) -> Figure:
@@ -628,7 +797,7 @@ def _draw_position_error(axes, runs: list[_Run], band: float):
         run.line(axes, t, error)
         if n:
             bottom = min(bottom, float(error.min()) / 2)
-        settled = settling_time(t, error, band) if n and not run.failed else None
+        settled = _settling_time(run, band)
         if settled is not None and settled > t[0]:
             axes.axvline(settled, color=run.color, lw=0.8, linestyle="--", alpha=0.7)
     axes.set_yscale("log")
@@ -641,7 +810,10 @@ def _draw_position_error(axes, runs: list[_Run], band: float):
 __all__ = [
     "DPI",
     "FIGSIZE",
+    "OVERVIEW_FIGSIZE",
     "REFERENCE_STYLE",
+    "STEADY_WINDOW",
+    "TORQUE_FIGSIZE",
     "make_overview_figure",
     "make_xy_figure",
     "plot_overview",

@@ -28,12 +28,21 @@ STUDY_FIGURES = (
     "wheel_slip",
     "position_error",
 )
+#: On the ideal plant alone no run slips: no wheel_slip figure.
+IDEAL_FIGURES = tuple(name for name in STUDY_FIGURES if name != "wheel_slip")
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 REASON = "chassis tilt 0.9 rad > 0.5 rad: robot tipped over"
 
 
 def three_runs(**kwargs):
     return [make_synthetic_result(controller=c, **kwargs) for c in CONTROLLERS]
+
+
+def slipping(result):
+    """``result`` with a small nonzero wheel slip, as on the contact plant."""
+    slip = 0.01 * np.sin(result.t)
+    result.signals["wheel_slip"] = np.stack([slip, -slip], axis=1)
+    return result
 
 
 def truncated(result, n, *, status="failed", failure=REASON):
@@ -82,37 +91,54 @@ def assert_png(path, width, height):
     assert image[..., :3].std() > 0.01
 
 
+def write_study(out_dir, plant):
+    results = three_runs(plant=plant)
+    if plant == "contact":
+        results = [slipping(result) for result in results]
+    results[1] = truncated(results[1], 120)
+    prefix = f"paper scenario, {plant} plant"
+    return plots.plot_study(results, str(out_dir), title_prefix=prefix)
+
+
 @pytest.fixture(scope="module")
 def study(tmp_path_factory):
     out_dir = tmp_path_factory.mktemp("figures")
-    results = three_runs()
-    results[1] = truncated(results[1], 120)
-    written = plots.plot_study(results, str(out_dir), title_prefix="paper / ideal")
-    return out_dir, written
+    return out_dir, write_study(out_dir, "ideal")
 
 
-def test_plot_study_writes_every_figure(study):
-    out_dir, written = study
-    assert list(written) == list(STUDY_FIGURES)
+@pytest.fixture(scope="module")
+def contact_study(tmp_path_factory):
+    out_dir = tmp_path_factory.mktemp("contact_figures")
+    return out_dir, write_study(out_dir, "contact")
+
+
+@pytest.mark.parametrize(
+    "plant, figures", [("ideal", IDEAL_FIGURES), ("contact", STUDY_FIGURES)]
+)
+def test_plot_study_writes_every_figure(study, contact_study, plant, figures):
+    out_dir, written = study if plant == "ideal" else contact_study
+    assert list(written) == list(figures)
     for name, path in written.items():
         assert path == os.path.join(str(out_dir), f"{name}.png")
-    # Atomic writes leave no temporary files behind.
-    assert sorted(os.listdir(out_dir)) == sorted(f"{n}.png" for n in STUDY_FIGURES)
+    # Atomic writes leave no temporary files behind, and nothing unreturned.
+    assert sorted(os.listdir(out_dir)) == sorted(f"{n}.png" for n in figures)
 
 
 @pytest.mark.parametrize("name", STUDY_FIGURES)
-def test_study_figures_are_valid_png_of_the_expected_size(study, name):
-    _, written = study
+def test_study_figures_are_valid_png_of_the_expected_size(contact_study, name):
+    _, written = contact_study
     width, height = (7.0, 6.5) if name == "fig04_xy_path" else plots.FIGSIZE
     if name in ("sliding_variables", "bel_mo_vs_ec", "wheel_slip"):
         height = 6.0
+    if name in ("fig09_left_torque", "fig10_right_torque"):
+        width, height = plots.TORQUE_FIGSIZE
     assert_png(written[name], round(width * 120), round(height * 120))
 
 
 def test_plot_overview_writes_a_png_and_no_pyplot_figure(tmp_path):
     path = str(tmp_path / "overview.png")
     assert plots.plot_overview(three_runs(), path, title="demo") == path
-    assert_png(path, 12 * 120, 6 * 120)
+    assert_png(path, 14 * 120, 7 * 120)
     assert plt.get_fignums() == []
 
 
@@ -270,7 +296,7 @@ def test_saturated_torque_shows_demand_faintly_and_the_limit():
         result.signals["wheel_torque"] = np.clip(demand, -limit, limit)
         result.metadata["torque_limit"] = limit
     figure = plots._torque_figure(plots._runs(results), plots._LEFT)
-    (axes,) = figure.axes
+    axes = figure.axes[0]  # the whole run; figure.axes[1] is the zoom
     (demand,) = [
         line
         for line in axes.get_lines()
@@ -308,12 +334,30 @@ def test_position_error_is_the_planar_distance_on_a_log_axis():
     assert list(band.get_ydata()) == [0.01, 0.01]
 
 
-@pytest.mark.parametrize("plant, noted", [("ideal", True), ("contact", False)])
-def test_wheel_slip_notes_rolling_enforced_on_the_ideal_plant(plant, noted):
-    results = three_runs(plant=plant)
+def test_no_wheel_slip_figure_when_no_run_slips():
+    # The ideal plant enforces rolling: its slip is logged as zeros.
+    results = three_runs(plant="ideal")
+    assert all(np.all(result.wheel_slip == 0) for result in results)
+    assert plots._slip_figure(plots._runs(results)) is None
+
+
+def test_wheel_slip_figure_draws_the_slip_of_contact_runs():
+    results = [slipping(result) for result in three_runs(plant="contact")]
     figure = plots._slip_figure(plots._runs(results))
-    texts = [text.get_text() for axes in figure.axes for text in axes.texts]
-    assert any("rolling enforced" in text for text in texts) == noted
+    top, bottom = figure.axes
+    for result in results:
+        (right,) = lines_labelled(figure, result.controller)
+        assert right.axes is top
+        np.testing.assert_array_equal(right.get_ydata(), result.wheel_slip[:, 0])
+    assert [text.get_text() for axes in figure.axes for text in axes.texts] == []
+
+
+def test_wheel_slip_figure_notes_the_ideal_runs_beside_slipping_ones():
+    results = [slipping(make_synthetic_result("SMC", plant="contact"))]
+    results.append(make_synthetic_result("TSMC", plant="ideal"))
+    figure = plots._slip_figure(plots._runs(results))
+    (note,) = figure.axes[0].texts
+    assert note.get_text() == "ideal plant: rolling enforced, slip ≡ 0 (TSMC)"
 
 
 def test_bel_figure_draws_mo_and_ec_of_the_bel_run():
@@ -357,3 +401,106 @@ def test_plot_study_rejects_a_bad_band(tmp_path, kwargs, message):
 def test_plot_study_rejects_no_results(tmp_path):
     with pytest.raises(ValueError, match="at least one SimulationResult"):
         plots.plot_study([], str(tmp_path))
+
+
+# --- steady window: the zoom on the chattering -------------------------------
+
+# The synthetic error is sqrt(2) exp(-3 t) m: under 1 cm from
+# t = ln(100 sqrt(2)) / 3 = 1.65 s, so from the first sample after, 1.66 s.
+SETTLED = 1.66
+
+
+def zoom_axes(figure):
+    return [axes for axes in figure.axes if axes.get_title().startswith(("s", "t ="))]
+
+
+@pytest.mark.parametrize(
+    "duration, offset, window, why",
+    [
+        (4.0, 0.0, (SETTLED, SETTLED + 0.5), "0.5 s from the latest 1 cm settling"),
+        # Settled too late for 0.5 s: the window ends at the last sample.
+        (2.0, 0.0, (1.5, 2.0), "the last 0.5 s; latest 1 cm settling time 1.66 s"),
+        # 10 cm off for good: never settles, the second half's start.
+        (2.0, 0.1, (1.0, 1.5), "no run settles in the 1 cm band: second half"),
+    ],
+)
+def test_steady_window_starts_when_the_runs_settle(duration, offset, window, why):
+    results = three_runs(duration=duration)
+    for result in results:
+        result.signals["q"][:, 0] += offset
+    found = plots._steady_window(plots._runs(results), 0.01)
+    assert (found.start, found.end) == pytest.approx(window)
+    assert found.why.startswith(why)
+
+
+def test_steady_window_waits_for_the_latest_run_and_ignores_failed_ones():
+    results = three_runs(duration=4.0)
+    # SMC 1 s late (its error delayed); TSMC failed, its early end not steady.
+    smc_t = results[0].t
+    late = np.exp(-3 * np.maximum(smc_t - 1.0, 0.0))[:, None]
+    results[0].signals["q"][:, :2] = results[0].q_r[:, :2] + late * [1.0, 1.0]
+    results[1] = truncated(results[1], 50)
+    found = plots._steady_window(plots._runs(results), 0.01)
+    assert found.start == pytest.approx(SETTLED + 1.0)
+
+
+@pytest.mark.parametrize("wheel, column", [(plots._LEFT, 1), (plots._RIGHT, 0)])
+def test_torque_figure_zooms_on_the_steady_window_one_line_per_run(wheel, column):
+    results = three_runs(duration=4.0)
+    figure = plots._torque_figure(plots._runs(results), wheel)
+    whole, zoom = figure.axes
+    assert zoom.get_xlim() == pytest.approx((SETTLED, SETTLED + 0.5))
+    assert zoom.get_title() == (
+        "steady window t = 1.66–2.16 s (0.5 s from the latest 1 cm settling time)"
+    )
+    lines = zoom.get_lines()
+    colors = [line.get_color() for line in lines]
+    assert colors == [STYLES[c].color for c in CONTROLLERS]
+    start, end = zoom.get_xlim()
+    for line, result in zip(lines, results, strict=True):
+        t = line.get_xdata()
+        # The window's samples, and one beyond an edge without a sample on it.
+        assert t[0] <= start < t[1] and t[-2] < end <= t[-1]
+        keep = (result.t >= t[0]) & (result.t <= t[-1])
+        np.testing.assert_array_equal(
+            line.get_ydata(), result.wheel_torque[keep, column]
+        )
+    # The window is shaded on the whole run and named in the legend.
+    (span,) = whole.patches
+    assert span.get_label() == "steady window (zoomed)"
+    assert "steady window (zoomed)" in legend_texts(figure)
+
+
+def test_torque_zoom_holds_an_empty_line_for_a_run_that_ended_before_it():
+    results = three_runs(duration=4.0)
+    results[1] = truncated(results[1], 120)  # failed at 1.19 s
+    figure = plots._torque_figure(plots._runs(results), plots._LEFT)
+    zoom = figure.axes[1]
+    assert [len(line.get_xdata()) for line in zoom.get_lines()][1] == 0
+    low, high = zoom.get_ylim()
+    in_window = results[0].wheel_torque[(results[0].t >= 1.6), 1]
+    assert low >= in_window.min() - 0.1 and high <= in_window.max() + 0.1
+
+
+def test_overview_is_titled_with_scenario_and_plant():
+    results = three_runs(scenario="field", plant="contact")
+    figure = plots.make_overview_figure(results)
+    assert figure.get_suptitle() == "field scenario, contact plant: tracking overview"
+    # The study's figures are prefixed the same way (drake_wmr.study).
+    assert plots._group_name(plots._runs(results)) == "field scenario, contact plant"
+    figure = plots.make_overview_figure(results, title="demo")
+    assert figure.get_suptitle() == "demo"
+
+
+def test_overview_zooms_both_torques_on_the_steady_window():
+    results = three_runs(duration=4.0)
+    figure = plots.make_overview_figure(results)
+    zooms = zoom_axes(figure)
+    assert [axes.get_ylabel() for axes in zooms] == ["τ_R [N·m]", "τ_L [N·m]"]
+    for axes in zooms:
+        assert axes.get_title() == "t = 1.66–2.16 s"
+        assert axes.get_xlim() == pytest.approx((SETTLED, SETTLED + 0.5))
+        colors = [line.get_color() for line in axes.get_lines()]
+        assert colors == [STYLES[c].color for c in CONTROLLERS]
+    notes = [text.get_text() for axes in figure.axes for text in axes.texts]
+    assert any("steady window t = 1.66–2.16 s" in note for note in notes)
