@@ -1,17 +1,39 @@
 """The paper's claims, judged on the measured runs of one (scenario, plant) group.
 
-Each verdict is ``{"held": True | False | None, "why": ...}``: ``None`` is
-"not judged", with the reason. The thresholds are named constants here.
+Each verdict is ``{"held": True | False | None, "mark": ..., "why": ...}``:
+``mark`` is "held", "did NOT hold", "not judged" or (for the finite-time
+claim) "not exercised", and ``why`` gives the numbers or the reason. A
+claim is judged only on runs that tracked (status ``ok``, see
+:mod:`drake_wmr.status`): a run that failed or did not converge, or a
+controller that did not run, makes the claims about it "not judged". Every
+``why`` says what was compared with what, in the same units. The thresholds
+are the named constants here.
 """
 
-from drake_wmr.runs import RunSummary
-from drake_wmr.runs import fmt as _fmt
+from drake_wmr.runs import RunSummary, mean_of
 
-#: Two values count as "about equal" when they differ by less than this share.
+#: Two settling times count as "about equal" when they differ by less than
+#: this share of TSMC's.
 SIMILAR = 0.25
 
 #: MO "approximates f" when RMS(EC − MO) is below this share of RMS(EC).
 APPROXIMATES = 0.5
+
+#: Eq. (34) holds in a channel when the measured time from reaching the
+#: surface to |e| <= e_tol is at most the prediction to that tolerance times
+#: (1 + FINITE_TIME_RTOL) plus FINITE_TIME_ATOL seconds.
+FINITE_TIME_RTOL = 0.25
+FINITE_TIME_ATOL = 0.005
+
+CLAIM_TEXT = {
+    "finite_time": "TSMC and BEL-TSMC converge in finite time, as eq. (34) predicts",
+    "chattering_order": "BEL-TSMC chatters less than TSMC, both less than SMC",
+    "bel_as_fast_as_tsmc": "BEL-TSMC converges about as fast as TSMC",
+    "faster_than_smc": "TSMC and BEL-TSMC converge faster than SMC",
+    "bel_learns_f": "BEL's output MO approximates the lumped uncertainty f",
+}
+
+_DEFAULT_NAMES = {"smc": "SMC", "tsmc": "TSMC", "bel_tsmc": "BEL-TSMC"}
 
 
 def judge_claims(runs: list[RunSummary]) -> dict:
@@ -21,146 +43,170 @@ def judge_claims(runs: list[RunSummary]) -> dict:
     the first run of an ``!Smc``, ``!Tsmc`` and ``!BelTsmc`` entry (named
     whatever the scenario calls them); ablation runs are not part of ``runs``.
 
+    Claims (section 5 and the abstract):
+
+    - finite_time: in each channel of TSMC and BEL-TSMC, once |s| is within
+      its band (t_reach), |e| reaches the tolerance within eq. (34)'s
+      prediction (:data:`FINITE_TIME_RTOL`, :data:`FINITE_TIME_ATOL`); "not
+      exercised" where |e(t_reach)| is already within the tolerance.
+    - chattering_order: wheel-torque total variation per second over the
+      steady part, mean of both wheels: BEL-TSMC < TSMC < SMC.
+    - bel_as_fast_as_tsmc: BEL-TSMC settles within :data:`SIMILAR` of TSMC.
+    - faster_than_smc: both terminal controllers settle before SMC.
+    - bel_learns_f: over the steady part RMS(EC − MO) < :data:`APPROXIMATES`
+      × RMS(EC), EC being the estimate of f of eq. (33).
+
     Args:
         runs: the runs of one group.
 
-    Returns claim -> {"held": True | False | None, "why": text with numbers}.
-    ``None`` means the claim could not be judged (a run is missing or failed).
-
-    Claims (section 5 and the abstract):
-      finite_time: TSMC and BEL-TSMC bring the position error into the band
-          and keep it there (settling time exists) before the run ends.
-      chattering_order: chattering (total variation of the wheel torques per
-          second, over the steady part) is BEL-TSMC < TSMC < SMC.
-      bel_as_fast_as_tsmc: BEL-TSMC settles within 25 % of TSMC's time.
-      faster_than_smc: both terminal controllers settle before SMC.
-      bel_learns_f: MO approximates f (Remark 4.2): over the steady part,
-          RMS(EC − MO) < 50 % of RMS(EC), EC being the estimate of f (33).
+    Returns:
+        claim -> ``{"held": True | False | None, "mark": word, "why": text}``.
     """
     by = {}
     for run in runs:  # the first entry of each of the paper's controller types
-        role = run.paper_role
-        if role is not None and role not in by:
-            by[role] = run
-    label = {role: run.controller for role, run in by.items()}
+        if run.paper_role is not None and run.paper_role not in by:
+            by[run.paper_role] = run
+    names = {
+        role: by[role].controller if role in by else _DEFAULT_NAMES[role]
+        for role in _DEFAULT_NAMES
+    }
 
-    def name_of(role):
-        return label.get(role, {"smc": "SMC", "tsmc": "TSMC"}.get(role, "BEL-TSMC"))
+    def untracked(roles):
+        """The reason the claim about ``roles`` cannot be judged, or None."""
+        reasons = []
+        for role in roles:
+            run = by.get(role)
+            if run is None:
+                reasons.append(f"{names[role]} did not run")
+            elif run.status != "ok":
+                word = "failed" if run.status == "failed" else "did not converge"
+                reasons.append(f"{run.controller} {word}: {run.reason}")
+        return "; ".join(reasons) or None
 
-    verdicts = {}
-    failed = [r for r in by.values() if r.status != "ok"]
-    failed_note = (
-        (
-            "cannot compare: "
-            + ", ".join(
-                f"{r.controller} failed at t = {r.failure_time:.2f} s" for r in failed
-            )
+    def not_judged(roles):
+        return _verdict(None, untracked(roles))
+
+    def settle(role):
+        return by[role].metrics.get("settling_time_s")
+
+    verdicts = {"finite_time": _finite_time(by, names, untracked)}
+
+    roles = ("smc", "tsmc", "bel_tsmc")
+    if untracked(roles):
+        verdicts["chattering_order"] = not_judged(roles)
+    else:
+        tv = {r: mean_of(by[r].metrics.get("tv_rate_Nm_per_s")) for r in roles}
+        verdicts["chattering_order"] = _verdict(
+            tv["bel_tsmc"] < tv["tsmc"] < tv["smc"],
+            "wheel-torque total variation per second over the steady part, "
+            "mean of both wheels: "
+            + ", ".join(f"{names[r]} {tv[r]:.3g} N m/s" for r in roles),
         )
-        if failed
-        else None
-    )
 
-    def settle(kind):
-        run = by.get(kind)
-        if run is None or run.status != "ok":
-            return None
-        return run.metrics.get("settling_time_s")
+    pair = ("tsmc", "bel_tsmc")
+    if untracked(pair):
+        verdicts["bel_as_fast_as_tsmc"] = not_judged(pair)
+    else:
+        t_bel, t_tsmc = settle("bel_tsmc"), settle("tsmc")
+        verdicts["bel_as_fast_as_tsmc"] = _verdict(
+            abs(t_bel - t_tsmc) <= SIMILAR * max(t_tsmc, 1e-9),
+            f"settling time into the band: {names['bel_tsmc']} "
+            f"{t_bel:.2f} s against {names['tsmc']} {t_tsmc:.2f} s "
+            f"(about equal: within {SIMILAR:.0%})",
+        )
 
-    def chatter(kind):
-        run = by.get(kind)
-        if run is None or run.status != "ok":
-            return None
-        values = run.metrics.get("tv_rate_Nm_per_s")
-        return None if values is None else sum(values) / len(values)
+    if untracked(roles):
+        verdicts["faster_than_smc"] = not_judged(roles)
+    else:
+        t = {r: settle(r) for r in roles}
+        verdicts["faster_than_smc"] = _verdict(
+            t["tsmc"] < t["smc"] and t["bel_tsmc"] < t["smc"],
+            "settling time into the band: "
+            + ", ".join(f"{names[r]} {t[r]:.2f} s" for r in roles),
+        )
 
-    terminal = [k for k in ("tsmc", "bel_tsmc") if k in by]
-    if not terminal:
-        verdicts["finite_time"] = {"held": None, "why": "no terminal controller ran"}
+    if untracked(("bel_tsmc",)):
+        verdicts["bel_learns_f"] = not_judged(("bel_tsmc",))
     else:
-        parts, held = [], True
-        for kind in terminal:
-            run = by[kind]
-            t_settle = settle(kind)
-            name = label[kind]
-            if run.status != "ok":
-                held = False
-                parts.append(f"{name} failed at t = {run.failure_time:.2f} s")
-            elif t_settle is None:
-                held = False
-                final = run.metrics.get("final_error_m")
-                parts.append(
-                    f"{name} never stayed within the band (final {final:.3g} m)"
-                )
-            else:
-                parts.append(f"{name} within the band from t = {t_settle:.2f} s")
-        verdicts["finite_time"] = {"held": held, "why": "; ".join(parts)}
-
-    values = {k: chatter(k) for k in ("smc", "tsmc", "bel_tsmc")}
-    if any(v is None for v in values.values()):
-        verdicts["chattering_order"] = {
-            "held": None,
-            "why": failed_note or "a run is missing: cannot compare chattering",
-        }
-    else:
-        held = values["bel_tsmc"] < values["tsmc"] < values["smc"]
-        verdicts["chattering_order"] = {
-            "held": held,
-            "why": "torque total variation per second (mean of both wheels): "
-            + ", ".join(f"{label[k]} {v:.1f} N m/s" for k, v in values.items()),
-        }
-
-    t_bel, t_tsmc, t_smc = settle("bel_tsmc"), settle("tsmc"), settle("smc")
-    if t_bel is None or t_tsmc is None:
-        verdicts["bel_as_fast_as_tsmc"] = {
-            "held": None if failed_note else False,
-            "why": failed_note
-            or f"settling times: {name_of('bel_tsmc')} {_fmt(t_bel)}, "
-            f"{name_of('tsmc')} {_fmt(t_tsmc)}",
-        }
-    else:
-        held = abs(t_bel - t_tsmc) <= SIMILAR * max(t_tsmc, 1e-9)
-        verdicts["bel_as_fast_as_tsmc"] = {
-            "held": held,
-            "why": f"settling times: {name_of('bel_tsmc')} {t_bel:.2f} s, "
-            f"{name_of('tsmc')} {t_tsmc:.2f} s",
-        }
-    if t_bel is None or t_tsmc is None:
-        verdicts["faster_than_smc"] = {
-            "held": None if failed_note else False,
-            "why": failed_note or "a terminal controller did not settle",
-        }
-    else:
-        held = t_smc is None or (t_bel < t_smc and t_tsmc < t_smc)
-        verdicts["faster_than_smc"] = {
-            "held": held,
-            "why": f"settling times: {name_of('smc')} {_fmt(t_smc)}, "
-            f"{name_of('tsmc')} {t_tsmc:.2f} s, {name_of('bel_tsmc')} {t_bel:.2f} s",
-        }
-    bel = by.get("bel_tsmc")
-    error = size = None
-    if bel is not None and bel.status == "ok":
-        error = bel.metrics.get("bel_rms_approx_error")
-        size = bel.metrics.get("bel_rms_ec")
-    if error is None or size is None:
-        verdicts["bel_learns_f"] = {
-            "held": None,
-            "why": failed_note or "no BEL-TSMC run with a non-zero EC",
-        }
-    else:
-        verdicts["bel_learns_f"] = {
-            "held": error < APPROXIMATES * size,
-            "why": f"steady part: RMS(EC − MO) = {error:.3g} against "
-            f"RMS(EC) = {size:.3g} (N, N m)",
-        }
+        m = by["bel_tsmc"].metrics
+        error, size = m.get("bel_rms_approx_error"), m.get("bel_rms_ec")
+        if error is None or size is None:
+            verdicts["bel_learns_f"] = _verdict(
+                None, f"{names['bel_tsmc']} logged no EC over the steady part"
+            )
+        else:
+            verdicts["bel_learns_f"] = _verdict(
+                error < APPROXIMATES * size,
+                f"steady part: RMS(EC − MO) = {error:.3g} against "
+                f"RMS(EC) = {size:.3g} (norm of [N, N m]; approximates if below "
+                f"{APPROXIMATES:.0%} of it)",
+            )
     return verdicts
 
 
-CLAIM_TEXT = {
-    "finite_time": "TSMC and BEL-TSMC converge in finite time",
-    "chattering_order": "BEL-TSMC chatters less than TSMC, both less than SMC",
-    "bel_as_fast_as_tsmc": "BEL-TSMC converges about as fast as TSMC",
-    "faster_than_smc": "TSMC and BEL-TSMC converge faster than SMC",
-    "bel_learns_f": "BEL's output MO approximates the lumped uncertainty f",
-}
+def _finite_time(by, names, untracked) -> dict:
+    """The finite-time verdict of eq. (34), channel by channel."""
+    terminal = ("tsmc", "bel_tsmc")
+    reason = untracked(terminal)
+    if reason:
+        return _verdict(None, reason)
+    tolerance = (
+        f"(held within {FINITE_TIME_RTOL:.0%} + {FINITE_TIME_ATOL * 1e3:g} ms of "
+        "the prediction)"
+    )
+    parts, held, exercised = [], True, False
+    for role in terminal:
+        run = by[role]
+        checks = run.metrics.get("finite_time") or []
+        e_tol = run.metrics.get("finite_time_e_tol", 1e-3)
+        for channel, check in zip(("v", "w"), checks, strict=False):
+            label = f"{names[role]} {channel}"
+            if check.get("t_reach_s") is None:
+                held = False
+                exercised = True
+                parts.append(f"{label}: never stayed on the surface band")
+                continue
+            e_reach = abs(check["e_at_reach"])
+            if e_reach <= e_tol:
+                parts.append(
+                    f"{label}: not exercised (|e(t_reach)| = {e_reach:.2g} "
+                    f"already within {e_tol:g})"
+                )
+                continue
+            exercised = True
+            measured, predicted = check.get("measured_s"), check["predicted_to_tol_s"]
+            if measured is None:
+                held = False
+                parts.append(f"{label}: |e| never stayed within {e_tol:g}")
+                continue
+            ok = measured <= predicted * (1 + FINITE_TIME_RTOL) + FINITE_TIME_ATOL
+            held = held and ok
+            parts.append(
+                f"{label}: {measured:.3f} s measured against {predicted:.3f} s "
+                f"predicted from |e(t_reach)| = {e_reach:.3g}"
+            )
+    if not exercised:
+        return _verdict(
+            None,
+            "the errors were already within the tolerance when the surface was "
+            "reached; " + "; ".join(parts),
+            mark="not exercised",
+        )
+    return _verdict(held, "; ".join(parts) + f" {tolerance}")
 
-__all__ = ["APPROXIMATES", "CLAIM_TEXT", "SIMILAR", "judge_claims"]
+
+def _verdict(held, why, mark=None) -> dict:
+    """``{"held", "mark", "why"}``; the mark follows ``held`` unless given."""
+    if mark is None:
+        mark = {True: "held", False: "did NOT hold", None: "not judged"}[held]
+    return {"held": held, "mark": mark, "why": why}
+
+
+__all__ = [
+    "APPROXIMATES",
+    "CLAIM_TEXT",
+    "FINITE_TIME_ATOL",
+    "FINITE_TIME_RTOL",
+    "SIMILAR",
+    "judge_claims",
+]

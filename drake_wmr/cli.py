@@ -19,12 +19,15 @@ import dataclasses
 import os
 import sys
 
+from pydrake.geometry import Meshcat, MeshcatParams
+
 from drake_wmr.bench import run_bench
 from drake_wmr.claims import CLAIM_TEXT
 from drake_wmr.report import summary_table
 from drake_wmr.scenario import BUILT_IN, dump_scenario, load_scenario
-from drake_wmr.simulation import controller_entry
-from drake_wmr.study import run_study
+from drake_wmr.simulation import controller_entry, simulate
+from drake_wmr.status import STATUSES
+from drake_wmr.study import run_study, versions
 from drake_wmr.systems.validation import ConfigError
 
 PLANT_CHOICES = {
@@ -63,10 +66,16 @@ def main(argv=None) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``drake-wmr`` (defaults shown in each ``--help``)."""
+    formatter = argparse.ArgumentDefaultsHelpFormatter
     parser = argparse.ArgumentParser(
         prog="drake-wmr",
         description="BEL-TSMC, TSMC and SMC tracking of a two-wheeled mobile robot "
         "in Drake: the paper's study, your scenarios, benchmarks.",
+        formatter_class=formatter,
+    )
+    parser.add_argument(
+        "--version", action="version", version=f"%(prog)s {_versions_line()}"
     )
     commands = parser.add_subparsers(title="commands")
 
@@ -76,6 +85,7 @@ def build_parser() -> argparse.ArgumentParser:
         description="Run the three controllers on the built-in scenarios and write "
         "results, metrics, figures, replays and report.md. Default: every "
         "scenario on both plants.",
+        formatter_class=formatter,
     )
     paper.add_argument("--plant", choices=list(PLANT_CHOICES), default="both")
     paper.add_argument("--scenario", choices=list(SCENARIO_CHOICES), default="all")
@@ -86,21 +96,36 @@ def build_parser() -> argparse.ArgumentParser:
         "run",
         help="run a scenario of your own from a YAML file",
         description="Run the controllers of a scenario YAML file (keys missing from "
-        "the file keep the paper's values).",
+        "the file keep the paper's values). The scenario may come before or "
+        "after the options.",
+        formatter_class=formatter,
     )
     run.add_argument("scenario", help="path of a scenario YAML file, or paper / field")
     run.add_argument(
         "--controller",
-        nargs="+",
-        metavar="NAME",
-        help="names of the scenario's controller entries to run (default: all "
-        "of its `controllers`; names match case-insensitively)",
+        action="append",
+        default=None,
+        metavar="NAME[,NAME]",
+        help="a controller entry of the scenario to run, by name (repeatable, or "
+        "comma-separated; names match ignoring case; default: all of its "
+        "`controllers`)",
     )
     run.add_argument(
         "--plant",
         choices=list(PLANT_CHOICES) + ["scenario"],
         default="scenario",
-        help="plant(s) to run on (default: the scenario's own)",
+        help="plant(s) to run on ('scenario': the scenario's own)",
+    )
+    run.add_argument(
+        "--meshcat",
+        action="store_true",
+        help="watch each run live in a browser (Drake's Meshcat on localhost; "
+        "the contact plant only; runs one at a time, writes no study)",
+    )
+    run.add_argument(
+        "--realtime",
+        action="store_true",
+        help="with --meshcat, pace the simulation to real time",
     )
     _common_options(run, default_out="drake_wmr_run", ablation=False)
     run.set_defaults(handler=_cmd_run)
@@ -110,6 +135,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="print a scenario fully resolved, as YAML",
         description="Print the scenario with every default filled in, as YAML that "
         "`drake-wmr run` reads back (after any --set).",
+        formatter_class=formatter,
     )
     show.add_argument("scenario", help="path of a scenario YAML file, or paper / field")
     show.add_argument(
@@ -123,8 +149,11 @@ def build_parser() -> argparse.ArgumentParser:
         help="measure real-time factors of the plants and the closed loops",
         description="Plant-only and closed-loop real-time factors for each controller "
         "on the contact and the ideal plant, measured in one run on this machine.",
+        formatter_class=formatter,
     )
-    bench.add_argument("--duration", type=_positive_float, default=5.0, help="seconds")
+    bench.add_argument(
+        "--duration", type=_positive_float, default=5.0, help="simulated seconds"
+    )
     bench.set_defaults(handler=_cmd_bench)
     return parser
 
@@ -144,7 +173,14 @@ def _common_options(parser, *, default_out, ablation):
     _set_option(parser)
     parser.add_argument("--out", default=default_out, help="output directory")
     parser.add_argument(
-        "--duration", type=_positive_float, help="run length [s] (default: scenario's)"
+        "--overwrite",
+        action="store_true",
+        help="replace an existing, non-empty --out (without it, it is refused)",
+    )
+    parser.add_argument(
+        "--duration",
+        type=_positive_float,
+        help="run length [s] (default: the scenario's)",
     )
     parser.add_argument(
         "--no-replay", action="store_true", help="skip the Meshcat HTML replays"
@@ -153,14 +189,21 @@ def _common_options(parser, *, default_out, ablation):
         "--ablation",
         action=argparse.BooleanOptionalAction,
         default=ablation,
-        help="also run the scenario's ablation entries, on its own plant; "
-        f"default: {'on' if ablation else 'off'}",
+        help="also run the scenario's ablation entries, on its own plant",
     )
     parser.add_argument(
         "--jobs",
         type=int,
-        default=min(2, os.cpu_count() or 1),
-        help="simulations in parallel processes (default: up to 2)",
+        default=os.cpu_count() or 1,
+        help="simulations in parallel processes (default: the number of CPUs)",
+    )
+
+
+def _versions_line() -> str:
+    v = versions()
+    return (
+        f"{v['drake-wmr']} (Drake {v['drake']}, numpy {v['numpy']}, "
+        f"Python {v['python']})"
     )
 
 
@@ -184,7 +227,12 @@ def _cmd_paper(args) -> int:
 def _cmd_run(args) -> int:
     scenario = load_scenario(args.scenario, args.set)
     if args.controller:
-        names = [controller_entry(scenario, name)[0] for name in args.controller]
+        wanted = [n.strip() for item in args.controller for n in item.split(",")]
+        names = [controller_entry(scenario, name)[0] for name in wanted if name]
+        if len(set(names)) != len(names):
+            raise ConfigError(
+                f"--controller must name each controller once, got {wanted}"
+            )
         entries = scenario.all_controllers()
         scenario = dataclasses.replace(
             scenario, controllers={name: entries[name] for name in names}, ablation={}
@@ -192,7 +240,39 @@ def _cmd_run(args) -> int:
     plants = (
         [scenario.plant_name] if args.plant == "scenario" else PLANT_CHOICES[args.plant]
     )
+    if args.meshcat:
+        return _watch(scenario, plants, args)
     return _study([scenario], plants, args)
+
+
+def _watch(scenario, plants, args) -> int:
+    """Run each controller live in Meshcat, one after the other."""
+    meshcat = Meshcat(MeshcatParams(host="localhost", port=0))
+    try:
+        print(f"Meshcat: open {meshcat.web_url()} in a browser", flush=True)
+        for plant in plants:
+            if plant != "contact":
+                print(
+                    f"{plant} plant: nothing to draw live (no geometry); use "
+                    "`drake-wmr run` and open its replay_*.html",
+                    flush=True,
+                )
+                continue
+            on_plant = scenario.with_plant(plant)
+            for name in on_plant.controllers:
+                meshcat.Delete()
+                result = simulate(
+                    on_plant,
+                    name,
+                    duration=args.duration,
+                    raise_on_failure=False,
+                    meshcat=meshcat,
+                    realtime_rate=1.0 if args.realtime else 0.0,
+                )
+                print(f"{result!r}: {result.reason}", flush=True)
+    finally:
+        del meshcat
+    return 0
 
 
 def _cmd_show(args) -> int:
@@ -215,23 +295,28 @@ def _study(scenarios, plants, args) -> int:
         ablation=args.ablation,
         jobs=args.jobs,
         progress=lambda line: print(line, flush=True),
+        bar=True,
+        overwrite=args.overwrite,
+        command=["drake-wmr", *sys.argv[1:]],
     )
     print()
     print(summary_table(study.runs))
     print()
     for group, verdicts in study.verdicts.items():
         print(f"{group}:")
+        for run in (r for r in study.runs if f"{r.scenario}/{r.plant}" == group):
+            print(f"  {run.controller}: {run.status} ({run.reason})")
         for claim, verdict in verdicts.items():
-            mark = {True: "held", False: "did NOT hold", None: "not judged"}[
-                verdict["held"]
-            ]
-            print(f"  {CLAIM_TEXT[claim]}: {mark} ({verdict['why']})")
-    failed = [r for r in study.runs if r.status != "ok"]
+            print(f"  {CLAIM_TEXT[claim]}: {verdict['mark']} ({verdict['why']})")
+    counts = {status: 0 for status in STATUSES}
+    for run in study.runs:
+        counts[run.status] += 1
     print()
     extra = f" (+{len(study.ablations)} ablation runs)" if study.ablations else ""
+    tally = ", ".join(f"{n} {status}" for status, n in counts.items())
     print(
-        f"{len(study.runs)} runs{extra}, {len(failed)} failed, in "
-        f"{study.wall_time_s:.1f} s. Report: {study.report}"
+        f"{len(study.runs)} runs{extra}: {tally}, in {study.wall_time_s:.1f} s. "
+        f"Report: {study.report}"
     )
     return 0
 

@@ -42,22 +42,21 @@ def write_report(runs, verdicts, scenarios, out, wall, ablations=()) -> str:
         if descriptions.get(scenario):
             lines += [descriptions[scenario], ""]
         lines += [summary_table(group, markdown=True), ""]
-        lines += [finite_time_table(group), ""]
+        if any(r.metrics.get("finite_time") and r.status == "ok" for r in group):
+            lines += [finite_time_table(group), ""]
         mine = [a for a in ablations if a.scenario == scenario and a.plant == plant]
         if mine:
             lines += [ablation_table(group, mine), ""]
         lines += ["Claims of the paper:", ""]
         for claim, verdict in verdicts[f"{scenario}/{plant}"].items():
-            mark = {True: "held", False: "did NOT hold", None: "not judged"}[
-                verdict["held"]
-            ]
-            lines.append(f"- **{CLAIM_TEXT[claim]}**: {mark}. {verdict['why']}.")
+            lines.append(
+                f"- **{CLAIM_TEXT[claim]}**: {verdict['mark']}. {verdict['why']}."
+            )
         lines.append("")
-        failed = [r for r in group if r.status != "ok"]
-        for run in failed:
-            lines.append(f"- {failure_story(run)}")
-        if failed:
-            lines.append("")
+        lines += ["Status of each run:", ""]
+        for run in group:
+            lines.append(f"- {status_story(run)}")
+        lines.append("")
         figures = group[0].files.get("figures", {})
         for name, path in figures.items():
             rel = os.path.relpath(path, out)
@@ -129,9 +128,7 @@ def ablation_table(runs: list[RunSummary], ablations: list[RunSummary]) -> str:
     rows += [(a.controller, a.description, a) for a in ablations]
     for name, meaning, run in rows:
         m = run.metrics
-        status = (
-            run.status if run.status == "ok" else f"failed {run.failure_time:.2f} s"
-        )
+        status = _status_cell(run)
         lines.append(
             f"| {name} | {meaning} | {status} | {fmt(m.get('settling_time_s'))} "
             f"| {fmt(mean_of(m.get('tv_rate_Nm_per_s')), '{:.3g}')} "
@@ -171,68 +168,101 @@ def failure_story(run: RunSummary) -> str:
     return text + " Its plots show only the valid part, marked."
 
 
+def status_story(run: RunSummary) -> str:
+    """One line on a run's status and its reason (failures with traction numbers).
+
+    Args:
+        run: the run.
+    """
+    if run.status == "failed":
+        return failure_story(run)
+    word = {"ok": "tracked", "not_converged": "**did not converge**"}[run.status]
+    reason = run.reason.removeprefix("tracked: ")
+    return f"{run.controller} {word}: {reason}."
+
+
+def _status_cell(run: RunSummary) -> str:
+    """"ok", "not_converged" or "failed <t> s"."""
+    if run.status == "failed" and run.failure_time is not None:
+        return f"failed {run.failure_time:.2f} s"
+    return run.status
+
+
+#: The summary table's columns: header, unit, metric, format.
+_COLUMNS = (
+    ("settle", "[s]", "settling_time_s", "{:.2f}"),
+    ("RMS err", "[m]", "rms_error_m", "{:.3g}"),
+    ("final err", "[m]", "final_error_m", "{:.3g}"),
+    ("peak τ", "[N m]", "peak_torque_Nm", "{:.3g}"),
+    ("demand", "[N m]", "peak_torque_demand_Nm", "{:.3g}"),
+    ("TV", "[N m/s]", "tv_rate_Nm_per_s", "{:.3g}"),
+    ("HF share", "[-]", "hf_power_share", "{:.2f}"),
+    ("sat", "[s]", "time_saturated_s", "{:.2f}"),
+    ("slip", "[m/s]", "peak_slip_m_s", "{:.3g}"),
+)
+# Per-wheel metrics shown by their largest wheel, the others by their mean.
+_LARGEST = {"peak_torque_Nm", "peak_slip_m_s"}
+
+
 def summary_table(runs: list[RunSummary], *, markdown: bool = False) -> str:
     """The metrics that matter, one row per run (Markdown or plain text).
+
+    The plain text table fits 100 columns: one block per (scenario, plant),
+    headers over units, no HF share. A metric that does not apply (slip on
+    the ideal plant, which has none) shows "–".
 
     Args:
         runs: the runs to list, in row order.
         markdown: a Markdown table if True; otherwise plain text with
             space-padded columns.
     """
-    header = [
-        "scenario",
-        "plant",
-        "controller",
-        "status",
-        "settle 1 cm [s]",
-        "RMS err [m]",
-        "final err [m]",
-        "peak τ [N m]",
-        "peak demand [N m]",
-        "TV [N m/s]",
-        "HF share",
-        "sat [s]",
-        "peak slip [m/s]",
-    ]
-    rows = []
-    for run in runs:
+    columns = _COLUMNS if markdown else [c for c in _COLUMNS if c[0] != "HF share"]
+
+    def cells(run):
         m = run.metrics
-        status = (
-            run.status if run.status == "ok" else f"failed {run.failure_time:.2f} s"
-        )
-        rows.append(
-            [
-                run.scenario,
-                run.plant,
-                run.controller,
-                status,
-                fmt(m.get("settling_time_s")),
-                fmt(m.get("rms_error_m"), "{:.3g}"),
-                fmt(m.get("final_error_m"), "{:.3g}"),
-                fmt(max_of(m.get("peak_torque_Nm")), "{:.3g}"),
-                fmt(m.get("peak_torque_demand_Nm"), "{:.3g}"),
-                fmt(mean_of(m.get("tv_rate_Nm_per_s")), "{:.3g}"),
-                fmt(mean_of(m.get("hf_power_share")), "{:.2f}"),
-                fmt(m.get("time_saturated_s"), "{:.2f}"),
-                fmt(max_of(m.get("peak_slip_m_s")), "{:.3g}"),
-            ]
-        )
+        row = []
+        for _, _, key, pattern in columns:
+            value = m.get(key)
+            if isinstance(value, list):
+                value = max_of(value) if key in _LARGEST else mean_of(value)
+            row.append(fmt(value, pattern))
+        return row
+
     if markdown:
+        header = ["scenario", "plant", "controller", "status"] + [
+            f"{name} {unit}" for name, unit, _, _ in columns
+        ]
         out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-        out += ["| " + " | ".join(row) + " |" for row in rows]
+        for run in runs:
+            row = [run.scenario, run.plant, run.controller, _status_cell(run), *cells(run)]
+            out.append("| " + " | ".join(row) + " |")
         return "\n".join(out)
-    widths = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(header)]
-    out = ["  ".join(h.ljust(w) for h, w in zip(header, widths, strict=True))]
-    out += [
-        "  ".join(c.ljust(w) for c, w in zip(row, widths, strict=True)) for row in rows
-    ]
-    return "\n".join(out)
+    names = ["controller", "status"] + [c[0] for c in columns]
+    units = ["", ""] + [c[1] for c in columns]
+    blocks = []
+    for group in dict.fromkeys((r.scenario, r.plant) for r in runs):
+        mine = [r for r in runs if (r.scenario, r.plant) == group]
+        rows = [[r.controller, _status_cell(r), *cells(r)] for r in mine]
+        widths = [
+            max(len(n), len(u), *(len(row[i]) for row in rows))
+            for i, (n, u) in enumerate(zip(names, units, strict=True))
+        ]
+        lines = [f"{group[0]} scenario, {group[1]} plant"]
+        for values in (names, units, *rows):
+            lines.append(
+                "  ".join(
+                    v.ljust(w) for v, w in zip(values, widths, strict=True)
+                ).rstrip()
+            )
+        blocks.append("\n".join(lines))
+    return "\n\n".join(blocks)
 
 
 __all__ = [
     "ablation_table",
     "failure_story",
     "finite_time_table",
+    "status_story",
     "summary_table",
     "write_report",
 ]

@@ -76,8 +76,11 @@ _CSV_ROWS_PER_BLOCK = 4096
 class SimulationResult:
     """One run: metadata plus arrays ``t`` (N,) and each of :data:`SIGNALS` (N, k).
 
-    ``status`` is ``"ok"`` or ``"failed"``; a failed run keeps the samples up
-    to the failure, and ``failure`` says what happened at ``failure_time``.
+    ``status`` is ``"ok"`` (tracked), ``"not_converged"`` (finished but did
+    not track) or ``"failed"`` (stopped by the failure monitor), and
+    ``reason`` says why in one sentence (:mod:`drake_wmr.status`). A failed
+    run keeps the samples up to the failure, and ``failure`` says what
+    happened at ``failure_time``.
     """
 
     scenario: str
@@ -89,6 +92,8 @@ class SimulationResult:
     failure: str | None = None
     failure_time: float | None = None
     metadata: dict = field(default_factory=dict)
+    # Why the run has its status, one plain sentence (drake_wmr.status).
+    reason: str = ""
 
     def __getattr__(self, name):
         # Signals read as attributes: result.q, result.wheel_torque, ...
@@ -137,6 +142,7 @@ class SimulationResult:
             "failure": self.failure,
             "failure_time": self.failure_time,
             "metadata": self.metadata,
+            "reason": self.reason,
         }
         arrays = {"t": self.t, **{f"signal_{k}": v for k, v in self.signals.items()}}
         arrays["header"] = np.array(json.dumps(header))

@@ -209,6 +209,8 @@ class Robot:
     """
 
     plant_name: ClassVar[str] = ""
+    #: Whether the plant can slip (the ideal plant's rolling is enforced).
+    measures_slip: ClassVar[bool] = False
 
     def __init__(self, name, ports, nominal: NominalModel, geometry, model):
         """Made by :func:`add_robot`, which adds the systems and wires the ports.
@@ -279,6 +281,7 @@ class ContactRobot(Robot):
     """
 
     plant_name = "contact"
+    measures_slip = True
 
     def __init__(self, name, ports, nominal, geometry, model, wmr, reader, friction):
         """Made by :func:`add_robot`, which adds the systems and wires the ports.

@@ -30,6 +30,8 @@ class RunSummary:
     description: str = ""
     # "smc", "tsmc" or "bel_tsmc" for the paper's controllers, else None.
     paper_role: str | None = None
+    # The status's reason, one plain sentence (drake_wmr.status).
+    reason: str = ""
 
 
 def max_of(values):

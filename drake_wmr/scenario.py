@@ -50,6 +50,7 @@ from drake_wmr.robot import (
     RobotModel,
     plant_from_name,
 )
+from drake_wmr.status import TrackingCriteria
 from drake_wmr.systems.actuation import TorqueLimitConfig
 from drake_wmr.systems.disturbances import Disturbance, NoDisturbance
 from drake_wmr.systems.kinematics import KinematicGains
@@ -184,6 +185,8 @@ class Scenario:
     simulator: SimulatorConfig = field(default_factory=default_simulator_config)
     # When a run counts as failed.
     failure: FailureLimits = field(default_factory=FailureLimits)
+    # When a run that finished counts as tracking (ok) or not (not_converged).
+    tracking: TrackingCriteria = field(default_factory=TrackingCriteria)
 
     def __post_init__(self):
         self.validate()
@@ -425,6 +428,7 @@ def _field_types(cls) -> dict:
 
 __all__ = [
     "BUILT_IN",
+    "TrackingCriteria",
     "CONTROLLER_TYPES",
     "Controller",
     "FailureLimits",

@@ -30,6 +30,7 @@ from drake_wmr.controllers import ControllerEntry, controller_styles
 from drake_wmr.results import SIGNALS, SimulationResult
 from drake_wmr.robot import Robot, add_robot, read_nominal_model
 from drake_wmr.scenario import FailureLimits, Scenario, validated
+from drake_wmr.status import tracking_status
 from drake_wmr.systems.tracking import TrackingController
 from drake_wmr.systems.validation import fail
 
@@ -236,12 +237,16 @@ class FailureMonitor:
             ``e``, ``tau_bar``, ``G_A`` and ``G_OC`` are checked if present.
         limits: the :class:`~drake_wmr.scenario.FailureLimits`.
         rest_height: the axle height at rest (the wheel radius) [m].
+        progress: called with the simulated time at every check (for a
+            progress display), or None.
     """
 
     REQUIRED = ("q", "q_r", "V", "chassis_height", "chassis_tilt")
     OPTIONAL = ("e", "tau_bar", "G_A", "G_OC")
 
-    def __init__(self, system, signals: dict, limits: FailureLimits, rest_height):
+    def __init__(
+        self, system, signals: dict, limits: FailureLimits, rest_height, progress=None
+    ):
         limits.validate()
         for name in self.REQUIRED:
             if name not in signals:
@@ -255,6 +260,7 @@ class FailureMonitor:
             if name in signals
         }
         self.failure = None
+        self.progress = progress
         self._next = 0
 
     def __call__(self, root_context) -> EventStatus:
@@ -264,6 +270,8 @@ class FailureMonitor:
         if now < self._next * period - 1e-9 * period:
             return EventStatus.DidNothing()
         self._next = math.floor(now / period + 1e-9) + 1
+        if self.progress is not None:
+            self.progress(now)
         self.failure = self.check(root_context)
         if self.failure is None:
             return EventStatus.Succeeded()
@@ -333,6 +341,8 @@ def simulate(
     duration: float | None = None,
     raise_on_failure: bool = True,
     meshcat=None,
+    realtime_rate: float = 0.0,
+    progress=None,
 ) -> SimulationResult:
     """Run the controller entry ``controller`` on ``scenario``; return the result.
 
@@ -345,6 +355,10 @@ def simulate(
             result attached) when the run blows up; otherwise return the
             result with ``status == "failed"``.
         meshcat: optional live visualization (see build_tracking_diagram).
+        realtime_rate: pace the simulation to this multiple of real time
+            (0: as fast as possible), e.g. 1.0 to watch it live.
+        progress: called with the simulated time every
+            ``scenario.failure.check_period`` (for a progress display).
 
     A :class:`FailureMonitor` checks the limits every
     ``scenario.failure.check_period``; the result holds the samples up to the
@@ -358,8 +372,13 @@ def simulate(
     loop.set_initial_state(context)
     simulator = Simulator(diagram, context)
     ApplySimulatorConfig(scenario.simulator, simulator)
+    simulator.set_target_realtime_rate(realtime_rate)
     monitor = FailureMonitor(
-        diagram, loop.signals, scenario.failure, loop.robot.geometry.wheel_radius
+        diagram,
+        loop.signals,
+        scenario.failure,
+        loop.robot.geometry.wheel_radius,
+        progress=progress,
     )
     simulator.set_monitor(monitor)
     wall_start = time.perf_counter()
@@ -409,6 +428,7 @@ def _collect(scenario, loop, log, context, failure):
         "controller_type": type(loop.entry).__name__,
         "paper_role": type(loop.entry).paper_role,
         "learner": type(loop.entry).learner,
+        "measures_slip": loop.robot.measures_slip,
         "color": style.color,
         "random_seed": scenario.random_seed,
         "torque_limit": limit.limit,
@@ -432,7 +452,13 @@ def _collect(scenario, loop, log, context, failure):
         result.status = "failed"
         result.failure_time = float(failure[0])
         result.failure = failure[2]
+        result.reason = failure[2]
         result.metadata["failure_signal"] = failure[1]
+    else:
+        s = result.signals
+        result.status, result.reason = tracking_status(
+            t, s["q"], s["q_r"], s["saturated"], s["wheel_slip"], scenario.tracking
+        )
     return result
 
 

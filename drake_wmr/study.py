@@ -18,17 +18,25 @@ its ``ablation`` entries run on the scenario's own plant and are tabled
 apart.
 """
 
+import dataclasses
+import datetime
 import gc
+import importlib.metadata
 import json
+import logging
 import math
 import os
+import platform
+import shutil
+import tempfile
 import time
 from collections.abc import Callable
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 
 import numpy as np
 from pydrake.geometry import Meshcat, MeshcatParams
+from tqdm import tqdm
 
 from drake_wmr.claims import judge_claims
 from drake_wmr.metrics import compute_metrics, peak_abs
@@ -37,8 +45,11 @@ from drake_wmr.replay import write_replay
 from drake_wmr.report import write_report
 from drake_wmr.results import SimulationResult, atomic_write
 from drake_wmr.runs import RunSummary, max_of
-from drake_wmr.scenario import Scenario, load_scenario
+from drake_wmr.scenario import Scenario, dump_scenario, load_scenario, validated
 from drake_wmr.simulation import simulate
+from drake_wmr.status import STATUSES
+from drake_wmr.systems.validation import fail
+from drake_wmr.tables import write_metrics_csv
 
 
 @dataclass
@@ -64,25 +75,94 @@ def run_study(
     ablation: bool = True,
     jobs: int = 1,
     progress: Callable[[str], None] | None = print,
+    bar: bool = False,
+    overwrite: bool = False,
+    command: list[str] | None = None,
 ) -> StudyResult:
     """Run every controller of every scenario on every plant; write all outputs.
+
+    Everything is written into a fresh directory beside ``out`` and moved to
+    ``out`` only when complete, so ``out`` never holds a half-written study.
+    An existing non-empty ``out`` is refused unless ``overwrite``.
 
     Args:
         scenarios: built-in names ("paper", "field"), YAML paths or Scenarios.
         plants: any of "contact", "ideal".
-        out: output directory (created).
-        duration: override every scenario's run length [s].
+        out: output directory (created; refused if it is a file, or a
+            non-empty directory without ``overwrite``).
+        duration: override every scenario's run length [s] (the scenario
+            files written with the results say so).
         replay: write Meshcat HTML replays.
         ablation: also run each scenario's ``ablation`` entries, on the
             scenario's own plant (results under ``<scenario>/<plant>/ablation/``,
             a table in the report).
         jobs: simulations run in this many processes at once.
-        progress: called with one line per finished run (None: silent).
+        progress: called with one line per finished run, in the order they
+            finish (None: silent).
+        bar: show a progress bar (tqdm) on stderr: runs done of the total,
+            statuses so far, the time left; with ``jobs=1`` also each run's
+            simulated time.
+        overwrite: replace an existing non-empty ``out``.
+        command: the command line to record in ``provenance.json``.
     """
     start = time.perf_counter()
     loaded = [s if isinstance(s, Scenario) else load_scenario(s) for s in scenarios]
+    if duration is not None:
+        loaded = [validated(dataclasses.replace(s, duration=duration)) for s in loaded]
+    final = prepare_output(out, overwrite)
+    work = tempfile.mkdtemp(
+        prefix=f".{os.path.basename(final)}.partial-", dir=os.path.dirname(final)
+    )
+    try:
+        study = _run_study(loaded, plants, work, replay, ablation, jobs, progress, bar)
+        _write_provenance(work, loaded, plants, command)
+        _move_into_place(work, final)
+    except BaseException:
+        shutil.rmtree(work, ignore_errors=True)
+        raise
+    for run in study.runs + study.ablations:
+        run.files = _relocated(run.files, work, final)
+    wall = time.perf_counter() - start
+    return StudyResult(
+        study.runs,
+        study.verdicts,
+        final,
+        os.path.join(final, "report.md"),
+        wall,
+        study.ablations,
+    )
+
+
+def prepare_output(out: str, overwrite: bool = False) -> str:
+    """The absolute path of the study's output directory, checked before any work.
+
+    Args:
+        out: the directory asked for.
+        overwrite: accept an existing non-empty directory (it is replaced).
+    """
+    if not isinstance(out, str) or not out.strip():
+        fail("--out", out, "name a directory")
+    final = os.path.abspath(out)
+    if os.path.exists(final) and not os.path.isdir(final):
+        fail("--out", out, "name a directory, not an existing file")
+    if os.path.isdir(final) and os.listdir(final) and not overwrite:
+        fail(
+            "--out",
+            out,
+            "be a new or empty directory (it holds earlier results; pass "
+            "--overwrite to replace them, or choose another --out)",
+        )
+    parent = os.path.dirname(final)
+    os.makedirs(parent, exist_ok=True)
+    if not os.access(parent, os.W_OK):
+        fail("--out", out, f"be in a writable directory ({parent} is not)")
+    return final
+
+
+def _run_study(loaded, plants, out, replay, ablation, jobs, progress, bar):
+    start = time.perf_counter()
     tasks = [
-        (scenario.with_plant(plant), name, duration, False)
+        (scenario.with_plant(plant), name, False)
         for scenario in loaded
         for plant in plants
         for name in scenario.controllers
@@ -91,45 +171,68 @@ def run_study(
         # On each scenario's own plant (paper: ideal, field: contact), where
         # its comparison is meant to be made.
         tasks += [
-            (scenario, name, duration, True)
+            (scenario, name, True)
             for scenario in loaded
             if scenario.plant_name in plants
             for name in scenario.ablation
         ]
-    say = progress or (lambda line: None)
     groups = [(scenario, plant) for scenario in loaded for plant in plants]
     members = [
         [i for i, task in enumerate(tasks) if _in_group(task, scenario, plant)]
         for scenario, plant in groups
     ]
-    pool = ProcessPoolExecutor(max_workers=jobs) if jobs > 1 else _InlinePool()
     done: dict[int, SimulationResult] = {}
-    try:
-        futures = [pool.submit(_run_task, task) for task in tasks]
-        renders = []
-        # Render each (scenario, plant) as soon as its runs are in, while the
-        # other groups still simulate.
-        for (scenario, plant), indices in zip(groups, members, strict=True):
-            for index in indices:
-                done[index] = futures[index].result()
-                say(_progress_line(done[index], tasks[index][3], len(done), len(tasks)))
-            group = [done[i] for i in indices if not tasks[i][3]]
-            folder = os.path.join(out, scenario.name, plant)
-            title = f"{scenario.name} scenario, {plant} plant"
-            renders.append(pool.submit(_render_group, (group, folder, title, replay)))
-        outputs = [render.result() for render in renders]
-    finally:
-        pool.shutdown()
+    outputs: dict[int, dict] = {}
+    counts = dict.fromkeys(STATUSES, 0)
+    total = len(tasks) + len(groups)
+    with tqdm(
+        total=total,
+        unit="step",
+        desc="simulating",
+        disable=None if bar else True,
+        leave=False,
+    ) as meter:
+
+        def say(line):
+            if progress is not None:
+                (meter.write if bar else progress)(line)
+
+        pool = ProcessPoolExecutor(max_workers=jobs) if jobs > 1 else None
+        try:
+            renders = {}
+            remaining = [set(indices) for indices in members]
+            for index, result in _completed(pool, tasks, meter if bar else None):
+                done[index] = result
+                counts[result.status] += 1
+                meter.set_postfix(counts, refresh=False)
+                meter.update(1)
+                say(_progress_line(result, tasks[index][2], len(done), len(tasks)))
+                for g, left in enumerate(remaining):
+                    left.discard(index)
+                    if not left and g not in renders:
+                        renders[g] = _start_render(
+                            pool, groups[g], members[g], tasks, done, out, replay
+                        )
+            meter.set_description("figures and replays")
+            for g, render in renders.items():
+                outputs[g] = render.result() if pool is not None else render
+                meter.update(1)
+        finally:
+            if pool is not None:
+                pool.shutdown(cancel_futures=True)
 
     runs, verdicts, ablations = [], {}, []
-    for (scenario, plant), indices, files in zip(groups, members, outputs, strict=True):
+    for g, ((scenario, plant), indices) in enumerate(zip(groups, members, strict=True)):
         folder = os.path.join(out, scenario.name, plant)
+        files = outputs[g]
         entries = scenario.all_controllers()
         group_runs = []
         for index in indices:
-            result, variant = done[index], tasks[index][3]
+            result, variant = done[index], tasks[index][2]
             where = os.path.join(folder, "ablation") if variant else folder
-            summary = _summarize(result, where, entries[result.controller], variant)
+            summary = _summarize(
+                result, where, entries[result.controller], variant, scenario
+            )
             (ablations if variant else group_runs).append(summary)
         for run in group_runs:
             run.files["figures"] = files["figures"]
@@ -138,37 +241,120 @@ def run_study(
                 run.files["replay_all"] = files["replay_all"]
         verdicts[f"{scenario.name}/{plant}"] = judge_claims(group_runs)
         runs.extend(group_runs)
+        text = dump_scenario(scenario.with_plant(plant))
+        atomic_write(
+            os.path.join(folder, "scenario.yaml"),
+            lambda handle, text=text: handle.write(text),
+            binary=False,
+        )
 
     wall = time.perf_counter() - start
-    payload = {
-        "runs": [_run_record(r) for r in runs],
-        "ablations": [{**_run_record(r), "meaning": r.description} for r in ablations],
-        "verdicts": verdicts,
-    }
+    records = [_run_record(r) for r in runs]
+    ablation_records = [{**_run_record(r), "meaning": r.description} for r in ablations]
+    payload = {"runs": records, "ablations": ablation_records, "verdicts": verdicts}
     atomic_write(
         os.path.join(out, "metrics.json"),
         lambda handle: json.dump(_jsonable(payload), handle, indent=2),
         binary=False,
     )
+    write_metrics_csv(records + ablation_records, os.path.join(out, "metrics.csv"))
     report = write_report(runs, verdicts, loaded, out, wall, ablations)
     return StudyResult(runs, verdicts, out, report, wall, ablations)
 
 
-class _InlinePool:
-    """The part of an executor run_study uses, running each call at once."""
+def _completed(pool, tasks, meter):
+    """(index, result) of each task as it finishes (in order without a pool)."""
+    if pool is None:
+        for index, task in enumerate(tasks):
+            yield index, _run_task(task, _time_meter(meter, task))
+        return
+    futures = {pool.submit(_run_task, task): i for i, task in enumerate(tasks)}
+    for future in as_completed(futures):
+        yield futures[future], future.result()
 
-    class _Done:
-        def __init__(self, value):
-            self._value = value
 
-        def result(self):
-            return self._value
+def _time_meter(meter, task):
+    """A callback showing a run's simulated time on ``meter`` (None: no meter)."""
+    if meter is None:
+        return None
+    scenario, name, _ = task
+    label = f"{scenario.name}/{scenario.plant_name}/{name}"
+    duration = scenario.duration
 
-    def submit(self, function, argument):
-        return self._Done(function(argument))
+    def show(t):
+        meter.set_description(f"{label} {t:5.2f}/{duration:g} s", refresh=True)
 
-    def shutdown(self):
-        pass
+    return show
+
+
+def _start_render(pool, group, indices, tasks, done, out, replay):
+    """Submit (or, without a pool, do) the figures and replays of one group."""
+    scenario, plant = group
+    results = [done[i] for i in indices if not tasks[i][2]]
+    folder = os.path.join(out, scenario.name, plant)
+    title = f"{scenario.name} scenario, {plant} plant"
+    job = (results, folder, title, replay)
+    if pool is None:
+        return _render_group(job)
+    return pool.submit(_render_group, job)
+
+
+def _write_provenance(out, loaded, plants, command) -> None:
+    """``provenance.json``: what made these results (versions, scenarios, seeds)."""
+    record = {
+        "created": datetime.datetime.now(datetime.timezone.utc).isoformat(
+            timespec="seconds"
+        ),
+        "command": list(command) if command is not None else None,
+        "versions": versions(),
+        "plants": list(plants),
+        "scenarios": {
+            s.name: {
+                "random_seed": s.random_seed,
+                "files": {p: f"{s.name}/{p}/scenario.yaml" for p in plants},
+            }
+            for s in loaded
+        },
+    }
+    atomic_write(
+        os.path.join(out, "provenance.json"),
+        lambda handle: json.dump(record, handle, indent=2),
+        binary=False,
+    )
+
+
+def versions() -> dict:
+    """The versions of drake-wmr, Drake, numpy and Python that run here."""
+    found = {}
+    for name in ("drake-wmr", "drake", "numpy"):
+        try:
+            found[name] = importlib.metadata.version(name)
+        except importlib.metadata.PackageNotFoundError:
+            found[name] = None
+    found["python"] = platform.python_version()
+    return found
+
+
+def _move_into_place(work: str, final: str) -> None:
+    """Rename the finished ``work`` directory to ``final`` (replacing it)."""
+    if os.path.isdir(final):
+        old = tempfile.mkdtemp(
+            prefix=f".{os.path.basename(final)}.old-", dir=os.path.dirname(final)
+        )
+        os.rename(final, os.path.join(old, "previous"))
+        os.rename(work, final)
+        shutil.rmtree(old, ignore_errors=True)
+    else:
+        os.rename(work, final)
+
+
+def _relocated(files, work, final):
+    """``files`` (paths, or dicts of them) with the ``work`` prefix made ``final``."""
+    if isinstance(files, dict):
+        return {k: _relocated(v, work, final) for k, v in files.items()}
+    if isinstance(files, str) and files.startswith(work):
+        return final + files[len(work) :]
+    return files
 
 
 def _in_group(task, scenario: Scenario, plant: str) -> bool:
@@ -186,7 +372,14 @@ def _render_group(task) -> dict:
     files = {"figures": figures}
     if replay:
         # One Meshcat for the group's replays: starting one costs ~0.6 s.
-        meshcat = Meshcat(MeshcatParams(host="localhost", port=0))
+        # It serves nobody (offline rendering): keep its "listening" line quiet.
+        drake_log = logging.getLogger("drake")
+        level = drake_log.level
+        drake_log.setLevel(logging.WARNING)
+        try:
+            meshcat = Meshcat(MeshcatParams(host="localhost", port=0))
+        finally:
+            drake_log.setLevel(level)
         try:
             files["replays"] = {
                 result.controller: write_replay(
@@ -212,6 +405,7 @@ def _run_record(run: RunSummary) -> dict:
         "controller": run.controller,
         "controller_type": run.controller_type,
         "status": run.status,
+        "reason": run.reason,
         "failure": run.failure,
         "failure_time_s": run.failure_time,
         "wall_time_s": run.wall_time_s,
@@ -219,16 +413,25 @@ def _run_record(run: RunSummary) -> dict:
     }
 
 
-def _summarize(result: SimulationResult, folder: str, entry, variant: bool):
+def _summarize(result: SimulationResult, folder: str, entry, variant: bool, scenario):
     """Save one result, compute its metrics, return its RunSummary."""
     files = {
         "npz": result.save(os.path.join(folder, f"{result.controller}.npz")),
         "csv": result.save_csv(os.path.join(folder, f"{result.controller}.csv")),
     }
     surface = entry.terminal_surface()
-    metrics = compute_metrics(result.as_mapping(), **(surface or {}))
+    criteria = scenario.tracking
+    metrics = compute_metrics(
+        result.as_mapping(),
+        band=criteria.band,
+        slip_threshold=criteria.slip_threshold,
+        **(surface or {}),
+    )
     if surface is None:  # eq. (34) is about terminal surfaces only
         metrics["finite_time"] = None
+    if not result.metadata.get("measures_slip", True):  # rolling is enforced
+        metrics["peak_slip_m_s"] = None
+        metrics["slip_onset_s"] = None
     if not result.metadata.get("learner"):  # no MO, EC: no BEL metrics
         metrics["bel_rms_approx_error"] = None
         metrics["bel_rms_approx_error_full"] = None
@@ -255,6 +458,7 @@ def _summarize(result: SimulationResult, folder: str, entry, variant: bool):
         variant=variant,
         description=entry.description,
         paper_role=result.metadata.get("paper_role"),
+        reason=result.reason,
     )
 
 
@@ -268,18 +472,18 @@ def _rms_after(t, values, t0) -> float | None:
     return float(np.sqrt(np.mean(np.sum(rows.reshape(len(rows), -1) ** 2, axis=1))))
 
 
-def _run_task(task) -> SimulationResult:
-    scenario, controller, duration, _ = task
-    return simulate(scenario, controller, duration=duration, raise_on_failure=False)
+def _run_task(task, on_time=None) -> SimulationResult:
+    scenario, controller, _ = task
+    return simulate(scenario, controller, raise_on_failure=False, progress=on_time)
 
 
 def _progress_line(result: SimulationResult, variant: bool, index: int, total: int):
     end = result.t[-1] if len(result.t) else 0.0
     label = f"{result.label} [ablation]" if variant else result.label
     status = (
-        "ok"
-        if result.ok
-        else f"FAILED at {result.failure_time:.2f} s: {result.failure}"
+        f"FAILED at {result.failure_time:.2f} s: {result.reason}"
+        if result.status == "failed"
+        else f"{result.status}: {result.reason}"
     )
     rtf = result.metadata.get("real_time_factor", math.nan)
     return (
@@ -303,4 +507,4 @@ def _jsonable(value):
     return value
 
 
-__all__ = ["StudyResult", "run_study"]
+__all__ = ["StudyResult", "prepare_output", "run_study", "versions"]

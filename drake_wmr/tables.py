@@ -26,6 +26,7 @@ RUN_COLUMNS = (
     "controller",
     "controller_type",
     "status",
+    "reason",
     "failure",
     "failure_time_s",
     "wall_time_s",

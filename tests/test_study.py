@@ -1,25 +1,32 @@
-"""The study runner: files written, metrics.json, report, and claim verdicts."""
+"""The study runner: files written, statuses, metrics, provenance, the output policy."""
 
 import json
 import os
 
+import pandas as pd
 import pytest
 
+import drake_wmr.study as study_module
 from drake_wmr.report import summary_table
-from drake_wmr.study import run_study
+from drake_wmr.scenario import dump_scenario, load_scenario
+from drake_wmr.study import prepare_output, run_study, versions
+from drake_wmr.systems.validation import ConfigError
 
 
 @pytest.fixture(scope="module")
 def short_study(tmp_path_factory):
-    out = tmp_path_factory.mktemp("study")
+    # 1.5 s of the paper on the ideal plant: TSMC (1.06 s) and BEL-TSMC
+    # (0.95 s) settle into the 1 cm band, SMC (2.40 s) does not yet.
+    out = tmp_path_factory.mktemp("study") / "out"
     lines = []
     study = run_study(
         ["paper"],
         ["ideal"],
         str(out),
-        duration=0.3,
+        duration=1.5,
         replay=False,
         progress=lines.append,
+        command=["drake-wmr", "paper", "--duration", "1.5"],
     )
     assert len(study.ablations) == 3
     return study, str(out), lines
@@ -27,7 +34,10 @@ def short_study(tmp_path_factory):
 
 def test_study_writes_everything(short_study):
     study, out, lines = short_study
+    assert study.out == out and study.report == os.path.join(out, "report.md")
     assert len(lines) == 6 and lines[0].startswith("[1/6] paper/ideal/SMC")
+    assert "not_converged: never came within the 1 cm band" in lines[0]
+    assert lines[1].startswith("[2/6] paper/ideal/TSMC") and ", ok: tracked" in lines[1]
     assert lines[3].startswith("[4/6] paper/ideal/tsmc_smoothed [ablation]")
     ablation = os.listdir(os.path.join(out, "paper", "ideal", "ablation"))
     assert {"tsmc_smoothed.npz", "bel_off.npz", "bel_tsmc_sign.csv"} <= set(ablation)
@@ -38,16 +48,55 @@ def test_study_writes_everything(short_study):
             )
     figures = os.listdir(os.path.join(out, "paper", "ideal", "figures"))
     assert "fig04_xy_path.png" in figures and "fig10_right_torque.png" in figures
+    # Files of the summaries point into the final directory.
+    assert study.runs[0].files["npz"].startswith(out + os.sep)
+    assert os.path.isfile(study.runs[0].files["npz"])
+    # Nothing partial is left beside it.
+    parent = os.path.dirname(out)
+    assert [n for n in os.listdir(parent) if "partial" in n or ".old-" in n] == []
+
+
+def test_metrics_json_keeps_status_reason_and_absent_metrics(short_study):
+    _, out, _ = short_study
     with open(os.path.join(out, "metrics.json")) as handle:
         payload = json.load(handle)
-    assert [r["controller"] for r in payload["runs"]] == ["SMC", "TSMC", "BEL-TSMC"]
+    runs = payload["runs"]
+    assert [r["controller"] for r in runs] == ["SMC", "TSMC", "BEL-TSMC"]
+    assert [r["status"] for r in runs] == ["not_converged", "ok", "ok"]
+    assert runs[1]["reason"].startswith("tracked: within the 1 cm band from t = 1.06")
     # Metrics that do not apply are absent: no eq. (34) row and no BEL error
-    # for SMC.
-    smc = payload["runs"][0]["metrics"]
+    # for SMC, no slip on the ideal plant.
+    smc = runs[0]["metrics"]
     assert smc["finite_time"] is None and smc["bel_rms_approx_error"] is None
-    assert payload["runs"][1]["metrics"]["finite_time"] is not None
-    assert payload["runs"][0]["metrics"]["n_samples"] == 301
-    assert "paper/ideal" in payload["verdicts"]
+    assert smc["peak_slip_m_s"] is None
+    assert runs[1]["metrics"]["finite_time"] is not None
+    assert runs[0]["metrics"]["n_samples"] == 1501
+    assert [a["controller"] for a in payload["ablations"]] == [
+        "tsmc_smoothed",
+        "bel_off",
+        "bel_tsmc_sign",
+    ]
+    # SMC did not converge: every claim that needs it is not judged.
+    verdicts = payload["verdicts"]["paper/ideal"]
+    assert verdicts["chattering_order"]["mark"] == "not judged"
+    assert (
+        "SMC did not converge: never came within"
+        in (verdicts["chattering_order"]["why"])
+    )
+    assert verdicts["bel_as_fast_as_tsmc"]["held"] is True
+
+
+def test_the_metrics_table_has_a_row_per_run(short_study):
+    _, out, _ = short_study
+    table = pd.read_csv(os.path.join(out, "metrics.csv"))
+    assert len(table) == 6
+    assert list(table["controller"][:3]) == ["SMC", "TSMC", "BEL-TSMC"]
+    assert list(table["status"][:3]) == ["not_converged", "ok", "ok"]
+    assert table["settling_time_s"][1] == pytest.approx(1.06, abs=1e-3)
+
+
+def test_report_lists_statuses_verdicts_and_tables(short_study):
+    study, _, _ = short_study
     with open(study.report) as handle:
         report = handle.read()
     assert "## paper scenario on the ideal plant" in report
@@ -55,16 +104,84 @@ def test_study_writes_everything(short_study):
     assert "![fig04_xy_path](paper/ideal/figures/fig04_xy_path.png)" in report
     assert "| bel_off | BEL-TSMC with BEL switched off" in report
     assert "Finite-time check, eq. (34)" in report
-    assert [a["controller"] for a in payload["ablations"]] == [
-        "tsmc_smoothed",
-        "bel_off",
-        "bel_tsmc_sign",
-    ]
+    assert "- SMC **did not converge**: never came within the 1 cm band" in report
+    assert "- TSMC tracked: within the 1 cm band from t = 1.06 s" in report
 
 
-def test_summary_table_lists_each_run(short_study):
+def test_provenance_and_the_scenario_that_reproduces_each_group(short_study):
+    _, out, _ = short_study
+    with open(os.path.join(out, "provenance.json")) as handle:
+        provenance = json.load(handle)
+    assert provenance["command"] == ["drake-wmr", "paper", "--duration", "1.5"]
+    assert provenance["versions"] == versions()
+    assert set(provenance["versions"]) == {"drake-wmr", "drake", "numpy", "python"}
+    assert provenance["scenarios"]["paper"]["random_seed"] == 0
+    path = os.path.join(out, provenance["scenarios"]["paper"]["files"]["ideal"])
+    again = load_scenario(path)
+    expected = load_scenario("paper")
+    expected.duration = 1.5
+    assert dump_scenario(again) == dump_scenario(expected)
+
+
+def test_summary_table_fits_100_columns(short_study):
     study, _, _ = short_study
     table = summary_table(study.runs)
     rows = table.splitlines()
-    assert len(rows) == 4
-    assert "BEL-TSMC" in rows[3] and "ok" in rows[3]
+    assert rows[0] == "paper scenario, ideal plant"
+    assert len(rows) == 6 and max(len(row) for row in rows) <= 100
+    assert rows[3].startswith("SMC") and "not_converged" in rows[3]
+    # The ideal plant has no slip: "–", not 0.
+    assert rows[4].rstrip().endswith("–")
+
+
+def test_an_existing_non_empty_output_is_refused_unless_overwritten(tmp_path):
+    out = tmp_path / "results"
+    out.mkdir()
+    (out / "mine.txt").write_text("earlier results")
+    with pytest.raises(ConfigError, match="--out must be a new or empty directory"):
+        prepare_output(str(out))
+    assert prepare_output(str(out), overwrite=True) == str(out)
+    (tmp_path / "file").write_text("x")
+    with pytest.raises(ConfigError, match="not an existing file"):
+        prepare_output(str(tmp_path / "file"))
+    with pytest.raises(ConfigError, match="--out must name a directory"):
+        prepare_output("")
+
+
+def test_overwrite_replaces_the_whole_directory(tmp_path):
+    out = tmp_path / "results"
+    out.mkdir()
+    (out / "stale.txt").write_text("from an older study")
+    scenario = load_scenario("paper", ["controllers={TSMC: !Tsmc {}}"])
+    run_study(
+        [scenario],
+        ["ideal"],
+        str(out),
+        duration=0.05,
+        replay=False,
+        ablation=False,
+        progress=None,
+        overwrite=True,
+    )
+    assert not (out / "stale.txt").exists()
+    assert (out / "report.md").is_file()
+    assert sorted(os.listdir(tmp_path)) == ["results"]
+
+
+def test_a_study_that_raises_leaves_nothing_behind(tmp_path, monkeypatch):
+    def broken(*args, **kwargs):
+        raise RuntimeError("boom")
+
+    monkeypatch.setattr(study_module, "write_report", broken)
+    scenario = load_scenario("paper", ["controllers={TSMC: !Tsmc {}}"])
+    with pytest.raises(RuntimeError, match="boom"):
+        run_study(
+            [scenario],
+            ["ideal"],
+            str(tmp_path / "out"),
+            duration=0.05,
+            replay=False,
+            ablation=False,
+            progress=None,
+        )
+    assert os.listdir(tmp_path) == []

@@ -28,6 +28,7 @@ def record(controller, metrics, **fields):
         "controller": controller,
         "controller_type": {"SMC": "Smc", "TSMC": "Tsmc"}.get(controller, "BelTsmc"),
         "status": "ok",
+        "reason": "tracked",
         "failure": None,
         "failure_time_s": None,
         "wall_time_s": 1.5,

@@ -1,0 +1,114 @@
+"""A run's status, with the reason in one plain sentence.
+
+``ok``
+    tracked: within the scenario's position band from some time on, to the
+    end, with no failure, not pinned at the torque limit and not slipping.
+``not_converged``
+    finished without failure but did not track: it never came within the
+    band, or left it again, or was held at the torque limit for most of the
+    steady part, or its wheels slipped for much of it.
+``failed``
+    stopped by the failure monitor (non-finite values, runaway, tipped over,
+    left the floor); the reason is the monitor's message.
+
+The thresholds live in the scenario (:class:`TrackingCriteria`, the
+``tracking:`` key), with defaults a reader of the study would accept.
+"""
+
+import dataclasses
+
+import numpy as np
+
+from drake_wmr.metrics import position_error, settling_time
+from drake_wmr.systems.validation import require_in_open_interval, require_positive
+
+STATUSES = ("ok", "not_converged", "failed")
+
+
+@dataclasses.dataclass
+class TrackingCriteria:
+    """When a finished run counts as tracking (``ok``) or not (``not_converged``)."""
+
+    # Position-error band the robot must enter and stay in to the end [m].
+    band: float = 0.01
+    # Steady part held at the torque limit for more than this share: not tracking.
+    max_saturated_share: float = 0.5
+    # |wheel slip| above this counts as slipping [m/s].
+    slip_threshold: float = 0.05
+    # Steady part slipping for more than this share: not tracking.
+    max_slipping_share: float = 0.2
+
+    def __post_init__(self):
+        self.validate()
+
+    def validate(self):
+        require_positive("band", self.band)
+        require_in_open_interval("max_saturated_share", self.max_saturated_share, 0, 1)
+        require_positive("slip_threshold", self.slip_threshold)
+        require_in_open_interval("max_slipping_share", self.max_slipping_share, 0, 1)
+
+
+def tracking_status(
+    t, q, q_r, saturated, wheel_slip, criteria: TrackingCriteria
+) -> tuple[str, str]:
+    """(``"ok"`` or ``"not_converged"``, reason) of a run that finished.
+
+    The steady part starts at the settling time into ``criteria.band``, or
+    at half the run if the robot never settled.
+
+    Args:
+        t: sample times (N,) [s].
+        q, q_r: robot and reference poses (N, 3) [m, m, rad].
+        saturated: the torque limit flag per sample (N,), 1 while limited.
+        wheel_slip: slip per wheel (N, 2) [m/s].
+        criteria: the thresholds.
+    """
+    t = np.asarray(t, dtype=float)
+    if not len(t):
+        return "not_converged", "the run has no samples"
+    error = position_error(t, q, q_r)
+    band = criteria.band
+    band_text = f"the {band * 100:g} cm band" if band < 1 else f"the {band:g} m band"
+    settled = settling_time(t, error, band)
+    if settled is None:
+        inside = np.nonzero(error <= band)[0]
+        if not len(inside):
+            return "not_converged", (
+                f"never came within {band_text} (closest {np.min(error):.3g} m, "
+                f"final {error[-1]:.3g} m)"
+            )
+        entered = int(inside[0])
+        # The last sample is outside (never settled): it left the band for
+        # good after its last sample inside.
+        left = int(inside[-1]) + 1
+        return "not_converged", (
+            f"came within {band_text} at t = {t[entered]:.2f} s but left it "
+            f"again at t = {t[left]:.2f} s (final {error[-1]:.3g} m)"
+        )
+    steady = t >= settled
+    duration = float(t[steady][-1] - settled) if steady.any() else 0.0
+    share = _share(t, steady, np.asarray(saturated, dtype=float) > 0.5)
+    if share > criteria.max_saturated_share:
+        return "not_converged", (
+            f"held at the torque limit for {share:.0%} of the steady part "
+            f"(from t = {settled:.2f} s, {duration:.1f} s)"
+        )
+    slip = np.abs(np.asarray(wheel_slip, dtype=float)).reshape(len(t), -1).max(axis=1)
+    share = _share(t, steady, slip > criteria.slip_threshold)
+    if share > criteria.max_slipping_share:
+        return "not_converged", (
+            f"wheels slipping (|slip| > {criteria.slip_threshold:g} m/s) for "
+            f"{share:.0%} of the steady part (from t = {settled:.2f} s)"
+        )
+    return "ok", f"tracked: within {band_text} from t = {settled:.2f} s to the end"
+
+
+def _share(t, window, flags) -> float:
+    """Share of the window's samples where ``flags`` holds (0 for an empty one)."""
+    count = int(np.count_nonzero(window))
+    if count == 0:
+        return 0.0
+    return float(np.count_nonzero(flags & window)) / count
+
+
+__all__ = ["STATUSES", "TrackingCriteria", "tracking_status"]
