@@ -182,7 +182,7 @@ def status_story(run: RunSummary) -> str:
 
 
 def _status_cell(run: RunSummary) -> str:
-    """"ok", "not_converged" or "failed <t> s"."""
+    """ "ok", "not_converged" or "failed <t> s"."""
     if run.status == "failed" and run.failure_time is not None:
         return f"failed {run.failure_time:.2f} s"
     return run.status
@@ -234,7 +234,13 @@ def summary_table(runs: list[RunSummary], *, markdown: bool = False) -> str:
         ]
         out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
         for run in runs:
-            row = [run.scenario, run.plant, run.controller, _status_cell(run), *cells(run)]
+            row = [
+                run.scenario,
+                run.plant,
+                run.controller,
+                _status_cell(run),
+                *cells(run),
+            ]
             out.append("| " + " | ".join(row) + " |")
         return "\n".join(out)
     names = ["controller", "status"] + [c[0] for c in columns]
