@@ -24,7 +24,7 @@ from pydrake.common import RandomGenerator
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import DiagramBuilder, EventStatus
 from pydrake.systems.primitives import LogVectorOutput, Multiplexer
-from pydrake.visualization import AddDefaultVisualization
+from pydrake.visualization import ApplyVisualizationConfig, VisualizationConfig
 
 from drake_wmr.controllers import ControllerEntry, controller_styles
 from drake_wmr.results import SIGNALS, SimulationResult
@@ -173,7 +173,15 @@ def build_tracking_diagram(scenario: Scenario, controller: str, meshcat=None):
     log = SignalLog(builder, loop.signals, scenario.log_period)
     scene_graph = getattr(loop.robot, "scene_graph", None)
     if meshcat is not None and scene_graph is not None:
-        AddDefaultVisualization(builder, meshcat)
+        # The robot's plant is named after it, so name it here (Drake's
+        # default lookup wants a system called "plant").
+        ApplyVisualizationConfig(
+            VisualizationConfig(publish_contacts=False, enable_alpha_sliders=False),
+            builder,
+            plant=loop.robot.plant,
+            scene_graph=scene_graph,
+            meshcat=meshcat,
+        )
     diagram = builder.Build()
     diagram.set_name(f"{scenario.name}_{scenario.plant_name}_{loop.name}")
     return diagram, loop, log

@@ -87,3 +87,55 @@ def test_unknown_controller_name_lists_the_scenarios(tmp_path, capsys):
     assert code == 2
     err = capsys.readouterr().err
     assert "controller must be one of SMC, TSMC, BEL-TSMC" in err
+
+
+def test_version_names_the_versions(capsys):
+    with pytest.raises(SystemExit) as caught:
+        main(["--version"])
+    assert caught.value.code == 0
+    printed = capsys.readouterr().out
+    assert printed.startswith("drake-wmr 0.1.0 (Drake 1.51") and "numpy" in printed
+
+
+def test_help_shows_the_defaults(capsys):
+    with pytest.raises(SystemExit):
+        main(["paper", "--help"])
+    text = capsys.readouterr().out
+    assert "(default: drake_wmr_study)" in text
+    assert f"(default: {os.cpu_count() or 1})" in text or "number of CPUs" in text
+
+
+def test_scenario_may_follow_the_controller_option(tmp_path, capsys):
+    out = tmp_path / "out"
+    argv = ["run", "--controller", "tsmc", "paper", "--plant", "ideal"]
+    argv += ["--duration", "0.05", "--out", str(out), "--no-replay", "--jobs", "1"]
+    assert main(argv) == 0
+    assert (out / "paper" / "ideal" / "TSMC.npz").is_file()
+    assert not (out / "paper" / "ideal" / "SMC.npz").exists()
+
+
+def test_a_second_run_into_the_same_out_is_refused_then_overwritten(tmp_path, capsys):
+    out = tmp_path / "out"
+    argv = ["run", "paper", "--controller", "TSMC", "--plant", "ideal"]
+    argv += ["--duration", "0.05", "--out", str(out), "--no-replay", "--jobs", "1"]
+    assert main(argv) == 0
+    capsys.readouterr()
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--out must be a new or empty directory" in err[0]
+    assert main([*argv, "--overwrite"]) == 0
+
+
+def test_the_same_controller_twice_is_an_error(tmp_path, capsys):
+    argv = ["run", "paper", "--controller", "TSMC,tsmc", "--out", str(tmp_path / "o")]
+    assert main(argv) == 2
+    assert "--controller must name each controller once" in capsys.readouterr().err
+
+
+def test_meshcat_shows_a_run_live_and_prints_its_url(tmp_path, capsys):
+    argv = ["run", "field", "--controller", "TSMC", "--meshcat", "--duration", "0.05"]
+    assert main([*argv, "--plant", "both"]) == 0
+    printed = capsys.readouterr().out
+    assert "Meshcat: open http://localhost:" in printed
+    assert "<SimulationResult field/contact/TSMC: not_converged" in printed
+    assert "ideal plant: nothing to draw live" in printed
