@@ -70,35 +70,40 @@ def tracking_status(
     band = criteria.band
     band_text = f"the {band * 100:g} cm band" if band < 1 else f"the {band:g} m band"
     settled = settling_time(t, error, band)
+    # The steady part: from the settling time, or the second half of the run.
+    start = settled if settled is not None else float(t[0] + 0.5 * (t[-1] - t[0]))
+    steady = t >= start
+    where = "of the steady part" if settled is not None else "of the second half"
+    saturated_share = _share(t, steady, np.asarray(saturated, dtype=float) > 0.5)
+    slip = np.abs(np.asarray(wheel_slip, dtype=float)).reshape(len(t), -1).max(axis=1)
+    slipping_share = _share(t, steady, slip > criteria.slip_threshold)
+    problems = []
+    if saturated_share > criteria.max_saturated_share:
+        problems.append(f"held at the torque limit for {saturated_share:.0%} {where}")
+    if slipping_share > criteria.max_slipping_share:
+        problems.append(
+            f"wheels slipping (|slip| > {criteria.slip_threshold:g} m/s) for "
+            f"{slipping_share:.0%} {where}, up to {np.max(slip[steady]):.3g} m/s"
+        )
     if settled is None:
         inside = np.nonzero(error <= band)[0]
         if not len(inside):
-            return "not_converged", (
+            first = (
                 f"never came within {band_text} (closest {np.min(error):.3g} m, "
                 f"final {error[-1]:.3g} m)"
             )
-        entered = int(inside[0])
-        # The last sample is outside (never settled): it left the band for
-        # good after its last sample inside.
-        left = int(inside[-1]) + 1
+        else:
+            # The last sample is outside (never settled): it left the band
+            # for good after its last sample inside.
+            entered, left = int(inside[0]), int(inside[-1]) + 1
+            first = (
+                f"came within {band_text} at t = {t[entered]:.2f} s but left it "
+                f"again at t = {t[left]:.2f} s (final {error[-1]:.3g} m)"
+            )
+        return "not_converged", "; ".join([first, *problems])
+    if problems:
         return "not_converged", (
-            f"came within {band_text} at t = {t[entered]:.2f} s but left it "
-            f"again at t = {t[left]:.2f} s (final {error[-1]:.3g} m)"
-        )
-    steady = t >= settled
-    duration = float(t[steady][-1] - settled) if steady.any() else 0.0
-    share = _share(t, steady, np.asarray(saturated, dtype=float) > 0.5)
-    if share > criteria.max_saturated_share:
-        return "not_converged", (
-            f"held at the torque limit for {share:.0%} of the steady part "
-            f"(from t = {settled:.2f} s, {duration:.1f} s)"
-        )
-    slip = np.abs(np.asarray(wheel_slip, dtype=float)).reshape(len(t), -1).max(axis=1)
-    share = _share(t, steady, slip > criteria.slip_threshold)
-    if share > criteria.max_slipping_share:
-        return "not_converged", (
-            f"wheels slipping (|slip| > {criteria.slip_threshold:g} m/s) for "
-            f"{share:.0%} of the steady part (from t = {settled:.2f} s)"
+            f"within {band_text} from t = {settled:.2f} s, but " + "; ".join(problems)
         )
     return "ok", f"tracked: within {band_text} from t = {settled:.2f} s to the end"
 

@@ -53,7 +53,10 @@ def test_held_at_the_torque_limit_for_most_of_the_steady_part():
     saturated = (T > 4.0).astype(float)  # 6 of the 7.7 s after settling
     kind, reason = status(np.exp(-2 * T), saturated=saturated)
     assert kind == "not_converged"
-    assert reason.startswith("held at the torque limit for 78% of the steady part")
+    assert reason == (
+        "within the 1 cm band from t = 2.31 s, but held at the torque limit "
+        "for 78% of the steady part"
+    )
     # Below the share it tracks.
     assert status(np.exp(-2 * T), saturated=(T > 8.0).astype(float))[0] == "ok"
 
@@ -63,8 +66,23 @@ def test_wheels_slipping_persistently():
     slip[T > 7.0, 1] = 0.3
     kind, reason = status(np.exp(-2 * T), slip=slip)
     assert kind == "not_converged"
-    assert reason.startswith("wheels slipping (|slip| > 0.05 m/s) for 39% of")
+    assert reason == (
+        "within the 1 cm band from t = 2.31 s, but wheels slipping "
+        "(|slip| > 0.05 m/s) for 39% of the steady part, up to 0.3 m/s"
+    )
     assert status(np.exp(-2 * T), slip=slip, max_slipping_share=0.5)[0] == "ok"
+
+
+def test_a_run_that_never_tracks_says_all_that_went_wrong():
+    saturated = np.ones(len(T))
+    slip = np.full((len(T), 2), 2.0)
+    kind, reason = status(0.5 + 0.1 * T, saturated=saturated, slip=slip)
+    assert kind == "not_converged"
+    assert reason == (
+        "never came within the 1 cm band (closest 0.5 m, final 1.5 m); "
+        "held at the torque limit for 100% of the second half; wheels slipping "
+        "(|slip| > 0.05 m/s) for 100% of the second half, up to 2 m/s"
+    )
 
 
 def test_the_band_is_the_scenarios():
