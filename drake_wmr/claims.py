@@ -80,7 +80,8 @@ def judge_claims(runs: list[RunSummary]) -> dict:
                 reasons.append(f"{names[role]} did not run")
             elif run.status != "ok":
                 word = "failed" if run.status == "failed" else "did not converge"
-                reasons.append(f"{run.controller} {word}: {run.reason}")
+                # The first clause says it; the status line has the rest.
+                reasons.append(f"{run.controller} {word}: {run.reason.split(';')[0]}")
         return "; ".join(reasons) or None
 
     def not_judged(roles):
