@@ -12,15 +12,19 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import numbers
+from collections.abc import Sequence
 from typing import Any
+
+import numpy as np
 
 
 class ConfigError(ValueError):
     """A configuration value breaks a rule; the message names field, value, rule."""
 
 
-def fail(field: str, value: Any, rule: str) -> None:
-    """Raise ConfigError("<field> must <rule>, got <field>=<value>").
+def fail(field: str, value: Any, rule: str, *, where: str = "") -> None:
+    """Raise ConfigError("<field> must <rule>, got <field>=<value>[ (<where>)]").
 
     Args:
         field: name of the offending field, as the user writes it (e.g.
@@ -29,8 +33,11 @@ def fail(field: str, value: Any, rule: str) -> None:
         value: the value the field holds; shown with ``repr``.
         rule: what the value must satisfy, phrased to follow "must"
             (e.g. ``"be positive"``).
+        where: which part of ``value`` breaks the rule (e.g. ``"entry 1"``),
+            appended in parentheses; empty for the whole value.
     """
-    raise ConfigError(f"{field} must {rule}, got {field}={value!r}")
+    suffix = f" ({where})" if where else ""
+    raise ConfigError(f"{field} must {rule}, got {field}={value!r}{suffix}")
 
 
 def require(condition: bool, field: str, value: Any, rule: str) -> None:
@@ -47,18 +54,17 @@ def require(condition: bool, field: str, value: Any, rule: str) -> None:
 
 
 def require_finite(field: str, value: Any) -> None:
-    """An int or float that is neither inf nor NaN.
+    """A real number that is neither inf nor NaN.
+
+    Python and numpy ints and floats pass (``np.float32``, ``np.int64``, ...);
+    a bool does not, although Python counts it as an int: ``true`` written for
+    a gain in YAML is a mistake, not the gain 1.
 
     Args:
         field: name of the field checked, as in :func:`fail`.
         value: the value checked.
     """
-    require(
-        isinstance(value, (int, float)) and math.isfinite(value),
-        field,
-        value,
-        "be a finite number",
-    )
+    require(is_finite_number(value), field, value, "be a finite number")
 
 
 def require_positive(field: str, value: Any) -> None:
@@ -108,25 +114,25 @@ def require_choice(field: str, value: Any, choices: tuple[str, ...]) -> None:
 
 
 def require_vector(field: str, value: Any, size: int) -> None:
-    """A sequence of ``size`` finite numbers.
+    """A list, tuple or 1-D array of ``size`` finite numbers.
+
+    Entries follow :func:`require_finite` (no bools). Mappings, strings, sets
+    and one-shot iterators such as generators are refused: their entries are
+    keys, characters, unordered, or gone once checked.
 
     Args:
         field: name of the field checked, as in :func:`fail`.
-        value: the value checked; any iterable.
+        value: the value checked.
         size: the number of entries required.
     """
-    try:
-        items = list(value)
-    except TypeError:
-        fail(field, value, f"be a list of {size} numbers")
-    require(len(items) == size, field, value, f"have {size} entries")
-    for item in items:
-        require(
-            isinstance(item, (int, float)) and math.isfinite(item),
-            field,
-            value,
-            "contain only finite numbers",
-        )
+    is_list = (
+        isinstance(value, Sequence) and not isinstance(value, (str, bytes, bytearray))
+    ) or (isinstance(value, np.ndarray) and value.ndim == 1)
+    require(is_list, field, value, f"be a list of {size} numbers")
+    require(len(value) == size, field, value, f"have {size} entries")
+    for index, item in enumerate(value):
+        if not is_finite_number(item):
+            fail(field, value, "contain only finite numbers", where=f"entry {index}")
 
 
 def validate_tree(config: Any, name: str = "config") -> Any:
@@ -159,3 +165,16 @@ def validate_tree(config: Any, name: str = "config") -> Any:
         except ConfigError as error:
             raise ConfigError(f"{name}.{error}") from None
     return config
+
+
+def is_finite_number(value: Any) -> bool:
+    """Whether ``value`` is a finite real number and not a bool.
+
+    Args:
+        value: anything; Python and numpy bools give False.
+    """
+    return (
+        isinstance(value, numbers.Real)
+        and not isinstance(value, (bool, np.bool_))
+        and math.isfinite(value)
+    )

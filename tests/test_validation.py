@@ -75,7 +75,10 @@ def test_require_fails_on_a_falsy_condition(condition):
 # require_finite
 
 
-@pytest.mark.parametrize("value", [0, -3, 2.5, -1e300, np.float64(1.5)])
+@pytest.mark.parametrize(
+    "value",
+    [0, -3, 2.5, -1e300, np.float64(1.5), np.float32(0.25), np.int64(7), np.int32(-2)],
+)
 def test_require_finite_accepts_finite_numbers(value):
     assert require_finite("k", value) is None
 
@@ -91,6 +94,7 @@ def test_require_finite_accepts_finite_numbers(value):
         ("1.0", "'1.0'"),
         ([1.0], "[1.0]"),
         (1j, "1j"),
+        (np.float32("inf"), "np.float32(inf)"),
     ],
 )
 def test_require_finite_rejects_non_finite_and_non_numbers(value, shown):
@@ -98,10 +102,30 @@ def test_require_finite_rejects_non_finite_and_non_numbers(value, shown):
         require_finite("k", value)
 
 
+BOOLS = [(True, "True"), (False, "False"), (np.bool_(True), "np.True_")]
+
+
+# A bool is an int to Python, but ``true`` written for a gain is a mistake.
+@pytest.mark.parametrize(
+    "check",
+    [
+        require_finite,
+        require_positive,
+        require_nonnegative,
+        lambda field, value: require_in_open_interval(field, value, -1.0, 2.0),
+    ],
+    ids=["finite", "positive", "nonnegative", "open_interval"],
+)
+@pytest.mark.parametrize("value, shown", BOOLS)
+def test_number_checks_reject_a_bool(check, value, shown):
+    with raises_exactly(f"k must be a finite number, got k={shown}"):
+        check("k", value)
+
+
 # require_positive, require_nonnegative
 
 
-@pytest.mark.parametrize("value", [1e-300, 1, 5.0])
+@pytest.mark.parametrize("value", [1e-300, 1, 5.0, np.int64(2), np.float32(0.5)])
 def test_require_positive_accepts_positive(value):
     assert require_positive("l", value) is None
 
@@ -185,15 +209,61 @@ def test_require_choice_rejects_others_exactly(value, shown):
 
 @pytest.mark.parametrize(
     "value",
-    [[1.0, 2.0], (0, -3.5), np.array([6.0, 6.0]), [np.float64(1.0), 2]],
+    [
+        [1.0, 2.0],
+        (0, -3.5),
+        np.array([6.0, 6.0]),
+        np.array([6.0, 6.0], dtype=np.float32),
+        np.array([1, 2]),
+        [np.float64(1.0), 2],
+        [np.int64(1), np.float32(2.0)],
+    ],
 )
 def test_require_vector_accepts_finite_sequences_of_the_size(value):
     assert require_vector("K_r", value, 2) is None
 
 
-@pytest.mark.parametrize("value, shown", [(6.0, "6.0"), (None, "None"), (3, "3")])
+@pytest.mark.parametrize(
+    "value, shown",
+    [
+        (6.0, "6.0"),
+        (None, "None"),
+        (3, "3"),
+        (True, "True"),
+        (np.array(6.0), "array(6.)"),
+    ],
+)
 def test_require_vector_names_the_field_for_a_scalar(value, shown):
     with raises_exactly(f"K_r must be a list of 2 numbers, got K_r={shown}"):
+        require_vector("K_r", value, 2)
+
+
+@pytest.mark.parametrize(
+    "value, shown",
+    [
+        # A mapping iterates over its keys, a string over its characters.
+        ({"R": 1.0, "L": 2.0}, "{'R': 1.0, 'L': 2.0}"),
+        ({1.0: "a", 2.0: "b"}, "{1.0: 'a', 2.0: 'b'}"),
+        ("ab", "'ab'"),
+        (b"ab", "b'ab'"),
+        ({1.0, 2.0}, "{1.0, 2.0}"),  # unordered: which entry is which wheel?
+    ],
+)
+def test_require_vector_rejects_mappings_strings_and_sets(value, shown):
+    with raises_exactly(f"K_r must be a list of 2 numbers, got K_r={shown}"):
+        require_vector("K_r", value, 2)
+
+
+def test_require_vector_rejects_a_generator():
+    # A generator is used up by the check; the caller would get nothing.
+    value = (x for x in [1.0, 2.0])
+    with raises_exactly(f"K_r must be a list of 2 numbers, got K_r={value!r}"):
+        require_vector("K_r", value, 2)
+
+
+def test_require_vector_rejects_a_two_dimensional_array():
+    value = np.ones((1, 2))
+    with raises_exactly(f"K_r must be a list of 2 numbers, got K_r={value!r}"):
         require_vector("K_r", value, 2)
 
 
@@ -207,18 +277,33 @@ def test_require_vector_rejects_the_wrong_size(value, shown):
 
 
 @pytest.mark.parametrize(
-    "value, shown",
+    "value, shown, index",
     [
-        ([1.0, math.nan], "[1.0, nan]"),
-        ([math.inf, 1.0], "[inf, 1.0]"),
-        ([1.0, None], "[1.0, None]"),
-        ([1.0, "2"], "[1.0, '2']"),
-        ("ab", "'ab'"),  # a string iterates, but its characters are not numbers
+        ([1.0, math.nan], "[1.0, nan]", 1),
+        ([math.inf, 1.0], "[inf, 1.0]", 0),
+        ([1.0, None], "[1.0, None]", 1),
+        ([1.0, "2"], "[1.0, '2']", 1),
+        ([True, 1.0], "[True, 1.0]", 0),
+        ([1.0, np.bool_(False)], "[1.0, np.False_]", 1),
+        (np.array([True, True]), "array([ True,  True])", 0),
+        ([math.nan, None], "[nan, None]", 0),  # the first bad entry is named
     ],
 )
-def test_require_vector_rejects_non_finite_entries(value, shown):
-    with raises_exactly(f"K_r must contain only finite numbers, got K_r={shown}"):
+def test_require_vector_names_the_first_bad_entry(value, shown, index):
+    with raises_exactly(
+        f"K_r must contain only finite numbers, got K_r={shown} (entry {index})"
+    ):
         require_vector("K_r", value, 2)
+
+
+def test_require_vector_checks_the_size_before_the_entries():
+    with raises_exactly("K_r must have 2 entries, got K_r=[nan]"):
+        require_vector("K_r", [math.nan], 2)
+
+
+def test_fail_appends_where_in_the_value_the_rule_breaks():
+    with raises_exactly("q must be finite, got q=[0, nan] (entry 1)"):
+        fail("q", [0, math.nan], "be finite", where="entry 1")
 
 
 # validate_tree
@@ -277,6 +362,25 @@ def test_validate_tree_names_the_dotted_path_of_a_nested_dataclass():
         validate_tree(Config(gains=Gains(alpha=4)))
 
 
+def test_validate_tree_prefixes_an_error_about_a_bool():
+    with raises_exactly("config.gains.l must be a finite number, got l=True"):
+        validate_tree(Config(gains=Gains(l=True)))
+
+
+def test_validate_tree_keeps_the_entry_of_a_vector_error():
+    @dataclasses.dataclass
+    class Smc:
+        K_r: list = dataclasses.field(default_factory=lambda: [6.0, 6.0])
+
+        def validate(self):
+            require_vector("K_r", self.K_r, 2)
+
+    with raises_exactly(
+        "smc.K_r must contain only finite numbers, got K_r=[6.0, inf] (entry 1)"
+    ):
+        validate_tree(Smc(K_r=[6.0, math.inf]), "smc")
+
+
 def test_validate_tree_walks_through_a_dataclass_without_validate():
     config = Config(plant=Plant(gains=Gains(l=math.nan)))
     with raises_exactly("config.plant.gains.l must be a finite number, got l=nan"):
@@ -322,11 +426,6 @@ def test_validate_tree_lets_other_exceptions_through_unchanged():
 
     with pytest.raises(KeyError, match="not a ConfigError"):
         validate_tree(Broken())
-
-
-# Bools: ``True`` is an ``int`` in Python and the number helpers currently
-# take it as 1 (a gain of ``true`` in YAML passes). That is not pinned here,
-# since it should change; only the behaviour that is right either way is.
 
 
 def test_require_choice_rejects_a_bool():
