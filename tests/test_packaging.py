@@ -1,11 +1,28 @@
 """The wheel holds the systems subpackage, the URDF and package.xml."""
 
+import fnmatch
 import os
+import shutil
 import subprocess
 import sys
 import zipfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+# Not part of the project: the environment, history, caches and the outputs of
+# earlier builds and runs (see .gitignore). Skipped at the top of the checkout.
+_NOT_COPIED_AT_ROOT = {
+    ".venv",
+    ".git",
+    ".ruff_cache",
+    ".pytest_cache",
+    "build",
+    "dist",
+    "out",
+    "drake_wmr_study",
+}
+# Skipped at any depth.
+_NOT_COPIED_ANYWHERE = ("__pycache__", "*.egg-info", "*.npz")
 
 
 def test_import_paths_resolve_into_repository_layout():
@@ -16,6 +33,16 @@ def test_import_paths_resolve_into_repository_layout():
 
 
 def test_wheel_contents(tmp_path):
+    # setuptools writes build/ and drake_wmr.egg-info/ beside pyproject.toml,
+    # so the wheel is built from a copy; the checkout must stay as it was.
+    before = _checkout_state()
+    project = tmp_path / "project"
+    # symlinks=True keeps drake_wmr/systems -> ../systems and drake_wmr/urdf
+    # -> ../urdf as links, the layout the wheel is built from.
+    shutil.copytree(ROOT, project, symlinks=True, ignore=_not_copied)
+    assert os.path.islink(project / "drake_wmr" / "systems")
+    assert os.path.islink(project / "drake_wmr" / "urdf")
+    wheels = tmp_path / "wheels"
     result = subprocess.run(
         [
             sys.executable,
@@ -25,18 +52,59 @@ def test_wheel_contents(tmp_path):
             "--no-deps",
             "--no-build-isolation",
             "-w",
-            str(tmp_path),
-            ROOT,
+            str(wheels),
+            str(project),
         ],
         capture_output=True,
         text=True,
         check=False,
+        cwd=tmp_path,
     )
     assert result.returncode == 0, result.stderr[-2000:]
-    (wheel,) = [p for p in os.listdir(tmp_path) if p.endswith(".whl")]
-    names = set(zipfile.ZipFile(tmp_path / wheel).namelist())
+    (wheel,) = [p for p in os.listdir(wheels) if p.endswith(".whl")]
+    names = set(zipfile.ZipFile(wheels / wheel).namelist())
     assert "drake_wmr/systems/__init__.py" in names
     assert "drake_wmr/systems/robot_state.py" in names
     assert "drake_wmr/urdf/wmr.urdf" in names
     assert "drake_wmr/urdf/package.xml" in names
     assert any(n.endswith("entry_points.txt") for n in names)
+    assert _checkout_state() == before
+
+
+def _not_copied(directory: str, names: list[str]) -> set[str]:
+    """The ``ignore`` of ``shutil.copytree``: the names in ``directory`` to skip."""
+    skipped = {
+        name
+        for name in names
+        if any(fnmatch.fnmatch(name, pattern) for pattern in _NOT_COPIED_ANYWHERE)
+    }
+    if os.path.samefile(directory, ROOT):
+        skipped |= _NOT_COPIED_AT_ROOT & set(names)
+    return skipped
+
+
+def _checkout_state() -> tuple[str, dict[str, tuple[int, int]]]:
+    """``git status --porcelain`` of the checkout, and its build outputs.
+
+    The build outputs (build/, *.egg-info/) are git-ignored, so git status
+    alone does not see them rewritten; their files' mtimes and sizes do.
+    """
+    status = subprocess.run(
+        ["git", "status", "--porcelain"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
+    outputs = {}
+    for top in os.listdir(ROOT):
+        if top == "build" or top.endswith(".egg-info"):
+            for directory, _, files in os.walk(os.path.join(ROOT, top)):
+                for name in files:
+                    path = os.path.join(directory, name)
+                    info = os.lstat(path)
+                    outputs[os.path.relpath(path, ROOT)] = (
+                        info.st_mtime_ns,
+                        info.st_size,
+                    )
+    return status, outputs
