@@ -16,7 +16,9 @@ Errors are one clear line on stderr and a non-zero exit code.
 
 import argparse
 import dataclasses
+import math
 import os
+import signal
 import sys
 
 from pydrake.geometry import Meshcat, MeshcatParams
@@ -43,7 +45,9 @@ def main(argv=None) -> int:
 
     Returns the exit status: the subcommand's; 2 when no subcommand is given
     (the help is printed) or for a configuration, value or missing-file error
-    (printed to stderr); 130 when interrupted. Errors argparse finds in the
+    (printed to stderr as one line); 1 for any other error (one line; the
+    traceback only with ``--debug``); 130 when interrupted (Ctrl-C or
+    SIGTERM, after writing what finished). Errors argparse finds in the
     arguments exit with status 2 instead (``SystemExit``).
 
     Args:
@@ -55,14 +59,41 @@ def main(argv=None) -> int:
     if not hasattr(args, "handler"):
         parser.print_help()
         return 2
+    debug = getattr(args, "debug", False)
+    # Ctrl-C (even if a parent shell ignored it) and SIGTERM stop a study
+    # cleanly: it writes what finished.
+    previous = {
+        signal.SIGTERM: signal.signal(signal.SIGTERM, _interrupt),
+        signal.SIGINT: signal.signal(signal.SIGINT, signal.default_int_handler),
+    }
     try:
         return args.handler(args)
     except (ConfigError, ValueError, FileNotFoundError) as error:
+        if debug:
+            raise
         print(f"drake-wmr: error: {error}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("drake-wmr: interrupted", file=sys.stderr)
         return 130
+    except Exception as error:  # noqa: BLE001 (one line for a user; --debug for more)
+        if debug:
+            raise
+        detail = " ".join(str(error).split())
+        print(
+            f"drake-wmr: error: {type(error).__name__}: {detail} "
+            "(run with --debug for the traceback)",
+            file=sys.stderr,
+        )
+        return 1
+    finally:
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)
+
+
+def _interrupt(signum, frame):
+    """SIGTERM: stop like Ctrl-C (the study writes what finished)."""
+    raise KeyboardInterrupt
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -76,6 +107,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument(
         "--version", action="version", version=f"%(prog)s {_versions_line()}"
+    )
+    parser.add_argument(
+        "--debug", action="store_true", help="show tracebacks of errors"
     )
     commands = parser.add_subparsers(title="commands")
 
@@ -212,6 +246,8 @@ def _positive_float(text: str) -> float:
         value = float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"must be a finite number, got {text!r}")
     if not value > 0:
         raise argparse.ArgumentTypeError(f"must be positive, got {text!r}")
     return value
@@ -308,6 +344,13 @@ def _study(scenarios, plants, args) -> int:
             print(f"  {run.controller}: {run.status} ({run.reason})")
         for claim, verdict in verdicts.items():
             print(f"  {CLAIM_TEXT[claim]}: {verdict['mark']} ({verdict['why']})")
+    if study.interrupted:
+        print(
+            f"drake-wmr: interrupted: {len(study.runs) + len(study.ablations)} of "
+            f"{study.tasks} runs finished, written to {study.out}",
+            file=sys.stderr,
+        )
+        return 130
     counts = {status: 0 for status in STATUSES}
     for run in study.runs:
         counts[run.status] += 1

@@ -7,7 +7,7 @@ from drake_wmr.results import atomic_write
 from drake_wmr.runs import RunSummary, fmt, max_of, mean_of
 
 
-def write_report(runs, verdicts, scenarios, out, wall, ablations=()) -> str:
+def write_report(runs, verdicts, scenarios, out, wall, ablations=(), note=None) -> str:
     """Write ``out/report.md``: metrics tables, verdicts, figures, failures.
 
     Args:
@@ -25,6 +25,7 @@ def write_report(runs, verdicts, scenarios, out, wall, ablations=()) -> str:
         wall: wall-clock time of the whole study [s].
         ablations: the RunSummary of every ablation run, shown in each
             group's ablation table.
+        note: a paragraph put first (e.g. that the study was interrupted).
     """
     lines = [
         "# drake-wmr study report",
@@ -34,6 +35,8 @@ def write_report(runs, verdicts, scenarios, out, wall, ablations=()) -> str:
         "this run; `metrics.json` has them all.",
         "",
     ]
+    if note:
+        lines += [f"**{note}**", ""]
     descriptions = {s.name: s.description for s in scenarios}
     groups = list(dict.fromkeys((r.scenario, r.plant) for r in runs))
     for scenario, plant in groups:

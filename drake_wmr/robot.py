@@ -34,6 +34,7 @@ from drake_wmr.systems.disturbances import (
 from drake_wmr.systems.ideal_plant import IdealPlantParameters, IdealWmrPlant
 from drake_wmr.systems.robot_state import RobotStateReader
 from drake_wmr.systems.validation import (
+    ConfigError,
     fail,
     require,
     require_choice,
@@ -177,7 +178,14 @@ def read_nominal_model(urdf: str = DEFAULT_URDF) -> NominalModel:
         urdf: a ``package://drake_wmr/...`` URL or a file path.
     """
     require_urdf("urdf", urdf)
-    M0, B, geometry = _read_nominal(urdf)
+    try:
+        M0, B, geometry = _read_nominal(urdf)
+    except ConfigError:
+        raise
+    except (RuntimeError, ValueError) as error:
+        # Drake's own words, on one line: a joint or geometry the robot needs.
+        detail = " ".join(str(error).split())
+        fail("urdf", urdf, f"describe the two-wheeled robot ({detail})")
     return NominalModel(np.array(M0), np.array(B), geometry)
 
 

@@ -49,6 +49,7 @@ from drake_wmr.robot import (
     Plant,
     RobotModel,
     plant_from_name,
+    read_nominal_model,
 )
 from drake_wmr.status import TrackingCriteria
 from drake_wmr.systems.actuation import TorqueLimitConfig
@@ -63,6 +64,7 @@ from drake_wmr.systems.validation import (
     require_vector,
     validate_tree,
 )
+from drake_wmr.yaml_strict import check_unique_keys
 
 SCENARIO_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "scenarios")
 BUILT_IN = ("paper", "field")
@@ -236,6 +238,7 @@ class Scenario:
         require(not both, "ablation", sorted(both), "not repeat a controllers name")
         require_positive("duration", self.duration)
         require_positive("log_period", self.log_period)
+        check_run_length("duration", self.duration, self)
         require(
             isinstance(self.simulator, SimulatorConfig),
             "simulator",
@@ -269,6 +272,28 @@ class Scenario:
         return {**self.controllers, **self.ablation}
 
 
+def check_run_length(name: str, duration, scenario: "Scenario") -> None:
+    """Raise a ConfigError unless ``duration`` is a run length ``scenario`` can have.
+
+    Finite and positive, and at least one control period and one logging
+    period long (a shorter run is a single sample, not a run).
+
+    Args:
+        name: the field's name for the message (``duration``, ``--duration``).
+        duration: the run length [s].
+        scenario: the scenario whose periods it must hold.
+    """
+    require_positive(name, duration)
+    for period in ("control_period", "log_period"):
+        value = getattr(scenario, period)
+        require(
+            duration >= value,
+            name,
+            duration,
+            f"be at least the {period} ({value:g} s)",
+        )
+
+
 def validated(scenario: Scenario) -> Scenario:
     """Validate every field of ``scenario`` (errors name the dotted path).
 
@@ -281,6 +306,12 @@ def validated(scenario: Scenario) -> Scenario:
     for group in ("controllers", "ablation"):
         for name, entry in getattr(scenario, group).items():
             validate_tree(entry, f"scenario.{group}.{name}")
+    # The URDFs parse and describe the robot (parsed once per file).
+    for part in ("robot", "nominal"):
+        try:
+            read_nominal_model(getattr(scenario, part).urdf)
+        except ConfigError as error:
+            raise ConfigError(f"scenario.{part}.{error}") from None
     return scenario
 
 
@@ -315,6 +346,13 @@ def load_scenario(source: str, overrides=()) -> Scenario:
             (see :func:`apply_overrides`).
     """
     path = scenario_path(source)
+    try:
+        with open(path, encoding="utf-8") as handle:
+            text = handle.read()
+    except (OSError, UnicodeDecodeError) as error:
+        fail("scenario", source, f"be a readable text file ({error})")
+    # pydrake's loader keeps the last of duplicate keys without a word.
+    check_unique_keys(text, path)
     try:
         scenario = yaml_load_typed(
             schema=Scenario,
@@ -428,6 +466,7 @@ def _field_types(cls) -> dict:
 
 __all__ = [
     "BUILT_IN",
+    "check_run_length",
     "TrackingCriteria",
     "CONTROLLER_TYPES",
     "Controller",

@@ -29,7 +29,7 @@ from pydrake.visualization import ApplyVisualizationConfig, VisualizationConfig
 from drake_wmr.controllers import ControllerEntry, controller_styles
 from drake_wmr.results import SIGNALS, SimulationResult
 from drake_wmr.robot import Robot, add_robot, read_nominal_model
-from drake_wmr.scenario import FailureLimits, Scenario, validated
+from drake_wmr.scenario import FailureLimits, Scenario, check_run_length, validated
 from drake_wmr.status import tracking_status
 from drake_wmr.systems.tracking import TrackingController
 from drake_wmr.systems.validation import fail
@@ -373,7 +373,11 @@ def simulate(
     first failing check (and never a non-finite sample).
     """
     scenario = validated(scenario)
-    duration = scenario.duration if duration is None else float(duration)
+    if duration is None:
+        duration = scenario.duration
+    else:
+        check_run_length("duration", duration, scenario)
+        duration = float(duration)
     diagram, loop, log = build_tracking_diagram(scenario, controller, meshcat)
     context = diagram.CreateDefaultContext()
     diagram.SetRandomContext(context, RandomGenerator(scenario.random_seed))

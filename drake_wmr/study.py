@@ -18,6 +18,7 @@ its ``ablation`` entries run on the scenario's own plant and are tabled
 apart.
 """
 
+import ctypes
 import dataclasses
 import datetime
 import gc
@@ -28,7 +29,9 @@ import math
 import os
 import platform
 import shutil
+import signal
 import tempfile
+import threading
 import time
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -39,14 +42,15 @@ from pydrake.geometry import Meshcat, MeshcatParams
 from tqdm import tqdm
 
 from drake_wmr.claims import judge_claims
+from drake_wmr.controllers import controller_styles
 from drake_wmr.metrics import compute_metrics, peak_abs
 from drake_wmr.plots import plot_overview, plot_study
 from drake_wmr.replay import write_replay
 from drake_wmr.report import write_report
-from drake_wmr.results import SimulationResult, atomic_write
+from drake_wmr.results import SimulationResult, atomic_write, empty_signals
 from drake_wmr.runs import RunSummary, max_of
 from drake_wmr.scenario import Scenario, dump_scenario, load_scenario, validated
-from drake_wmr.simulation import simulate
+from drake_wmr.simulation import controller_entry, simulate
 from drake_wmr.status import STATUSES
 from drake_wmr.systems.validation import fail
 from drake_wmr.tables import write_metrics_csv
@@ -63,6 +67,10 @@ class StudyResult:
     wall_time_s: float
     # Runs of the scenarios' ablation entries (empty without them).
     ablations: list[RunSummary] = field(default_factory=list)
+    # True if Ctrl-C or SIGTERM stopped the study (what finished is written).
+    interrupted: bool = False
+    # How many runs the study had (finished or not).
+    tasks: int = 0
 
 
 def run_study(
@@ -111,7 +119,8 @@ def run_study(
         loaded = [validated(dataclasses.replace(s, duration=duration)) for s in loaded]
     final = prepare_output(out, overwrite)
     work = tempfile.mkdtemp(
-        prefix=f".{os.path.basename(final)}.partial-", dir=os.path.dirname(final)
+        prefix=f".{os.path.basename(final)}.partial-{os.getpid()}-",
+        dir=os.path.dirname(final),
     )
     try:
         study = _run_study(loaded, plants, work, replay, ablation, jobs, progress, bar)
@@ -130,6 +139,8 @@ def run_study(
         os.path.join(final, "report.md"),
         wall,
         study.ablations,
+        study.interrupted,
+        study.tasks,
     )
 
 
@@ -153,10 +164,42 @@ def prepare_output(out: str, overwrite: bool = False) -> str:
             "--overwrite to replace them, or choose another --out)",
         )
     parent = os.path.dirname(final)
-    os.makedirs(parent, exist_ok=True)
+    try:
+        os.makedirs(parent, exist_ok=True)
+    except OSError as error:
+        fail("--out", out, f"be in a directory that can be made ({error.strerror})")
     if not os.access(parent, os.W_OK):
         fail("--out", out, f"be in a writable directory ({parent} is not)")
+    _remove_leftovers(final)
     return final
+
+
+def _remove_leftovers(final: str) -> None:
+    """Remove the partial directories of earlier studies into ``final`` that died.
+
+    A study killed outright (SIGKILL) cannot clean up: its
+    ``.<out>.partial-<pid>-*`` directory stays. The next study into the same
+    ``out`` removes every one whose process is gone.
+    """
+    parent, base = os.path.dirname(final), os.path.basename(final)
+    for name in os.listdir(parent):
+        for kind in ("partial", "old"):
+            prefix = f".{base}.{kind}-"
+            if not name.startswith(prefix):
+                continue
+            pid = name[len(prefix) :].split("-", 1)[0]
+            if pid.isdigit() and not _alive(int(pid)):
+                shutil.rmtree(os.path.join(parent, name), ignore_errors=True)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
 
 
 def _run_study(loaded, plants, out, replay, ablation, jobs, progress, bar):
@@ -197,7 +240,12 @@ def _run_study(loaded, plants, out, replay, ablation, jobs, progress, bar):
             if progress is not None:
                 (meter.write if bar else progress)(line)
 
-        pool = ProcessPoolExecutor(max_workers=jobs) if jobs > 1 else None
+        pool = (
+            ProcessPoolExecutor(max_workers=jobs, initializer=_worker_init)
+            if jobs > 1
+            else None
+        )
+        interrupted = False
         try:
             renders = {}
             remaining = [set(indices) for indices in members]
@@ -217,17 +265,24 @@ def _run_study(loaded, plants, out, replay, ablation, jobs, progress, bar):
             for g, render in renders.items():
                 outputs[g] = render.result() if pool is not None else render
                 meter.update(1)
+        except KeyboardInterrupt:
+            # Ctrl-C or SIGTERM: stop at once, keep what is finished.
+            interrupted = True
         finally:
             if pool is not None:
-                pool.shutdown(cancel_futures=True)
+                _stop_pool(pool)
 
     runs, verdicts, ablations = [], {}, []
     for g, ((scenario, plant), indices) in enumerate(zip(groups, members, strict=True)):
         folder = os.path.join(out, scenario.name, plant)
-        files = outputs[g]
+        files = outputs.get(g, {"figures": {}})
         entries = scenario.all_controllers()
         group_runs = []
-        for index in indices:
+        finished = [i for i in indices if i in done]
+        if not finished:
+            continue
+        os.makedirs(folder, exist_ok=True)
+        for index in finished:
             result, variant = done[index], tasks[index][2]
             where = os.path.join(folder, "ablation") if variant else folder
             summary = _summarize(
@@ -236,7 +291,7 @@ def _run_study(loaded, plants, out, replay, ablation, jobs, progress, bar):
             (ablations if variant else group_runs).append(summary)
         for run in group_runs:
             run.files["figures"] = files["figures"]
-            if replay:
+            if replay and run.controller in files.get("replays", {}):
                 run.files["replay"] = files["replays"][run.controller]
                 run.files["replay_all"] = files["replay_all"]
         verdicts[f"{scenario.name}/{plant}"] = judge_claims(group_runs)
@@ -257,9 +312,54 @@ def _run_study(loaded, plants, out, replay, ablation, jobs, progress, bar):
         lambda handle: json.dump(_jsonable(payload), handle, indent=2),
         binary=False,
     )
-    write_metrics_csv(records + ablation_records, os.path.join(out, "metrics.csv"))
-    report = write_report(runs, verdicts, loaded, out, wall, ablations)
-    return StudyResult(runs, verdicts, out, report, wall, ablations)
+    if records or ablation_records:
+        write_metrics_csv(records + ablation_records, os.path.join(out, "metrics.csv"))
+    note = (
+        f"Interrupted: {len(done)} of {len(tasks)} runs finished; only those are "
+        "here, and groups cut short have no figures."
+        if interrupted
+        else None
+    )
+    report = write_report(runs, verdicts, loaded, out, wall, ablations, note=note)
+    study = StudyResult(runs, verdicts, out, report, wall, ablations)
+    study.interrupted, study.tasks = interrupted, len(tasks)
+    return study
+
+
+def _worker_init() -> None:
+    """In each worker: die with the parent, leave Ctrl-C to the parent.
+
+    On Linux the kernel sends the worker SIGKILL when its parent dies, even
+    by SIGKILL; elsewhere a watchdog thread exits when the parent is gone.
+    """
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    parent = os.getppid()
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, signal.SIGKILL, 0, 0, 0)  # PR_SET_PDEATHSIG
+    except (AttributeError, OSError):
+        pass
+
+    def watchdog():
+        while os.getppid() == parent:
+            time.sleep(0.5)
+        os._exit(1)
+
+    threading.Thread(target=watchdog, daemon=True).start()
+
+
+def _stop_pool(pool) -> None:
+    """Cancel queued runs and kill running ones: nothing waits for them."""
+    # The executor keeps its worker processes in _processes (and forgets them
+    # on shutdown); kill them so a simulation in progress does not hold the
+    # shutdown, or outlive us.
+    processes = list((getattr(pool, "_processes", None) or {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for process in processes:
+        if process.is_alive():
+            process.kill()
+    for process in processes:
+        process.join(timeout=5)
 
 
 def _completed(pool, tasks, meter):
@@ -270,7 +370,11 @@ def _completed(pool, tasks, meter):
         return
     futures = {pool.submit(_run_task, task): i for i, task in enumerate(tasks)}
     for future in as_completed(futures):
-        yield futures[future], future.result()
+        index = futures[future]
+        try:
+            yield index, future.result()
+        except Exception as error:  # noqa: BLE001 (e.g. its worker died)
+            yield index, _failed_result(tasks[index], error)
 
 
 def _time_meter(meter, task):
@@ -290,7 +394,8 @@ def _time_meter(meter, task):
 def _start_render(pool, group, indices, tasks, done, out, replay):
     """Submit (or, without a pool, do) the figures and replays of one group."""
     scenario, plant = group
-    results = [done[i] for i in indices if not tasks[i][2]]
+    # A run that raised before its first sample has nothing to draw.
+    results = [done[i] for i in indices if not tasks[i][2] and len(done[i].t)]
     folder = os.path.join(out, scenario.name, plant)
     title = f"{scenario.name} scenario, {plant} plant"
     job = (results, folder, title, replay)
@@ -339,7 +444,8 @@ def _move_into_place(work: str, final: str) -> None:
     """Rename the finished ``work`` directory to ``final`` (replacing it)."""
     if os.path.isdir(final):
         old = tempfile.mkdtemp(
-            prefix=f".{os.path.basename(final)}.old-", dir=os.path.dirname(final)
+            prefix=f".{os.path.basename(final)}.old-{os.getpid()}-",
+            dir=os.path.dirname(final),
         )
         os.rename(final, os.path.join(old, "previous"))
         os.rename(work, final)
@@ -365,6 +471,8 @@ def _in_group(task, scenario: Scenario, plant: str) -> bool:
 def _render_group(task) -> dict:
     """Figures (and replays) of one (scenario, plant) group; returns the paths."""
     group, folder, title, replay = task
+    if not group:  # every run of the group raised before its first sample
+        return {"figures": {}}
     figures = plot_study(group, os.path.join(folder, "figures"), title_prefix=title)
     figures["overview"] = plot_overview(
         group, os.path.join(folder, "figures", "overview.png")
@@ -473,8 +581,38 @@ def _rms_after(t, values, t0) -> float | None:
 
 
 def _run_task(task, on_time=None) -> SimulationResult:
+    """Simulate one task; a run that raises becomes a failed result, not a crash."""
     scenario, controller, _ = task
-    return simulate(scenario, controller, raise_on_failure=False, progress=on_time)
+    try:
+        return simulate(scenario, controller, raise_on_failure=False, progress=on_time)
+    except Exception as error:  # noqa: BLE001 (any error of one run fails that run)
+        return _failed_result(task, error)
+
+
+def _failed_result(task, error) -> SimulationResult:
+    """A failed result with no samples for a run that raised ``error``."""
+    scenario, controller, _ = task
+    message = f"the run raised {type(error).__name__}: {' '.join(str(error).split())}"
+    result = SimulationResult(
+        scenario=scenario.name,
+        plant=scenario.plant_name,
+        controller=controller,
+        t=np.zeros(0),
+        signals=empty_signals(0),
+        status="failed",
+        failure=message,
+        failure_time=0.0,
+        reason=message,
+    )
+    name, entry = controller_entry(scenario, controller)
+    style = controller_styles(scenario.all_controllers())[name]
+    result.metadata.update(
+        controller_type=type(entry).__name__,
+        paper_role=type(entry).paper_role,
+        learner=type(entry).learner,
+        color=style.color,
+    )
+    return result
 
 
 def _progress_line(result: SimulationResult, variant: bool, index: int, total: int):
