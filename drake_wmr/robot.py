@@ -280,6 +280,10 @@ class Robot:
         """Wheel-floor traction per wheel, μ m g r / 2 [N m]; None without contact."""
         return None
 
+    def torque_clip(self) -> float | None:
+        """The motors' hardware clip per wheel [N m], or None (no clip)."""
+        return None
+
 
 class ContactRobot(Robot):
     """The URDF robot on a contact MultibodyPlant (see :class:`Robot`).
@@ -315,6 +319,10 @@ class ContactRobot(Robot):
         self.reader = reader
         self.base_body = self.plant.GetBodyByName(BASE_LINK, self.model_instance)
         self.friction = friction
+        self.effort_limit = min(
+            self.plant.get_joint_actuator(i).effort_limit()
+            for i in self.plant.GetJointActuatorIndices(self.model_instance)
+        )
 
     def set_initial_state(self, root_context, q0, V0) -> None:
         """Apply the true model, place the robot, pick the heading branch.
@@ -330,6 +338,10 @@ class ContactRobot(Robot):
         set_initial_state(wmr, plant_context, q0, V0, self.geometry)
         reader_context = self.reader.GetMyMutableContextFromRoot(root_context)
         self.reader.set_heading(reader_context, float(q0[2]))
+
+    def torque_clip(self) -> float | None:
+        """The plant's actuator effort limit per wheel [N m] (Drake clips there)."""
+        return self.effort_limit
 
     def traction_limit(self) -> float | None:
         """μ m g r / 2 per wheel with the weight on the two wheels, the plant's g."""

@@ -99,15 +99,26 @@ class InitialState:
 
 @dataclasses.dataclass
 class FailureLimits:
-    """When a run counts as failed (checked every ``check_period``).
+    """When a run counts as failed.
 
-    Non-finite values in any checked signal always fail the run.
+    Every ``check_period`` the samples logged since the last check are
+    checked together (every logged sample, so a failure is dated to the
+    sample where it happened); non-finite values in any logged signal always
+    fail the run. The wall-time limit is checked at every simulator step.
     """
 
     # Position error beyond which the run has run away [m].
     max_position_error: float = 25.0
     # Speed beyond which the state has run away [m/s].
     max_speed: float = 30.0
+    # Rim speed of a wheel beyond which it has run away [m/s] (30 m/s is
+    # 600 rad/s at r = 5 cm, beyond any motor of this robot's class).
+    max_wheel_speed: float = 30.0
+    # Wall time allowed: wall_time_grace + this many wall seconds per
+    # simulated second (a run that grinds, e.g. a stiff blow-up, stops).
+    max_wall_time_rate: float = 20.0
+    # Wall time any run may take before the rate applies [s].
+    wall_time_grace: float = 60.0
     # Chassis tilt from vertical at which the robot has tipped over [rad].
     max_tilt: float = 0.35
     # Rise of the axle above its resting height: the robot left the floor [m].
@@ -124,6 +135,9 @@ class FailureLimits:
         for name in (
             "max_position_error",
             "max_speed",
+            "max_wheel_speed",
+            "max_wall_time_rate",
+            "wall_time_grace",
             "max_tilt",
             "max_lift",
             "max_integrated_error",

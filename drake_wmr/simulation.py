@@ -215,6 +215,20 @@ class SignalLog:
             for i, name in enumerate(self.names)
         }
 
+    def read_since(self, root_context, start: int) -> tuple[np.ndarray, dict]:
+        """(sample times, {name: array (n, size)}) of the samples from ``start`` on.
+
+        Reads a view of the logger's buffer: no copy of the whole log.
+
+        Args:
+            root_context: the diagram's context.
+            start: index of the first sample to read.
+        """
+        log = self.logger.FindLog(root_context)
+        times = log.sample_times()[start:]
+        data = log.data()[:, start:]
+        return times, {name: data[rows].T for name, rows in self.slices.items()}
+
     def read(self, root_context) -> tuple[np.ndarray, dict]:
         """(sample times, {name: array (N, size)}) logged so far.
 
@@ -232,28 +246,46 @@ class FailureMonitor:
     """A ``Simulator`` monitor that stops a run once it breaks its limits.
 
     Every ``limits.check_period`` of simulated time (on the grid k ·
-    check_period) it reads the loop's signals and stops the simulation
+    check_period) it checks the signals and stops the simulation
     (``EventStatus.ReachedTermination``) when one is non-finite, the position
-    error or the speed runs away, the integrated error winds up, or the robot
-    tips over or leaves the floor. ``failure`` then holds
-    ``(time, signal, message)``. Set it with ``simulator.set_monitor(monitor)``.
+    error, the speed or a wheel runs away, the integrated error winds up, the
+    demanded wheel torque passes the motors' hardware clip, or the robot tips
+    over or leaves the floor. With ``log`` it checks every sample logged since
+    the last check, vectorised, and dates the failure to the first bad
+    sample; without, it evaluates the ports at the check. At every step it
+    checks the wall time. ``failure`` then holds ``(time, signal, message)``.
+    Set it with ``simulator.set_monitor(monitor)``.
 
     Args:
         system: the diagram being simulated (named in the termination status).
         signals: output ports of the diagram by signal name; ``q``, ``q_r``,
             ``V``, ``chassis_height`` and ``chassis_tilt`` are required,
-            ``e``, ``tau_bar``, ``G_A`` and ``G_OC`` are checked if present.
+            ``e``, ``wheel_slip``, ``wheel_torque_demand``, ``tau_bar``,
+            ``G_A`` and ``G_OC`` are checked if present.
         limits: the :class:`~drake_wmr.scenario.FailureLimits`.
         rest_height: the axle height at rest (the wheel radius) [m].
         progress: called with the simulated time at every check (for a
             progress display), or None.
+        log: the :class:`SignalLog` of these signals, to check every logged
+            sample; None to evaluate the ports at each check instead.
+        half_axle: R [m], for the wheels' rim speed from V and the slip.
+        torque_clip: the motors' hardware clip [N m] (the contact plant's
+            effort limit), or None (the ideal plant has none).
     """
 
     REQUIRED = ("q", "q_r", "V", "chassis_height", "chassis_tilt")
-    OPTIONAL = ("e", "tau_bar", "G_A", "G_OC")
+    OPTIONAL = ("e", "wheel_slip", "wheel_torque_demand", "tau_bar", "G_A", "G_OC")
 
     def __init__(
-        self, system, signals: dict, limits: FailureLimits, rest_height, progress=None
+        self,
+        system,
+        signals: dict,
+        limits: FailureLimits,
+        rest_height,
+        progress=None,
+        log=None,
+        half_axle: float = 0.25,
+        torque_clip: float | None = None,
     ):
         limits.validate()
         for name in self.REQUIRED:
@@ -262,19 +294,36 @@ class FailureMonitor:
         self.system = system
         self.limits = limits
         self.rest_height = float(rest_height)
+        self.half_axle = float(half_axle)
+        self.torque_clip = None if torque_clip is None else float(torque_clip)
         self.ports = {
             name: signals[name]
             for name in (*self.REQUIRED, *self.OPTIONAL)
             if name in signals
         }
+        self.log = log
         self.failure = None
         self.progress = progress
         self._next = 0
+        self._checked = 0  # logged samples already checked
+        self._wall_start = time.perf_counter()
 
     def __call__(self, root_context) -> EventStatus:
         """Check the limits if a check is due at this time; Drake calls this."""
         now = root_context.get_time()
-        period = self.limits.check_period
+        limits = self.limits
+        wall = time.perf_counter() - self._wall_start
+        allowed = limits.wall_time_grace + limits.max_wall_time_rate * now
+        if wall > allowed:
+            self.failure = (
+                now,
+                "wall_time",
+                f"the run took {wall:.0f} s of wall time for {now:.3f} s simulated "
+                f"(limit {limits.wall_time_grace:g} s + "
+                f"{limits.max_wall_time_rate:g} s per simulated second)",
+            )
+            return EventStatus.ReachedTermination(self.system, self.failure[2])
+        period = limits.check_period
         if now < self._next * period - 1e-9 * period:
             return EventStatus.DidNothing()
         self._next = math.floor(now / period + 1e-9) + 1
@@ -286,60 +335,127 @@ class FailureMonitor:
         return EventStatus.ReachedTermination(self.system, self.failure[2])
 
     def check(self, root_context):
-        """None, or (time, signal, message) for the first limit broken now.
+        """None, or (time, signal, message) for the first limit broken.
 
         Args:
             root_context: the simulated diagram's context.
         """
-        now = root_context.get_time()
-        values = {}
-        for name, port in self.ports.items():
-            value = port.Eval(port.get_system().GetMyContextFromRoot(root_context))
-            if not np.all(np.isfinite(value)):
-                return now, name, f"{name} became non-finite at t = {now:.3f} s"
-            values[name] = value
+        if self.log is not None:
+            t, values = self.log.read_since(root_context, self._checked)
+            self._checked += len(t)
+            if not len(t):
+                return None
+        else:
+            t = np.array([root_context.get_time()])
+            values = {
+                name: np.atleast_2d(
+                    port.Eval(port.get_system().GetMyContextFromRoot(root_context))
+                )
+                for name, port in self.ports.items()
+            }
+        return self.first_violation(t, values)
+
+    def first_violation(self, t, values: dict):
+        """(time, signal, message) of the earliest broken limit in a block, or None.
+
+        Args:
+            t: sample times (n,) [s].
+            values: signal name -> samples (n, width).
+        """
         limits = self.limits
-        q, V, q_r = values["q"], values["V"], values["q_r"]
-        error = math.hypot(q_r[0] - q[0], q_r[1] - q[1])
-        if error > limits.max_position_error:
-            return (
-                now,
+        found = []  # (sample index, signal, message builder)
+
+        def first(mask, name, message):
+            hits = np.flatnonzero(mask)
+            if len(hits):
+                found.append((int(hits[0]), name, message))
+
+        for name, value in values.items():
+            first(
+                ~np.all(np.isfinite(value), axis=1),
+                name,
+                lambda k, n=name: f"{n} became non-finite at t = {t[k]:.3f} s",
+            )
+        finite = np.all([np.all(np.isfinite(v), axis=1) for v in values.values()], 0)
+        with np.errstate(invalid="ignore", over="ignore"):
+            q, q_r, V = values["q"], values["q_r"], values["V"]
+            error = np.hypot(q_r[:, 0] - q[:, 0], q_r[:, 1] - q[:, 1])
+            first(
+                finite & (error > limits.max_position_error),
                 "q",
-                f"position error {error:.1f} m exceeded "
-                f"{limits.max_position_error:g} m at t = {now:.3f} s (runaway)",
+                lambda k: (
+                    f"position error {error[k]:.1f} m exceeded "
+                    f"{limits.max_position_error:g} m at t = {t[k]:.3f} s (runaway)"
+                ),
             )
-        if abs(V[0]) > limits.max_speed:
-            return (
-                now,
+            speed = np.abs(V[:, 0])
+            first(
+                finite & (speed > limits.max_speed),
                 "V",
-                f"speed |v| = {abs(V[0]):.1f} m/s exceeded "
-                f"{limits.max_speed:g} m/s at t = {now:.3f} s (runaway)",
+                lambda k: (
+                    f"speed |v| = {speed[k]:.1f} m/s exceeded "
+                    f"{limits.max_speed:g} m/s at t = {t[k]:.3f} s (runaway)"
+                ),
             )
-        e = values.get("e")
-        if e is not None and max(abs(e[0]), abs(e[1])) > limits.max_integrated_error:
-            return (
-                now,
-                "e",
-                f"integrated error |e| = {max(abs(e[0]), abs(e[1])):.3g} exceeded "
-                f"{limits.max_integrated_error:g} at t = {now:.3f} s (wind-up)",
-            )
-        tilt = float(values["chassis_tilt"][0])
-        if tilt > limits.max_tilt:
-            return (
-                now,
+            slip = values.get("wheel_slip")
+            if slip is not None:
+                R = self.half_axle
+                ground = np.stack([V[:, 0] + R * V[:, 1], V[:, 0] - R * V[:, 1]], 1)
+                rim = np.max(np.abs(slip + ground), axis=1)
+                first(
+                    finite & (rim > limits.max_wheel_speed),
+                    "wheel_slip",
+                    lambda k: (
+                        f"a wheel ran away: rim speed {rim[k]:.1f} m/s exceeded "
+                        f"{limits.max_wheel_speed:g} m/s at t = {t[k]:.3f} s"
+                    ),
+                )
+            demand = values.get("wheel_torque_demand")
+            if demand is not None and self.torque_clip is not None:
+                peak = np.max(np.abs(demand), axis=1)
+                first(
+                    finite & (peak > self.torque_clip),
+                    "wheel_torque_demand",
+                    lambda k: (
+                        f"the controller demanded {peak[k]:.3g} N m per wheel at "
+                        f"t = {t[k]:.3f} s, beyond the motors' hardware clip of "
+                        f"{self.torque_clip:g} N m (the plant would clip it "
+                        "without a word)"
+                    ),
+                )
+            e = values.get("e")
+            if e is not None:
+                wound = np.max(np.abs(e), axis=1)
+                first(
+                    finite & (wound > limits.max_integrated_error),
+                    "e",
+                    lambda k: (
+                        f"integrated error |e| = {wound[k]:.3g} exceeded "
+                        f"{limits.max_integrated_error:g} at t = {t[k]:.3f} s (wind-up)"
+                    ),
+                )
+            tilt = values["chassis_tilt"][:, 0]
+            first(
+                finite & (tilt > limits.max_tilt),
                 "chassis_tilt",
-                f"the robot tipped over: tilt {math.degrees(tilt):.0f}° at "
-                f"t = {now:.3f} s",
+                lambda k: (
+                    f"the robot tipped over: tilt {math.degrees(tilt[k]):.0f}° at "
+                    f"t = {t[k]:.3f} s"
+                ),
             )
-        lift = float(values["chassis_height"][0]) - self.rest_height
-        if lift > limits.max_lift:
-            return (
-                now,
+            lift = values["chassis_height"][:, 0] - self.rest_height
+            first(
+                finite & (lift > limits.max_lift),
                 "chassis_height",
-                f"the robot left the floor: axle {lift * 100:.1f} cm "
-                f"above rest at t = {now:.3f} s",
+                lambda k: (
+                    f"the robot left the floor: axle {lift[k] * 100:.1f} cm "
+                    f"above rest at t = {t[k]:.3f} s"
+                ),
             )
-        return None
+        if not found:
+            return None
+        k, name, message = min(found, key=lambda item: item[0])
+        return float(t[k]), name, message(k)
 
 
 def simulate(
@@ -391,6 +507,9 @@ def simulate(
         scenario.failure,
         loop.robot.geometry.wheel_radius,
         progress=progress,
+        log=log,
+        half_axle=loop.robot.geometry.half_axle,
+        torque_clip=loop.robot.torque_clip(),
     )
     simulator.set_monitor(monitor)
     wall_start = time.perf_counter()

@@ -16,6 +16,7 @@ from drake_wmr.simulation import (
     build_tracking_diagram,
     simulate,
 )
+from drake_wmr.systems.validation import ConfigError
 
 R, r = 0.25, 0.05
 
@@ -72,7 +73,10 @@ def test_contact_plant_paper_scenario_fails_clearly():
         simulate(scenario, "bel_tsmc", duration=1.0)
     failure = caught.value
     assert 0 < failure.time < 1.0
-    assert failure.signal in ("chassis_height", "chassis_tilt", "V", "q")
+    # The wheels spin up first: 475 N m at a 5 cm wheel against 2.7 N m of
+    # traction takes a rim past 30 m/s within milliseconds.
+    assert failure.signal == "wheel_slip"
+    assert failure.time < 0.05
     assert f"t = {failure.time:.3f} s" in str(failure)
     result = failure.result
     assert result.status == "failed" and result.failure == str(failure)
@@ -187,3 +191,107 @@ def test_two_loops_compose_in_one_builder():
     second.set_initial_state(context)
     q1 = first.signals["q"].Eval(first.robot.ideal_plant.GetMyContextFromRoot(context))
     np.testing.assert_allclose(q1, scenario.initial.q)
+
+
+def block(n, **signals):
+    """A block of n samples of a robot on the reference at rest, with changes."""
+    values = {
+        "q": np.zeros((n, 3)),
+        "q_r": np.zeros((n, 3)),
+        "V": np.zeros((n, 2)),
+        "chassis_height": np.full((n, 1), 0.05),
+        "chassis_tilt": np.zeros((n, 1)),
+        "wheel_slip": np.zeros((n, 2)),
+        "wheel_torque_demand": np.zeros((n, 2)),
+        "e": np.zeros((n, 2)),
+    }
+    values.update(signals)
+    return values
+
+
+def monitor(torque_clip=1000.0, **limits):
+    return FailureMonitor(
+        None, block(1), FailureLimits(**limits), 0.05, torque_clip=torque_clip
+    )
+
+
+T10 = np.arange(10) * 1e-3
+
+
+@pytest.mark.parametrize(
+    "name, value, k, signal, words",
+    [
+        ("V", [[0.0, 0.0]] * 6 + [[math.nan, 0.0]] * 4, 6, "V", "V became non-finite"),
+        ("q", [[0.0, 0.0, 0.0]] * 3 + [[30.0, 0.0, 0.0]] * 7, 3, "q", "position error"),
+        ("V", [[0.0, 0.0]] * 8 + [[31.0, 0.0]] * 2, 8, "V", "speed |v| = 31.0 m/s"),
+        (
+            "wheel_slip",
+            [[0.0, 0.0]] * 5 + [[0.0, 31.0]] * 5,
+            5,
+            "wheel_slip",
+            "a wheel ran away: rim speed 31.0 m/s exceeded 30 m/s",
+        ),
+        (
+            "wheel_torque_demand",
+            [[0.0, 0.0]] * 2 + [[1e299, 0.0]] * 8,
+            2,
+            "wheel_torque_demand",
+            "demanded 1e+299 N m per wheel at t = 0.002 s, beyond the motors'",
+        ),
+        ("chassis_tilt", [[0.0]] * 9 + [[0.5]], 9, "chassis_tilt", "tipped over"),
+        ("chassis_height", [[0.05]] * 4 + [[0.09]] * 6, 4, "chassis_height", "left"),
+        ("e", [[0.0, 0.0]] * 7 + [[2e4, 0.0]] * 3, 7, "e", "wind-up"),
+    ],
+)
+def test_every_logged_sample_is_checked_and_the_failure_dated(
+    name, value, k, signal, words
+):
+    failure = monitor().first_violation(T10, block(10, **{name: np.array(value)}))
+    assert failure[0] == pytest.approx(T10[k]) and failure[1] == signal
+    assert words in failure[2]
+    assert f"t = {T10[k]:.3f} s" in failure[2]
+
+
+def test_the_earliest_violation_wins_and_a_clean_block_passes():
+    values = block(
+        10,
+        chassis_tilt=np.array([[0.0]] * 3 + [[0.5]] * 7),
+        V=np.array([[0.0, 0.0]] * 6 + [[40.0, 0.0]] * 4),
+    )
+    assert monitor().first_violation(T10, values)[1] == "chassis_tilt"
+    assert monitor().first_violation(T10, block(10)) is None
+    # The ideal plant has no clip: any demand passes.
+    demand = block(10, wheel_torque_demand=np.full((10, 2), 1e6))
+    assert monitor(torque_clip=None).first_violation(T10, demand) is None
+
+
+def test_a_run_that_grinds_stops_at_the_wall_time_limit():
+    scenario = apply_overrides(
+        load_scenario("paper"),
+        ["failure.wall_time_grace=1e-9", "failure.max_wall_time_rate=1e-9"],
+    )
+    result = simulate(scenario, "TSMC", duration=1.0, raise_on_failure=False)
+    assert (
+        result.status == "failed" and result.metadata["failure_signal"] == "wall_time"
+    )
+    assert "of wall time for" in result.failure
+    assert result.t[-1] < 0.01
+
+
+def test_a_blow_up_is_cut_at_its_first_sample():
+    scenario = apply_overrides(
+        load_scenario("field"), ["controllers.TSMC.rho=[1e300, 1e300]"]
+    )
+    result = simulate(scenario, "TSMC", raise_on_failure=False)
+    assert result.status == "failed"
+    assert result.failure_time == pytest.approx(0.001)
+    assert "beyond the motors' hardware clip of 1000 N m" in result.failure
+    assert result.t[-1] <= result.failure_time + 1e-12
+    # Nothing after the failure is kept: the plots and metrics see no blow-up.
+    assert np.all(np.abs(result.q[:, :2]) < 2.0)
+
+
+@pytest.mark.parametrize("duration", [-1.0, math.nan, math.inf, 1e-9])
+def test_bad_durations_are_errors_before_any_work(duration):
+    with pytest.raises(ConfigError, match="duration must"):
+        simulate(load_scenario("paper"), "TSMC", duration=duration)
