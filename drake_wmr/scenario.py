@@ -64,7 +64,7 @@ from drake_wmr.systems.validation import (
     require_vector,
     validate_tree,
 )
-from drake_wmr.yaml_strict import check_unique_keys
+from drake_wmr.yaml_strict import check_types, check_unique_keys, check_value_types
 
 SCENARIO_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "scenarios")
 BUILT_IN = ("paper", "field")
@@ -367,6 +367,7 @@ def load_scenario(source: str, overrides=()) -> Scenario:
         fail("scenario", source, f"be a readable text file ({error})")
     # pydrake's loader keeps the last of duplicate keys without a word.
     check_unique_keys(text, path)
+    check_types(text, path, Scenario)
     try:
         scenario = yaml_load_typed(
             schema=Scenario,
@@ -418,6 +419,7 @@ def apply_overrides(scenario: Scenario, overrides) -> Scenario:
             current = parent.get(key)
         else:
             current = getattr(parent, key)
+        check_value_types(text if text.strip() else "null", "--set", schema, path)
         holder = dataclasses.make_dataclass(
             "Override", [("value", schema, field(default=None))]
         )

@@ -1,5 +1,8 @@
 """Refuse YAML that pydrake would read differently from how it is written.
 
+:func:`check_types` names the field where a value has the wrong kind (a
+scalar for a list, ``true`` for a number), which pydrake's loader does not.
+
 ``yaml_load_typed`` keeps the last of two equal keys in a mapping without a
 word, so a scenario that sets ``rho`` twice runs with whichever came last.
 :func:`check_unique_keys` reads the text once more with PyYAML (which comes
@@ -8,6 +11,9 @@ with drake) and names the duplicate, its line and where it sits.
 
 from __future__ import annotations
 
+import dataclasses
+import types
+import typing
 from typing import Any
 
 import yaml
@@ -116,3 +122,130 @@ def _describe(error: yaml.YAMLError) -> str:
     mark = getattr(error, "problem_mark", None)
     text = " ".join(problem.split())
     return f"{text} at line {mark.line + 1}" if mark is not None else text
+
+
+def check_types(text: str, source: str, schema: type, name: str = "scenario") -> None:
+    """Raise ConfigError where ``text`` gives a value of the wrong kind for ``schema``.
+
+    pydrake's loader turns a scalar where a list is meant, or ``true`` where
+    a number is meant, into an error that names no field (or accepts it).
+    This walks the YAML nodes beside the schema's type hints (dataclasses,
+    Drake's config structs, ``Union`` chosen by tag, ``dict``, ``list``,
+    ``float``, ``int``, ``bool``, ``str``, optional values) and names the
+    dotted path, the value, the rule and the line. Keys the schema does not
+    know are left to the loader, which refuses them.
+
+    Args:
+        text: the YAML document.
+        source: how the message names the document.
+        schema: the dataclass the document describes (e.g. ``Scenario``).
+        name: the root's name in the dotted paths.
+    """
+    try:
+        root = yaml.compose(text, Loader=yaml.SafeLoader)
+    except yaml.YAMLError as error:
+        raise ConfigError(f"{source}: not valid YAML: {_describe(error)}") from None
+    if root is None:
+        raise ConfigError(
+            f"{source} must hold a mapping of {name} keys, got an empty document"
+        )
+    _check_node(root, schema, name, source)
+
+
+def _fields(cls) -> dict:
+    if dataclasses.is_dataclass(cls):
+        hints = typing.get_type_hints(cls)
+        return {f.name: hints[f.name] for f in dataclasses.fields(cls)}
+    fields = getattr(cls, "__fields__", None)
+    return {f.name: f.type for f in fields} if fields else {}
+
+
+def _check_node(node: Node, schema, path: str, source: str) -> None:
+    def wrong(rule: str) -> None:
+        value = node.value if isinstance(node, ScalarNode) else f"<{node.id}>"
+        field = path.rsplit(".", 1)[-1]
+        # A file names its line; a --set value is one line anyway.
+        where = (
+            source if source == "--set" else f"{source} line {node.start_mark.line + 1}"
+        )
+        raise ConfigError(f"{where}: {path} must {rule}, got {field}={value}")
+
+    origin, args = typing.get_origin(schema), typing.get_args(schema)
+    if origin in (typing.Union, types.UnionType):
+        options = [a for a in args if a is not type(None)]
+        if type(None) in args and _is_null(node):
+            return
+        tag = node.tag[1:] if node.tag.startswith("!") and len(node.tag) > 1 else None
+        if tag is not None:
+            chosen = [a for a in options if getattr(a, "__name__", "") == tag]
+            if not chosen:
+                return  # an unknown tag: the loader names it
+            _check_node(node, chosen[0], path, source)
+        elif len(options) == 1 or _fields(options[0]):
+            _check_node(node, options[0], path, source)
+        return
+    if origin is dict:
+        if not isinstance(node, MappingNode):
+            wrong("be a mapping of names to entries")
+        for key_node, value_node in node.value:
+            _check_node(value_node, args[1], f"{path}.{key_node.value}", source)
+        return
+    if origin is list:
+        if not isinstance(node, SequenceNode):
+            wrong("be a list")
+        for index, item in enumerate(node.value):
+            _check_node(item, args[0], f"{path}[{index}]", source)
+        return
+    fields = _fields(schema)
+    if fields:
+        if not isinstance(node, MappingNode):
+            wrong(f"be a mapping of the fields of {schema.__name__}")
+        for key_node, value_node in node.value:
+            key = key_node.value if isinstance(key_node, ScalarNode) else None
+            if key in fields:
+                _check_node(value_node, fields[key], f"{path}.{key}", source)
+        return
+    if schema in (float, int, bool, str):
+        if not isinstance(node, ScalarNode):
+            wrong(
+                f"be a single {'number' if schema in (float, int) else schema.__name__}"
+            )
+        kind = node.tag.rsplit(":", 1)[-1]
+        if kind == "str" and node.style is None and _is_number(node.value):
+            kind = "float"  # YAML 1.1 reads 1e-3 as text; Drake reads a number
+        if schema in (float, int) and kind not in ("int", "float"):
+            wrong("be a number")
+        if schema is int and kind != "int":
+            wrong("be a whole number")
+        if schema is bool and kind != "bool":
+            wrong("be true or false")
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
+def _is_null(node: Node) -> bool:
+    return isinstance(node, ScalarNode) and node.tag.endswith(":null")
+
+
+def check_value_types(text: str, source: str, schema, path: str) -> None:
+    """:func:`check_types` for one value (YAML ``text``) of type ``schema`` at ``path``.
+
+    Args:
+        text: the value as YAML (``[1, 1, 0.5]``, ``!IdealPlant {}``).
+        source: how the message names it (``--set``).
+        schema: the value's type.
+        path: its dotted path in the scenario.
+    """
+    try:
+        node = yaml.compose(f"value: {text}\n", Loader=yaml.SafeLoader)
+    except yaml.YAMLError as error:
+        raise ConfigError(
+            f"{source} {path}: not valid YAML: {_describe(error)}"
+        ) from None
+    _check_node(node.value[0][1], schema, path, source)
