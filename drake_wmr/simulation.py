@@ -191,7 +191,10 @@ class SignalLog:
     """All signals of a loop into one logger, through one Multiplexer.
 
     One VectorLogSink instead of one per signal: a single publish event per
-    sample, which costs much less per step than twenty.
+    sample, which costs much less per step than twenty. With :meth:`reserve`
+    the samples are moved, block by block (:meth:`drain`), out of Drake's
+    log into one array sized for the run, so a long run holds its log once,
+    not twice, and the result's signals are views of that array.
 
     Args:
         builder: the builder holding the ports.
@@ -210,35 +213,67 @@ class SignalLog:
         )
         self.logger.set_name("signal_log")
         bounds = np.cumsum([0, *sizes])
+        self.width = int(bounds[-1])
+        self.period = float(period)
         self.slices = {
             name: slice(int(bounds[i]), int(bounds[i + 1]))
             for i, name in enumerate(self.names)
         }
+        self._times = None
+        self._data = None
+        self._count = 0
 
-    def read_since(self, root_context, start: int) -> tuple[np.ndarray, dict]:
-        """(sample times, {name: array (n, size)}) of the samples from ``start`` on.
+    def reserve(self, duration: float) -> None:
+        """Make room for a run of ``duration`` seconds; :meth:`drain` fills it.
 
-        Reads a view of the logger's buffer: no copy of the whole log.
+        Args:
+            duration: the run length [s].
+        """
+        rows = int(math.floor(duration / self.period + 1e-9)) + 2
+        self._times = np.empty(rows)
+        self._data = np.empty((rows, self.width))
+        self._count = 0
+
+    def drain(self, root_context) -> tuple[np.ndarray, dict]:
+        """Move the samples logged since the last drain; return them as views.
+
+        Returns ``(times (n,), {name: (n, size)})`` of the moved block. Without
+        :meth:`reserve` nothing is moved: the block is everything logged.
 
         Args:
             root_context: the diagram's context.
-            start: index of the first sample to read.
         """
-        log = self.logger.FindLog(root_context)
-        times = log.sample_times()[start:]
-        data = log.data()[:, start:]
-        return times, {name: data[rows].T for name, rows in self.slices.items()}
+        log = self.logger.FindMutableLog(root_context)
+        times, data = log.sample_times(), log.data()
+        if self._data is None:
+            return times.copy(), {n: data[r].T.copy() for n, r in self.slices.items()}
+        n = len(times)
+        start, end = self._count, self._count + n
+        if end > len(self._times):  # more samples than the period promised
+            grow = max(end, 2 * len(self._times))
+            self._times = np.resize(self._times, grow)
+            self._data = np.resize(self._data, (grow, self.width))
+        self._times[start:end] = times
+        self._data[start:end] = data.T
+        log.Clear()
+        self._count = end
+        block = self._data[start:end]
+        return self._times[start:end], {
+            name: block[:, rows] for name, rows in self.slices.items()
+        }
 
     def read(self, root_context) -> tuple[np.ndarray, dict]:
-        """(sample times, {name: array (N, size)}) logged so far.
+        """(sample times, {name: array (N, size)}) of the whole run so far.
 
         Args:
             root_context: the diagram's context.
         """
-        log = self.logger.FindLog(root_context)
-        data = log.data()
-        return log.sample_times().copy(), {
-            name: data[rows].T.copy() for name, rows in self.slices.items()
+        if self._data is None:
+            return self.drain(root_context)
+        self.drain(root_context)
+        n = self._count
+        return self._times[:n], {
+            name: self._data[:n, rows] for name, rows in self.slices.items()
         }
 
 
@@ -267,7 +302,8 @@ class FailureMonitor:
         progress: called with the simulated time at every check (for a
             progress display), or None.
         log: the :class:`SignalLog` of these signals, to check every logged
-            sample; None to evaluate the ports at each check instead.
+            sample (each check drains the samples since the last one); None
+            to evaluate the ports at each check instead.
         half_axle: R [m], for the wheels' rim speed from V and the slip.
         torque_clip: the motors' hardware clip [N m] (the contact plant's
             effort limit), or None (the ideal plant has none).
@@ -305,7 +341,6 @@ class FailureMonitor:
         self.failure = None
         self.progress = progress
         self._next = 0
-        self._checked = 0  # logged samples already checked
         self._wall_start = time.perf_counter()
 
     def __call__(self, root_context) -> EventStatus:
@@ -341,8 +376,7 @@ class FailureMonitor:
             root_context: the simulated diagram's context.
         """
         if self.log is not None:
-            t, values = self.log.read_since(root_context, self._checked)
-            self._checked += len(t)
+            t, values = self.log.drain(root_context)
             if not len(t):
                 return None
         else:
@@ -495,6 +529,7 @@ def simulate(
         check_run_length("duration", duration, scenario)
         duration = float(duration)
     diagram, loop, log = build_tracking_diagram(scenario, controller, meshcat)
+    log.reserve(duration)
     context = diagram.CreateDefaultContext()
     diagram.SetRandomContext(context, RandomGenerator(scenario.random_seed))
     loop.set_initial_state(context)
