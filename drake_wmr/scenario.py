@@ -465,7 +465,12 @@ def _walk(scenario, path: str):
         node = node[part] if isinstance(node, dict) else getattr(node, part)
         schema = field_type
         if not (isinstance(node, dict) or _field_types(type(node))):
-            fail("--set", path, f"stop at a value ({here!r} has no fields)")
+            kind = type(node).__name__
+            fail(
+                "--set",
+                path,
+                f"stop at a value ({here!r} is a {kind}, which has no fields)",
+            )
     raise AssertionError("unreachable")
 
 

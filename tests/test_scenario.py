@@ -156,7 +156,7 @@ def test_overrides_set_dotted_paths_with_yaml_values():
         ("controllers.PID.rho=[1, 1]", "'controllers.PID' is not one"),
         ("duration", "have the form dotted.path=value"),
         ("plant.friction=-1", "scenario.plant.friction must be positive"),
-        ("duration.x=1", "has no fields"),
+        ("duration.x=1", "is a float, which has no fields"),
     ],
 )
 def test_bad_overrides_name_the_path(override, words):
