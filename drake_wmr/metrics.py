@@ -425,6 +425,12 @@ def high_frequency_power_share(
     the cut-off only for components close to it. nan if the window has fewer
     than two samples or the signal is constant there (no power).
 
+    A window of more than :data:`FFT_EXACT_LENGTH` samples is shortened at
+    its start to the nearest length with no prime factor above 7 (0.6 % shorter
+    for the 598 941 samples of a 600 s run): an FFT of a length with a large
+    prime factor needs many times the signal's memory (measured: 118 MB for
+    that run). The columns are transformed one at a time.
+
     Args:
         t: time base (N,), s.
         u: signal (N,) or (N, k).
@@ -450,20 +456,41 @@ def high_frequency_power_share(
             "high_frequency_power_share (t >= t0), got sample intervals from "
             f"{dt.min():.9g} s to {dt.max():.9g} s"
         )
-    spectrum = np.fft.rfft(uw - uw.mean(axis=0), axis=0)
-    weight = np.full(spectrum.shape[0], 2.0)
+    if n > FFT_EXACT_LENGTH:
+        keep = _smooth_length(n)
+        tw, uw, n = tw[n - keep :], uw[n - keep :], keep
+    weight = np.full(n // 2 + 1, 2.0)
     weight[0] = 1.0
     if n % 2 == 0:
         weight[-1] = 1.0
-    power = weight[:, None] * np.abs(spectrum) ** 2
     above = np.fft.rfftfreq(n, d=float(dt.mean())) > cutoff_hz
-    total = power.sum(axis=0)
-    constant = np.ptp(uw, axis=0) == 0.0
-    shares = [
-        math.nan if constant[j] else float(power[above, j].sum() / total[j])
-        for j in range(u.shape[1])
-    ]
+    shares = []
+    for j in range(u.shape[1]):
+        column = uw[:, j]
+        if np.ptp(column) == 0.0:
+            shares.append(math.nan)
+            continue
+        power = weight * np.abs(np.fft.rfft(column - column.mean())) ** 2
+        shares.append(float(power[above].sum() / power.sum()))
     return _per_column(shares, one_d)
+
+
+#: Windows up to this many samples are transformed as they are (every run of
+#: the built-in study); longer ones are shortened to a 7-smooth length.
+FFT_EXACT_LENGTH = 65_536
+
+
+def _smooth_length(n: int) -> int:
+    """The largest m <= n whose prime factors are all 2, 3, 5 or 7."""
+    lengths = [1]
+    for prime in (2, 3, 5, 7):
+        grown = []
+        for m in lengths:
+            while m <= n:
+                grown.append(m)
+                m *= prime
+        lengths = grown
+    return max(lengths)
 
 
 def finite_time_check(

@@ -54,6 +54,7 @@ written atomically (temporary file beside it, then renamed) with
 
 from __future__ import annotations
 
+import gc
 import math
 import os
 import textwrap
@@ -245,7 +246,12 @@ def save_figure(figure: Figure, path: str) -> str:
     def write(handle):
         figure.savefig(handle, format="png", dpi=DPI)
 
-    return atomic_write(path, write, binary=True)
+    written = atomic_write(path, write, binary=True)
+    # Figures hold their lines' data in reference cycles: let the next one
+    # reuse the memory instead of piling up until a garbage collection.
+    figure.clear()
+    gc.collect()
+    return written
 
 
 # --- one run, prepared for plotting ------------------------------------------
@@ -326,7 +332,7 @@ class _Run:
         kwargs = {"color": self.color, "linestyle": self.linestyle, "lw": 1.4}
         kwargs.update(style)
         text = self.label if label is True else (label or None)
-        axes.plot(x, y, label=text, **kwargs)
+        axes.plot(*envelope(x, y), label=text, **kwargs)
         if self.failed:
             end = (x[-1], y[-1]) if len(x) else None
             self.mark_failure(axes, end, x[-1] if len(x) else 0.0, label=label)
@@ -440,6 +446,58 @@ def _reference_run(runs: list[_Run]) -> _Run:
     return max(runs, key=lambda run: run.valid("q_r"))
 
 
+#: Most points a full-length line is drawn with. A 600 s run logged at 1 kHz
+#: has 600 001 samples; drawing them all costs hundreds of MB in matplotlib
+#: and shows nothing more than its envelope at a figure's resolution.
+MAX_LINE_POINTS = 20_000
+
+
+def envelope(x, y, max_points: int = MAX_LINE_POINTS):
+    """(x, y) thinned to at most ``max_points`` samples keeping the envelope.
+
+    Consecutive samples are grouped in buckets; each bucket keeps its lowest
+    and its highest sample, in time order, so a chattering signal still
+    draws as the band it is. Series of at most ``max_points`` are returned
+    as they are.
+
+    Args:
+        x: sample times (n,).
+        y: values (n,).
+        max_points: the most samples to keep (an even number >= 2).
+    """
+    x, y = np.asarray(x), np.asarray(y)
+    n = len(x)
+    if n <= max_points:
+        return x, y
+    buckets = max_points // 2
+    edges = np.linspace(0, n, buckets + 1).astype(int)
+    keep = []
+    for start, stop in zip(edges[:-1], edges[1:], strict=True):
+        if stop <= start:
+            continue
+        chunk = y[start:stop]
+        low, high = start + int(np.argmin(chunk)), start + int(np.argmax(chunk))
+        keep.extend(sorted({low, high}))
+    keep = np.array(keep)
+    return x[keep], y[keep]
+
+
+def thinned(path, max_points: int = MAX_LINE_POINTS):
+    """Every k-th row of ``path`` (and the last), at most ``max_points`` rows.
+
+    For x-y paths, where an envelope in time would cut corners.
+
+    Args:
+        path: (n, >=2) array of points.
+        max_points: the most rows to keep.
+    """
+    n = len(path)
+    if n <= max_points:
+        return path
+    rows = np.unique(np.r_[np.arange(0, n, int(np.ceil(n / max_points))), n - 1])
+    return path[rows]
+
+
 # --- figures -----------------------------------------------------------------
 
 
@@ -481,7 +539,8 @@ def _draw_xy(axes, runs: list[_Run]):
     ref = _reference_run(runs)
     n = ref.valid("q_r")
     q_r = ref.signal("q_r")[:n]
-    axes.plot(q_r[:, 0], q_r[:, 1], label="reference", **REFERENCE_STYLE)
+    path = thinned(q_r)
+    axes.plot(path[:, 0], path[:, 1], label="reference", **REFERENCE_STYLE)
     if n:
         axes.plot(
             q_r[0, 0],
@@ -496,9 +555,10 @@ def _draw_xy(axes, runs: list[_Run]):
         n = run.valid("q")
         q = run.signal("q")[:n]
         t = run.result.t
+        path = thinned(q)
         axes.plot(
-            q[:, 0],
-            q[:, 1],
+            path[:, 0],
+            path[:, 1],
             color=run.color,
             linestyle=run.linestyle,
             lw=1.4,
@@ -541,7 +601,7 @@ def _coordinate_figure(runs: list[_Run], column: int) -> Figure:
     axes = figure.add_subplot()
     ref = _reference_run(runs)
     t, value = ref.series("q_r", column)
-    axes.plot(t, value, label=f"reference {c}_r", **REFERENCE_STYLE)
+    axes.plot(*envelope(t, value), label=f"reference {c}_r", **REFERENCE_STYLE)
     for run in runs:
         run.line(axes, *run.series("q", column))
     _finish(axes, "t [s]", f"{c} [m]")
@@ -665,7 +725,9 @@ def _draw_torque(axes, runs: list[_Run], wheel: int, *, with_demand: bool):
         label = f"{run.name} demanded"
         if off_scale:
             label += f" (peak {float(np.abs(demand).max()):.3g} N·m, off scale)"
-        axes.plot(t, demand, color=run.color, lw=0.8, alpha=0.35, label=label)
+        axes.plot(
+            *envelope(t, demand), color=run.color, lw=0.8, alpha=0.35, label=label
+        )
     if off_scale:
         low, high = applied_range
         margin = 0.15 * (high - low) or 1.0
@@ -712,8 +774,7 @@ def _bel_figure(runs: list[_Run]) -> Figure | None:
             t = run.result.t[:n]
             ec, mo = run.signal("ec")[:n, column], run.signal("mo")[:n, column]
             axes.plot(
-                t,
-                ec,
+                *envelope(t, ec),
                 color=run.color,
                 lw=0.8,
                 alpha=0.4,

@@ -21,10 +21,10 @@ import time
 
 import numpy as np
 from pydrake.common import RandomGenerator
+from pydrake.geometry import MeshcatVisualizer
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import DiagramBuilder, EventStatus
 from pydrake.systems.primitives import LogVectorOutput, Multiplexer
-from pydrake.visualization import ApplyVisualizationConfig, VisualizationConfig
 
 from drake_wmr.controllers import ControllerEntry, controller_styles
 from drake_wmr.results import SIGNALS, SimulationResult
@@ -173,15 +173,9 @@ def build_tracking_diagram(scenario: Scenario, controller: str, meshcat=None):
     log = SignalLog(builder, loop.signals, scenario.log_period)
     scene_graph = getattr(loop.robot, "scene_graph", None)
     if meshcat is not None and scene_graph is not None:
-        # The robot's plant is named after it, so name it here (Drake's
-        # default lookup wants a system called "plant").
-        ApplyVisualizationConfig(
-            VisualizationConfig(publish_contacts=False, enable_alpha_sliders=False),
-            builder,
-            plant=loop.robot.plant,
-            scene_graph=scene_graph,
-            meshcat=meshcat,
-        )
+        # The scene graph of the robot's own plant (pydrake.visualization's
+        # helpers look for a system called "plant", and cost ~40 MB to import).
+        MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat)
     diagram = builder.Build()
     diagram.set_name(f"{scenario.name}_{scenario.plant_name}_{loop.name}")
     return diagram, loop, log
@@ -231,7 +225,11 @@ class SignalLog:
         """
         rows = int(math.floor(duration / self.period + 1e-9)) + 2
         self._times = np.empty(rows)
-        self._data = np.empty((rows, self.width))
+        # One contiguous array per signal: saving or plotting a signal then
+        # needs no copy of it.
+        self._data = {
+            name: np.empty((rows, s.stop - s.start)) for name, s in self.slices.items()
+        }
         self._count = 0
 
     def drain(self, root_context) -> tuple[np.ndarray, dict]:
@@ -252,14 +250,17 @@ class SignalLog:
         if end > len(self._times):  # more samples than the period promised
             grow = max(end, 2 * len(self._times))
             self._times = np.resize(self._times, grow)
-            self._data = np.resize(self._data, (grow, self.width))
+            self._data = {
+                name: np.resize(value, (grow, value.shape[1]))
+                for name, value in self._data.items()
+            }
         self._times[start:end] = times
-        self._data[start:end] = data.T
+        for name, rows in self.slices.items():
+            self._data[name][start:end] = data[rows].T
         log.Clear()
         self._count = end
-        block = self._data[start:end]
         return self._times[start:end], {
-            name: block[:, rows] for name, rows in self.slices.items()
+            name: value[start:end] for name, value in self._data.items()
         }
 
     def read(self, root_context) -> tuple[np.ndarray, dict]:
@@ -272,9 +273,7 @@ class SignalLog:
             return self.drain(root_context)
         self.drain(root_context)
         n = self._count
-        return self._times[:n], {
-            name: self._data[:n, rows] for name, rows in self.slices.items()
-        }
+        return self._times[:n], {name: value[:n] for name, value in self._data.items()}
 
 
 class FailureMonitor:
@@ -576,7 +575,9 @@ def _collect(scenario, loop, log, context, failure):
     n = len(t)
     signals = {}
     for name, (width, _, _) in SIGNALS.items():
-        data = logs[name] if name in logs else np.zeros((n, width))
+        # A signal this controller does not have reads as zeros, held as one
+        # broadcast zero (no memory), not an array the length of the run.
+        data = logs[name] if name in logs else np.broadcast_to(0.0, (n, width))
         signals[name] = data[:, 0] if width == 1 else data
     # Never keep a non-finite sample; never keep samples past the failure.
     finite = np.ones(n, dtype=bool)
