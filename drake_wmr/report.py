@@ -187,7 +187,7 @@ def status_story(run: RunSummary) -> str:
 def _status_cell(run: RunSummary) -> str:
     """ "ok", "not_converged" or "failed <t> s"."""
     if run.status == "failed" and run.failure_time is not None:
-        return f"failed {run.failure_time:.2f} s"
+        return f"failed {run.failure_time:.3f} s"
     return run.status
 
 
