@@ -369,5 +369,21 @@ def _cmd_bench(args) -> int:
     return 0
 
 
+def run() -> None:
+    """The console entry point: :func:`main`, then exit with its status.
+
+    After an interrupt the study has written what finished and its workers
+    are killed; the process then leaves at once (``os._exit``), because the
+    interpreter's exit handlers would join the process pool's threads, which
+    can wait on workers that no longer exist.
+    """
+    code = main()
+    if code == 130:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(130)
+    raise SystemExit(code)
+
+
 if __name__ == "__main__":
-    raise SystemExit(main())
+    run()

@@ -225,6 +225,7 @@ def _run_study(loaded, plants, out, replay, ablation, jobs, progress, bar):
         for scenario, plant in groups
     ]
     done: dict[int, SimulationResult] = {}
+    summaries: dict[int, RunSummary] = {}
     outputs: dict[int, dict] = {}
     counts = dict.fromkeys(STATUSES, 0)
     total = len(tasks) + len(groups)
@@ -250,6 +251,10 @@ def _run_study(loaded, plants, out, replay, ablation, jobs, progress, bar):
             renders = {}
             remaining = [set(indices) for indices in members]
             for index, result in _completed(pool, tasks, meter if bar else None):
+                # Save it and measure it now, before any figure is drawn:
+                # the two never need their working memory at the same time.
+                # (A run counts as done once it is saved.)
+                summaries[index] = _summary_of(tasks[index], result, out)
                 done[index] = result
                 counts[result.status] += 1
                 meter.set_postfix(counts, refresh=False)
@@ -276,19 +281,14 @@ def _run_study(loaded, plants, out, replay, ablation, jobs, progress, bar):
     for g, ((scenario, plant), indices) in enumerate(zip(groups, members, strict=True)):
         folder = os.path.join(out, scenario.name, plant)
         files = outputs.get(g, {"figures": {}})
-        entries = scenario.all_controllers()
         group_runs = []
         finished = [i for i in indices if i in done]
         if not finished:
             continue
         os.makedirs(folder, exist_ok=True)
         for index in finished:
-            result, variant = done[index], tasks[index][2]
-            where = os.path.join(folder, "ablation") if variant else folder
-            summary = _summarize(
-                result, where, entries[result.controller], variant, scenario
-            )
-            (ablations if variant else group_runs).append(summary)
+            variant = tasks[index][2]
+            (ablations if variant else group_runs).append(summaries[index])
         for run in group_runs:
             run.files["figures"] = files["figures"]
             if replay and run.controller in files.get("replays", {}):
@@ -360,6 +360,15 @@ def _stop_pool(pool) -> None:
             process.kill()
     for process in processes:
         process.join(timeout=5)
+
+
+def _summary_of(task, result: SimulationResult, out: str) -> RunSummary:
+    """Save ``result`` where its group's files go; return its RunSummary."""
+    scenario, name, variant = task
+    folder = os.path.join(out, scenario.name, scenario.plant_name)
+    where = os.path.join(folder, "ablation") if variant else folder
+    entry = scenario.all_controllers()[result.controller]
+    return _summarize(result, where, entry, variant, scenario)
 
 
 def _completed(pool, tasks, meter):
