@@ -35,6 +35,7 @@ import threading
 import time
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -268,7 +269,7 @@ def _run_study(loaded, plants, out, replay, ablation, jobs, progress, bar):
                         )
             meter.set_description("figures and replays")
             for g, render in renders.items():
-                outputs[g] = render.result() if pool is not None else render
+                outputs[g] = _rendered(render)
                 meter.update(1)
         except KeyboardInterrupt:
             # Ctrl-C or SIGTERM: stop at once, keep what is finished.
@@ -410,7 +411,21 @@ def _start_render(pool, group, indices, tasks, done, out, replay):
     job = (results, folder, title, replay)
     if pool is None:
         return _render_group(job)
-    return pool.submit(_render_group, job)
+    try:
+        return pool.submit(_render_group, job), job
+    except BrokenProcessPool:  # a worker died: draw here instead
+        return _render_group(job)
+
+
+def _rendered(render) -> dict:
+    """The files of a render (:func:`_start_render`); drawn here if its worker died."""
+    if isinstance(render, dict):
+        return render
+    future, job = render
+    try:
+        return future.result()
+    except BrokenProcessPool:
+        return _render_group(job)
 
 
 def _write_provenance(out, loaded, plants, command) -> None:

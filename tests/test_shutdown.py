@@ -106,3 +106,14 @@ def test_sigkill_takes_the_workers_and_the_next_study_cleans_up(tmp_path):
     assert again.returncode == 0, again.stderr
     assert leftovers(tmp_path) == []
     assert (out / "metrics.json").is_file()
+
+
+def test_a_killed_worker_fails_its_runs_and_the_study_finishes(tmp_path):
+    out = tmp_path / "study"
+    process, workers = start_study(tmp_path, out)
+    os.kill(workers[0], signal.SIGKILL)
+    stdout, err = process.communicate(timeout=HANG_GUARD)
+    assert process.returncode == 0, err
+    assert "the run raised BrokenProcessPool" in stdout
+    assert wait_gone(workers) == []
+    assert (out / "report.md").is_file() and leftovers(tmp_path) == []
