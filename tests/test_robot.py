@@ -8,6 +8,7 @@ from pydrake.multibody.plant import AddMultibodyPlant
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
+from robot_facts import I_BAR, M_BAR, G, M, R, r
 
 from drake_wmr.robot import (
     ContactRobot,
@@ -22,14 +23,6 @@ from drake_wmr.wmr_plant import (
     add_wmr_plant,
     default_multibody_config,
 )
-
-# The paper's robot (section 5) and the wheels of the URDF (0.5 kg solid
-# cylinders of radius r): the closed form the plant must reproduce.
-M, I, R, r = 10.0, 5.0, 0.25, 0.05
-I_WHEEL = 0.5 * 0.5 * r**2
-M_BAR = M + 2 * I_WHEEL / r**2  # 10.5 kg
-I_BAR = I + 2 * I_WHEEL * R**2 / r**2  # 5.03125 kg m²
-G = 9.81  # Drake's default gravity [m/s²]
 
 
 def test_traction_limit_by_hand():
