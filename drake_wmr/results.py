@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
-from drake_wmr.controllers import controller_styles
+from drake_wmr.controllers import controller_metadata
 from drake_wmr.scenario import default_controllers
 
 #: Logged signals: name -> (width, unit, meaning). Order is the CSV's.
@@ -329,11 +329,7 @@ def make_synthetic_result(
     metadata = {}
     entries = default_controllers()
     if controller in entries:
-        entry_type = type(entries[controller])
-        metadata["controller_type"] = entry_type.__name__
-        metadata["paper_role"] = entry_type.paper_role
-        metadata["learner"] = entry_type.learner
-        metadata["color"] = controller_styles(entries)[controller].color
+        metadata.update(controller_metadata(entries, controller))
     return SimulationResult(scenario, plant, controller, t, signals, metadata=metadata)
 
 

@@ -26,7 +26,7 @@ from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import DiagramBuilder, EventStatus
 from pydrake.systems.primitives import LogVectorOutput, Multiplexer
 
-from drake_wmr.controllers import ControllerEntry, controller_styles
+from drake_wmr.controllers import ControllerEntry, controller_metadata
 from drake_wmr.results import SIGNALS, SimulationResult
 from drake_wmr.robot import Robot, add_robot, read_nominal_model
 from drake_wmr.scenario import FailureLimits, Scenario, check_run_length, validated
@@ -403,13 +403,14 @@ class FailureMonitor:
             if len(hits):
                 found.append((int(hits[0]), name, message))
 
-        for name, value in values.items():
+        rows = {name: np.all(np.isfinite(v), axis=1) for name, v in values.items()}
+        for name, ok in rows.items():
             first(
-                ~np.all(np.isfinite(value), axis=1),
+                ~ok,
                 name,
                 lambda k, n=name: f"{n} became non-finite at t = {t[k]:.3f} s",
             )
-        finite = np.all([np.all(np.isfinite(v), axis=1) for v in values.values()], 0)
+        finite = np.logical_and.reduce(list(rows.values()))
         with np.errstate(invalid="ignore", over="ignore"):
             q, q_r, V = values["q"], values["q_r"], values["V"]
             error = np.hypot(q_r[:, 0] - q[:, 0], q_r[:, 1] - q[:, 1])
@@ -589,14 +590,10 @@ def _collect(scenario, loop, log, context, failure):
     t = t[:keep]
     signals = {name: value[:keep] for name, value in signals.items()}
     limit = scenario.torque_limit
-    style = controller_styles(scenario.all_controllers())[loop.name]
     metadata = {
         "duration_requested_s": scenario.duration,
-        "controller_type": type(loop.entry).__name__,
-        "paper_role": type(loop.entry).paper_role,
-        "learner": type(loop.entry).learner,
+        **controller_metadata(scenario.all_controllers(), loop.name),
         "measures_slip": loop.robot.measures_slip,
-        "color": style.color,
         "random_seed": scenario.random_seed,
         "torque_limit": limit.limit,
         "saturation_mode": limit.mode,

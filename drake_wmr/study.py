@@ -43,7 +43,7 @@ from pydrake.geometry import Meshcat, MeshcatParams
 from tqdm import tqdm
 
 from drake_wmr.claims import judge_claims
-from drake_wmr.controllers import controller_styles
+from drake_wmr.controllers import controller_metadata
 from drake_wmr.metrics import compute_metrics, peak_abs
 from drake_wmr.plots import plot_overview, plot_study
 from drake_wmr.replay import write_replay
@@ -628,14 +628,8 @@ def _failed_result(task, error) -> SimulationResult:
         failure_time=0.0,
         reason=message,
     )
-    name, entry = controller_entry(scenario, controller)
-    style = controller_styles(scenario.all_controllers())[name]
-    result.metadata.update(
-        controller_type=type(entry).__name__,
-        paper_role=type(entry).paper_role,
-        learner=type(entry).learner,
-        color=style.color,
-    )
+    name, _ = controller_entry(scenario, controller)
+    result.metadata.update(controller_metadata(scenario.all_controllers(), name))
     return result
 
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from drake_wmr.controllers.nonsingular_tsmc import NonsingularTsmc
-from drake_wmr.scenario import apply_overrides, load_scenario
+from drake_wmr.scenario import apply_overrides, dump_scenario, load_scenario
 from drake_wmr.simulation import simulate
 from drake_wmr.systems.validation import ConfigError
 
@@ -40,3 +40,17 @@ def test_converges_on_the_ideal_plant_like_tsmc():
         outside = np.nonzero(err >= 0.01)[0]
         settle[name] = run.t[outside[-1] + 1]
     assert settle["NTSMC"] == pytest.approx(settle["TSMC"], rel=0.25)
+
+
+def test_the_resolved_scenario_keeps_its_type(tmp_path):
+    # A dump must tag it !NonsingularTsmc, not the !Tsmc it resembles, or
+    # `drake-wmr show` would not reproduce the scenario.
+    scenario = apply_overrides(
+        load_scenario("field"), ["controllers.NTSMC=!NonsingularTsmc {rho: [6, 6]}"]
+    )
+    text = dump_scenario(scenario)
+    assert "NTSMC: !NonsingularTsmc" in text
+    path = tmp_path / "again.yaml"
+    path.write_text(text)
+    again = load_scenario(str(path)).controllers["NTSMC"]
+    assert type(again) is NonsingularTsmc and again == scenario.controllers["NTSMC"]

@@ -35,6 +35,7 @@ __all__ = [
     "ControllerEntry",
     "ControllerStyle",
     "EXTRA_COLORS",
+    "controller_metadata",
     "controller_styles",
     "controller_types",
 ]
@@ -132,3 +133,23 @@ def controller_styles(entries: dict) -> dict[str, ControllerStyle]:
         used.add(color)
         styles[name] = ControllerStyle(name, color)
     return styles
+
+
+def controller_metadata(entries: dict, name: str) -> dict:
+    """What a result records of the entry ``name`` of ``entries``.
+
+    ``controller_type`` (the type's name), ``paper_role``, ``learner`` and
+    ``color`` (from :func:`controller_styles`): what the table, the figures,
+    the replays and the claims read off a result.
+
+    Args:
+        entries: the named entries of a scenario (controllers and ablation).
+        name: one of their names.
+    """
+    kind = type(entries[name])
+    return {
+        "controller_type": kind.__name__,
+        "paper_role": kind.paper_role,
+        "learner": kind.learner,
+        "color": controller_styles(entries)[name].color,
+    }
