@@ -16,8 +16,10 @@ per 1 ms sample of:
 - ``fused`` and ``modular``: :func:`~drake_wmr.simulation.simulate` with each
   structure, logging and failure checks on (what a user runs); the time is
   the simulation's own (``metadata["wall_time_s"]``), without building.
-  ``fused`` runs the compiled step; ``fused_python`` the same loop with its
-  pure-Python step (``DRAKE_WMR_FUSED_STEP=python``).
+  ``fused`` runs the kernels as installed (compiled where built);
+  ``fused_python`` the same loop with the interpreted kernels, in a fresh
+  process (``DRAKE_WMR_FUSED_STEP=python`` is read once, when the kernels are
+  first imported), timed the same way.
 
 Repetitions are interleaved (plant, fused, modular, plant, ...) so a change
 of the machine's load hits every path alike; the table gives the minimum and
@@ -34,6 +36,9 @@ from __future__ import annotations
 
 import os
 import statistics
+import subprocess
+import sys
+import tempfile
 import time
 
 import numpy as np
@@ -44,7 +49,7 @@ from pydrake.systems.primitives import TrajectorySource, ZeroOrderHold
 from pydrake.trajectories import PiecewisePolynomial
 
 from drake_wmr.robot import add_robot, ideal_plant_parameters
-from drake_wmr.scenario import load_scenario
+from drake_wmr.scenario import dump_scenario, load_scenario
 from drake_wmr.simulation import simulate
 from drake_wmr.systems.ideal_plant import ideal_dynamics, rk3_step
 
@@ -186,25 +191,47 @@ def loop_time(scenario, controller: str, duration: float, structure: str) -> flo
         duration: simulated time [s].
         structure: "fused", "fused_python" (its Python step) or "modular".
     """
-    python = structure == "fused_python"
-    saved = os.environ.get("DRAKE_WMR_FUSED_STEP")
-    if python:
-        os.environ["DRAKE_WMR_FUSED_STEP"] = "python"
-    try:
-        result = simulate(
-            scenario,
-            controller,
-            duration=duration,
-            raise_on_failure=False,
-            structure="fused" if python else structure,
-        )
-    finally:
-        if python:
-            if saved is None:
-                del os.environ["DRAKE_WMR_FUSED_STEP"]
-            else:
-                os.environ["DRAKE_WMR_FUSED_STEP"] = saved
+    if structure == "fused_python":
+        return _interpreted_loop_time(scenario, controller, duration)
+    result = simulate(
+        scenario, controller, duration=duration, raise_on_failure=False,
+        structure=structure,
+    )  # fmt: skip
     return float(result.metadata["wall_time_s"])
+
+
+#: Times one fused run in a process that loads the interpreted kernels.
+_INTERPRETED = """
+import sys
+from drake_wmr.scenario import load_scenario
+from drake_wmr.simulation import simulate
+
+scenario = load_scenario(sys.argv[3])
+result = simulate(scenario, sys.argv[1], duration=float(sys.argv[2]),
+                  raise_on_failure=False, structure="fused")
+assert result.metadata["fused_step"] == "python", result.metadata
+print(result.metadata["wall_time_s"])
+"""
+
+
+def _interpreted_loop_time(scenario, controller: str, duration: float) -> float:
+    """:func:`loop_time` of the fused loop with the interpreted kernels."""
+    with tempfile.TemporaryDirectory(prefix="drake_wmr_bench_") as directory:
+        path = os.path.join(directory, "scenario.yaml")
+        with open(path, "w", encoding="utf-8") as file:
+            file.write(dump_scenario(scenario))
+        done = subprocess.run(
+            [sys.executable, "-c", _INTERPRETED, controller, repr(duration), path],
+            env={**os.environ, "DRAKE_WMR_FUSED_STEP": "python"},
+            capture_output=True,
+            text=True,
+            check=False,
+        )
+    if done.returncode != 0:
+        raise RuntimeError(
+            f"the interpreted run of {controller} failed: {done.stderr[-2000:]}"
+        )
+    return float(done.stdout.split()[-1])
 
 
 def measure(scenario, controller: str, duration: float, repetitions: int) -> dict:

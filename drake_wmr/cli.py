@@ -235,10 +235,17 @@ def build_parser() -> argparse.ArgumentParser:
         "bench",
         help="measure the closed loops against the plant alone",
         description="µs per sample of the plant alone (replaying the loop's own "
-        "torques), the fused and the modular closed loop, for each controller of "
-        "the field scenario on the contact and the ideal plant, with interleaved "
+        "torques), the fused loop (compiled kernels, and interpreted in a fresh "
+        "process) and the modular closed loop, for every controller entry of the "
+        "scenario on the contact and the ideal plant, with interleaved "
         "repetitions (min and median) in one run on this machine.",
         formatter_class=formatter,
+    )
+    bench.add_argument(
+        "--scenario",
+        default="field",
+        help="a built-in scenario (paper, field, learning, field_sensed) or a "
+        "scenario YAML file",
     )
     bench.add_argument(
         "--duration", type=_positive_float, default=5.0, help="simulated seconds"
@@ -481,6 +488,7 @@ def _cmd_bench(args) -> int:
     else:
         run_bench(
             duration=args.duration,
+            scenario=args.scenario,
             repetitions=args.repetitions,
             plants=("contact", "ideal") if args.plant == "both" else (args.plant,),
             out=lambda line: print(line, flush=True),

@@ -164,7 +164,7 @@ def add_fused_loop(
             disturbance.force,
             drag,
             control_period=h,
-            measure=_measure(scenario),
+            noise=_noise(scenario),
             delay=scenario.sensor_delay,
             encoder=scenario.odometry(),
         ),
@@ -202,14 +202,13 @@ def add_fused_loop(
     return FusedLoop(robot, step, hold, scenario, signals, entry_name, entry)
 
 
-def _measure(scenario):
-    """The controllers' measurement of q and V (None: the true state)."""
+def _noise(scenario):
+    """The noise of the controllers' q and V (None: the true state)."""
     if not scenario.sensor_noise.active():
         return None
-    table = NoiseTable(
+    return NoiseTable(
         scenario.sensor_noise, scenario.random_seed, scenario.control_period
     )
-    return table.measure
 
 
 def build_fused_diagram(scenario: Scenario, controller: str, meshcat=None):

@@ -37,6 +37,16 @@ def write_report(runs, verdicts, scenarios, out, wall, ablations=(), note=None) 
     ]
     if note:
         lines += [f"**{note}**", ""]
+    loops = {}
+    for r in [*runs, *ablations]:
+        name = f"{r.structure}, {r.step} kernels" if r.step else r.structure
+        loops[name or "unknown"] = loops.get(name or "unknown", 0) + 1
+    lines += [
+        "Loops that ran: "
+        + "; ".join(f"{n} runs {name}" for name, n in loops.items())
+        + ".",
+        "",
+    ]
     descriptions = {s.name: s.description for s in scenarios}
     groups = list(dict.fromkeys((r.scenario, r.plant) for r in runs))
     for scenario, plant in groups:

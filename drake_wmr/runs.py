@@ -38,6 +38,10 @@ class RunSummary:
     paper_role: str | None = None
     # The status's reason, one plain sentence (drake_wmr.status).
     reason: str = ""
+    # "fused" or "modular": which loop ran.
+    structure: str = ""
+    # The fused loop's kernels: "compiled" or "python" ("" for modular).
+    step: str = ""
 
 
 def run_metrics(result, entry, criteria: TrackingCriteria) -> dict:

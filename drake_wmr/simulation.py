@@ -17,6 +17,7 @@ the signal, with the result up to that point (``error.result``).
 
 import dataclasses
 import math
+import sys
 import time
 
 import numpy as np
@@ -497,8 +498,9 @@ def simulate(
             :func:`build_tracking_diagram`; the continuous ideal plant), or
             None (default): fused if the entry's system has a ``kernel()``,
             else modular. The result's ``metadata["structure"]`` says which
-            (and ``metadata["fused_step"]`` whether the fused step ran
-            compiled or in Python, see :mod:`drake_wmr.systems.fused_loop`).
+            (and ``metadata["fused_step"]`` whether the fused loop's kernels
+            ran compiled or interpreted, ``metadata["fused_step_reason"]``
+            why interpreted; see :mod:`drake_wmr.systems.kernels`).
 
     A :class:`FailureMonitor` checks the limits every
     ``scenario.failure.check_period``; the result holds the samples up to the
@@ -556,6 +558,8 @@ def simulate(
     result.metadata["structure"] = structure
     if structure == "fused":
         result.metadata["fused_step"] = loop.step.implementation
+        result.metadata["fused_step_reason"] = loop.step.implementation_reason
+        _say_why_interpreted(loop.step.implementation_reason)
     result.metadata["real_time_factor"] = (
         float(result.t[-1]) / wall if len(result.t) and wall > 0 else math.nan
     )
@@ -565,6 +569,16 @@ def simulate(
 
 
 STRUCTURES = ("fused", "modular")
+
+#: Why the interpreted kernels ran, each said once per process.
+_SAID: set[str] = set()
+
+
+def _say_why_interpreted(reason: str) -> None:
+    """One line on stderr the first time a run falls back to interpreted kernels."""
+    if reason and reason not in _SAID:
+        _SAID.add(reason)
+        print(f"drake-wmr: the fused loop runs interpreted: {reason}", file=sys.stderr)
 
 
 def _structure(scenario, controller, structure):

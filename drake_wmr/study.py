@@ -540,6 +540,8 @@ def _run_record(run: RunSummary) -> dict:
         "failure": run.failure,
         "failure_time_s": run.failure_time,
         "wall_time_s": run.wall_time_s,
+        "structure": run.structure,
+        "step": run.step,
         "metrics": run.metrics,
     }
 
@@ -566,6 +568,8 @@ def _summarize(result: SimulationResult, folder: str, entry, variant: bool, scen
         description=entry.description,
         paper_role=result.metadata.get("paper_role"),
         reason=result.reason,
+        structure=result.metadata.get("structure", ""),
+        step=result.metadata.get("fused_step", ""),
     )
 
 
@@ -609,8 +613,15 @@ def _progress_line(result: SimulationResult, variant: bool, index: int, total: i
     rtf = result.metadata.get("real_time_factor", math.nan)
     return (
         f"[{index}/{total}] {label}: {end:.2f} s simulated, "
-        f"{rtf:.1f}x real time, {status}"
+        f"{rtf:.1f}x real time ({_loop_name(result)}), {status}"
     )
+
+
+def _loop_name(result: SimulationResult) -> str:
+    """Which loop ran: "fused, compiled", "fused, python" or "modular"."""
+    structure = result.metadata.get("structure", "")
+    step = result.metadata.get("fused_step")
+    return f"{structure}, {step}" if step else structure
 
 
 def _jsonable(value):

@@ -22,6 +22,7 @@ import dataclasses
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
+from drake_wmr.systems.kernels import actuation as _actuation
 from drake_wmr.systems.validation import fail, require, require_choice, require_positive
 
 SATURATION_MODES = ("clip", "scale")
@@ -120,9 +121,9 @@ def wheel_torques(tau_bar, B_inverse) -> tuple[float, float]:
         tau_bar: [F, M] [N, N·m], a pair of floats.
         B_inverse: the entries of B̄⁻¹ from :func:`inverse_input_matrix`.
     """
-    f, m = tau_bar
-    i00, i01, i10, i11 = B_inverse
-    return i00 * f + i01 * m, i10 * f + i11 * m
+    return _actuation.TorqueMapKernel(
+        (1.0, 0.0, 0.0, 1.0), B_inverse, None, "scale"
+    ).map(*tau_bar)[:2]
 
 
 def saturate(tau, limit, mode="scale") -> tuple[float, float, bool]:
@@ -140,20 +141,15 @@ def saturate(tau, limit, mode="scale") -> tuple[float, float, bool]:
         (τ_R, τ_L, saturated): the applied torques and whether the limit
         changed them.
     """
-    t0, t1 = tau
-    if limit is None:
-        return t0, t1, False
-    peak = abs(t0) if abs(t0) > abs(t1) else abs(t1)
-    if peak <= limit:
-        return t0, t1, False
-    if mode == "scale":
-        k = limit / peak
-        return t0 * k, t1 * k, True
-    if mode == "clip":
-        t0 = limit if t0 > limit else (-limit if t0 < -limit else t0)
-        t1 = limit if t1 > limit else (-limit if t1 < -limit else t1)
-        return t0, t1, True
-    fail("mode", mode, f"be one of {', '.join(SATURATION_MODES)}")
+    require_choice("mode", mode, SATURATION_MODES)
+    t0, t1, saturated = _actuation.saturate(
+        tau[0],
+        tau[1],
+        limit is not None,
+        0.0 if limit is None else limit,
+        mode == "clip",
+    )
+    return t0, t1, saturated > 0.5
 
 
 def torque_map(tau_bar, B, B_inverse, limit, mode="scale"):
@@ -171,10 +167,11 @@ def torque_map(tau_bar, B, B_inverse, limit, mode="scale"):
         limit, the wheel torques after it (pairs [N·m]), whether the limit
         acted, and B̄ times the applied torques (pair [N, N·m]).
     """
-    demand = wheel_torques(tau_bar, B_inverse)
-    t0, t1, is_saturated = saturate(demand, limit, mode)
-    b00, b01, b10, b11 = B
-    return demand, (t0, t1), is_saturated, (b00 * t0 + b01 * t1, b10 * t0 + b11 * t1)
+    require_choice("mode", mode, SATURATION_MODES)
+    d0, d1, t0, t1, saturated, f, m = _actuation.TorqueMapKernel(
+        B, B_inverse, limit, mode
+    ).map(*tau_bar)
+    return (d0, d1), (t0, t1), saturated > 0.5, (f, m)
 
 
 class WheelTorqueMap(LeafSystem):
@@ -253,31 +250,24 @@ class WheelTorqueMap(LeafSystem):
 
 def _make_calcs(B, inverse, limit, mode, eval_tau_bar):
     """Output callbacks on floats (closures: no LeafSystem attribute lookups)."""
-    entries = tuple(float(x) for x in B.ravel())
-    limit = None if limit is None else float(limit)
+    kernel = _actuation.TorqueMapKernel(tuple(B.ravel()), inverse, limit, mode)
 
     def mapped(context):
-        return torque_map(eval_tau_bar(context).tolist(), entries, inverse, limit, mode)
+        return kernel.map(*eval_tau_bar(context).tolist())
 
     def wheel_torque(context, output):
-        t0, t1 = mapped(context)[1]
         x = output.get_mutable_value()
-        x[0] = t0
-        x[1] = t1
+        _, _, x[0], x[1], _, _, _ = mapped(context)
 
     def saturated(context, output):
-        output.get_mutable_value()[0] = 1.0 if mapped(context)[2] else 0.0
+        output.get_mutable_value()[0] = mapped(context)[4]
 
     def applied_tau_bar(context, output):
-        f, m = mapped(context)[3]
         x = output.get_mutable_value()
-        x[0] = f
-        x[1] = m
+        _, _, _, _, _, x[0], x[1] = mapped(context)
 
     def demand(context, output):
-        t0, t1 = mapped(context)[0]
         x = output.get_mutable_value()
-        x[0] = t0
-        x[1] = t1
+        x[0], x[1], _, _, _, _, _ = mapped(context)
 
     return wheel_torque, saturated, applied_tau_bar, demand

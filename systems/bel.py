@@ -16,10 +16,12 @@ emotional cue and ``G_A``, ``G_OC`` the amygdala and orbitofrontal weights
 Upsilon are per-sample rates: they go with the sample period they were tuned
 at (the paper's 0.15 and 0.03 with a 1 ms period here).
 
-The laws are pure functions on plain floats (:func:`bel_output`,
+The laws are written once, in :mod:`drake_wmr.systems.kernels.bel` (one
+channel on flat doubles, compiled where built), for any size: called by
+:class:`BrainEmotionalLearner` at every sample, by BEL-TSMC's kernel, and by
+the pure functions here on plain floats (:func:`bel_output`,
 :func:`bel_update`; a matrix is a sequence of ``n_channels`` rows of
-``n_inputs`` floats), one implementation for any size, called by
-:class:`BrainEmotionalLearner` at every sample.
+``n_inputs`` floats).
 
 Stability of the step (``paper/NOTES.md``, last section). Both updates are
 least-mean-squares steps: on a fixed SI each multiplies its own error by
@@ -43,11 +45,13 @@ BEL-TSMC, the controller that feeds this learner, is in
 :mod:`drake_wmr.systems.bel_tsmc`.
 """
 
-import operator
+import math
+from array import array
 
 import numpy as np
 from pydrake.systems.framework import BasicVector, Context, LeafSystem
 
+from drake_wmr.systems.kernels import bel as _kernel
 from drake_wmr.systems.validation import (
     fail,
     require,
@@ -63,7 +67,7 @@ __all__ = [
 
 
 # ----------------------------------------------------------------------------
-# The laws (pure functions on floats)
+# The laws (pure functions on floats): the kernel's, on rows of floats
 # ----------------------------------------------------------------------------
 
 
@@ -71,7 +75,8 @@ def bel_output(si, G_A, G_OC) -> list[float]:
     """Model output MO of eq. (1), (2), (4), per channel.
 
     ``A_ij = G_A,ij SI_ij`` (2), ``OC_ij = G_OC,ij SI_ij`` (4) and
-    ``MO_i = sum_j A_ij - sum_j OC_ij`` (1).
+    ``MO_i = sum_j A_ij - sum_j OC_ij`` (1)
+    (:func:`~drake_wmr.systems.kernels.bel.bel_outputs`, a channel at a time).
 
     Args:
         si: sensory input ``SI``, ``n_channels`` rows of ``n_inputs`` floats.
@@ -81,10 +86,13 @@ def bel_output(si, G_A, G_OC) -> list[float]:
     Returns:
         ``MO``, a list of ``n_channels`` floats.
     """
-    return [
-        _channel_outputs(si_i, a_i, o_i)[1]
-        for si_i, a_i, o_i in zip(si, G_A, G_OC, strict=True)
-    ]
+    mo = array("d", [0.0])
+    outputs = []
+    for si_i, a_i, o_i in zip(si, G_A, G_OC, strict=True):
+        n = _row_length(si_i, a_i, o_i)
+        _kernel.bel_outputs(array("d", si_i), array("d", [*a_i, *o_i]), mo, n)
+        outputs.append(mo[0])
+    return outputs
 
 
 def bel_update(
@@ -109,7 +117,8 @@ def bel_update(
     The increments are per sample (``gamma``, ``upsilon`` are per-sample
     rates). With ``normalized`` the increments of channel i are divided by
     ``1 + |SI_i|^2`` (normalized LMS, stable for any SI); with
-    ``weight_bound`` the new weights are clipped to ``[-bound, bound]``.
+    ``weight_bound`` the new weights are clipped to ``[-bound, bound]``
+    (:func:`~drake_wmr.systems.kernels.bel.bel_learn`, a channel at a time).
 
     Args:
         si: ``SI``, ``n_channels`` rows of ``n_inputs`` floats.
@@ -129,54 +138,38 @@ def bel_update(
     Returns:
         ``(G_A, G_OC)`` after the sample, each a list of rows (lists of floats).
     """
-    # Plain loops on floats: this runs at every sample of the learner.
+    bound = math.inf if weight_bound is None else float(weight_bound)
     new_G_A = []
     new_G_OC = []
     for si_i, ec_i, a_i, o_i in zip(si, ec, G_A, G_OC, strict=True):
-        amygdala_sum, mo_i = _channel_outputs(si_i, a_i, o_i)
-        if dead_zone > 0.0 and abs(mo_i - ec_i) <= dead_zone:
-            new_G_A.append(list(a_i))
-            new_G_OC.append(list(o_i))
-            continue
-        amygdala_gain = ec_i - amygdala_sum
-        amygdala_gain = gamma * amygdala_gain if amygdala_gain > 0.0 else 0.0
-        orbitofrontal_gain = upsilon * (mo_i - ec_i)
-        if normalized:
-            inverse = 1.0 / sum(map(_mul, si_i, si_i), 1.0)
-            amygdala_gain *= inverse
-            orbitofrontal_gain *= inverse
-        # Row lengths were checked by _channel_outputs.
-        row_A = [a + amygdala_gain * x for a, x in zip(a_i, si_i, strict=False)]
-        row_OC = [o + orbitofrontal_gain * x for o, x in zip(o_i, si_i, strict=False)]
-        if leakage > 0.0:
-            keep = 1.0 - leakage
-            row_A = [a * keep for a in row_A]
-            row_OC = [o * keep for o in row_OC]
-        if weight_bound is not None:
-            row_A = _clipped(row_A, weight_bound)
-            row_OC = _clipped(row_OC, weight_bound)
-        new_G_A.append(row_A)
-        new_G_OC.append(row_OC)
+        n = _row_length(si_i, a_i, o_i)
+        weights = array("d", [*a_i, *o_i])
+        _kernel.bel_learn(
+            array("d", si_i),
+            array("d", [ec_i]),
+            weights,
+            weights,
+            n,
+            gamma,
+            upsilon,
+            normalized,
+            bound,
+            dead_zone,
+            leakage,
+        )
+        new_G_A.append(weights[:n].tolist())
+        new_G_OC.append(weights[n:].tolist())
     return new_G_A, new_G_OC
 
 
-def _clipped(row, bound):
-    """``row`` clipped to ``[-bound, bound]`` (a NaN stays NaN)."""
-    return [bound if x > bound else (-bound if x < -bound else x) for x in row]
-
-
-def _channel_outputs(si_i, a_i, o_i):
-    """``(sum_j A_ij, MO_i)`` of one channel, eq. (2), (4), (1)."""
+def _row_length(si_i, a_i, o_i):
+    """The inputs of one channel (its SI and weights must have as many)."""
     if not len(si_i) == len(a_i) == len(o_i):
         raise ValueError(
             f"a channel's SI and weights differ in length: SI {len(si_i)}, "
             f"G_A {len(a_i)}, G_OC {len(o_i)}"
         )
-    amygdala_sum = sum(map(_mul, a_i, si_i), 0.0)
-    return amygdala_sum, amygdala_sum - sum(map(_mul, o_i, si_i), 0.0)
-
-
-_mul = operator.mul
+    return len(si_i)
 
 
 # ----------------------------------------------------------------------------
@@ -400,23 +393,21 @@ class BrainEmotionalLearner(LeafSystem):
 # ----------------------------------------------------------------------------
 # Per-sample callbacks: closures over the ports' bound methods (attribute
 # access on a pydrake LeafSystem costs about 0.5 us per lookup) that call the
-# laws above on rows of floats.
+# kernel's laws on the flat, channel-major values.
 # ----------------------------------------------------------------------------
 
 
 def _make_calc_mo(si_port, n_inputs, n_channels):
-    """``mo`` of the learner: :func:`bel_output` on the sampled SI and weights."""
+    """``mo`` of the learner: the kernel's MO of the sampled SI and weights."""
     eval_si = si_port.Eval
-    rows = _row_slices(n_inputs, n_channels)
-    size = n_inputs * n_channels
+    outputs = _kernel.bel_outputs
 
     def calc(context, output):
-        si = eval_si(context).tolist()
-        weights = context.get_discrete_state_vector().get_value().tolist()
-        G_A = weights[:size]
-        G_OC = weights[size:]
-        output.get_mutable_value()[:] = bel_output(
-            [si[r] for r in rows], [G_A[r] for r in rows], [G_OC[r] for r in rows]
+        outputs(
+            eval_si(context),
+            context.get_discrete_state_vector().get_value(),
+            output.get_mutable_value(),
+            n_inputs,
         )
 
     return calc
@@ -425,39 +416,28 @@ def _make_calc_mo(si_port, n_inputs, n_channels):
 def _make_update(
     si_port, ec_port, n_inputs, n_channels, gamma, upsilon, normalized, bound
 ):
-    """The learning sample: :func:`bel_update` on the sampled SI, EC, weights."""
+    """The learning sample: the kernel's step on the sampled SI, EC, weights."""
     eval_si = si_port.Eval
     eval_ec = ec_port.Eval
-    rows = _row_slices(n_inputs, n_channels)
-    size = n_inputs * n_channels
+    learn = _kernel.bel_learn
+    bound = math.inf if bound is None else bound
 
     def update(context, discrete_state):
-        si = eval_si(context).tolist()
-        # Drake hands the handler a copy of the current state: read and write it.
+        # Drake hands the handler a copy of the current state: read and write
+        # it (each weight is read before it is written).
         value = discrete_state.get_mutable_value()
-        weights = value.tolist()
-        G_A = weights[:size]
-        G_OC = weights[size:]
-        new_G_A, new_G_OC = bel_update(
-            [si[r] for r in rows],
-            eval_ec(context).tolist(),
-            [G_A[r] for r in rows],
-            [G_OC[r] for r in rows],
+        learn(
+            eval_si(context),
+            eval_ec(context),
+            value,
+            value,
+            n_inputs,
             gamma,
             upsilon,
             normalized,
             bound,
+            0.0,
+            0.0,
         )
-        flat = []
-        for row in new_G_A:
-            flat += row
-        for row in new_G_OC:
-            flat += row
-        value[:] = flat
 
     return update
-
-
-def _row_slices(n_inputs, n_channels):
-    """Slices of the channel-major rows of a flat ``n_channels x n_inputs`` vector."""
-    return [slice(i * n_inputs, (i + 1) * n_inputs) for i in range(n_channels)]

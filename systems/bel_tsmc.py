@@ -12,7 +12,9 @@ where ``Zddot = V_dot`` is the backward difference of the measured V over one
 sample and ``tau_bar`` is the generalized force applied over that sample
 (:class:`BelSignals`; the event ordering is in :class:`BelTsmcController`).
 :func:`sensory_input` and :func:`emotional_cue` are the laws (32) and (33),
-pure functions on floats that :class:`BelSignals` calls at every sample.
+pure functions on floats; they, :class:`BelSignals` (at every sample) and
+:class:`BelTsmcKernel` call the kernel's (:mod:`drake_wmr.systems.kernels.bel`),
+where each law is written once.
 
 What the learner learns in closed loop (measured in ``tests/test_bel_tsmc.py``).
 With SI proportional to e and e_dot, ``MO = sum_j (G_A - G_OC)_ij SI_ij``
@@ -31,10 +33,10 @@ from dataclasses import field
 import numpy as np
 from pydrake.systems.framework import BasicVector, Diagram, DiagramBuilder, LeafSystem
 
-from drake_wmr.systems.bel import BrainEmotionalLearner, bel_output, bel_update
+from drake_wmr.systems.bel import BrainEmotionalLearner
+from drake_wmr.systems.kernels import bel as _kernel
 from drake_wmr.systems.sliding_mode import TerminalSlidingModeController, TsmcGains
 from drake_wmr.systems.validation import (
-    fail,
     require,
     require_choice,
     require_in_open_interval,
@@ -53,12 +55,15 @@ __all__ = [
 
 
 # ----------------------------------------------------------------------------
-# The laws (pure functions on floats)
+# The laws (pure functions on floats): the kernel's
+# (drake_wmr.systems.kernels.bel), on the values as the user holds them
 # ----------------------------------------------------------------------------
 
 
 def sensory_input(e, e_dot, mu1: float, mu2: float) -> list[list[float]]:
     """Sensory input of eq. (32), channel-major: ``[mu1 e_i, mu2 e_dot_i]`` per i.
+
+    (:func:`~drake_wmr.systems.kernels.bel.sensory_pair` per channel.)
 
     Args:
         e: integrated velocity error, ``n_channels`` floats [m, rad].
@@ -70,14 +75,18 @@ def sensory_input(e, e_dot, mu1: float, mu2: float) -> list[list[float]]:
         ``SI``, ``n_channels`` rows ``[mu1 e_i, mu2 e_dot_i]``; flattened
         (channel-major) it is the learner's ``si`` input.
     """
-    return [[mu1 * x, mu2 * x_dot] for x, x_dot in zip(e, e_dot, strict=True)]
+    return [
+        list(_kernel.sensory_pair(x, x_dot, mu1, mu2))
+        for x, x_dot in zip(e, e_dot, strict=True)
+    ]
 
 
 def emotional_cue(tau_bar, M0, V_dot) -> tuple[float, float]:
     """Emotional cue of eq. (33): ``EC = tau_bar - M0 Zddot`` with ``Zddot = V_dot``.
 
     With the model (26) ``M0 Zddot + f = tau_bar``, EC is the lumped
-    uncertainty f seen through the measured acceleration.
+    uncertainty f seen through the measured acceleration
+    (:func:`~drake_wmr.systems.kernels.bel.emotional_cue`).
 
     Args:
         tau_bar: applied generalized force ``[F, M]``, two floats [N, N m].
@@ -87,19 +96,14 @@ def emotional_cue(tau_bar, M0, V_dot) -> tuple[float, float]:
     Returns:
         ``EC``, a pair [N, N m].
     """
-    (m00, m01), (m10, m11) = M0
-    v_dot, w_dot = V_dot
-    return (
-        tau_bar[0] - (m00 * v_dot + m01 * w_dot),
-        tau_bar[1] - (m10 * v_dot + m11 * w_dot),
-    )
+    return _kernel.emotional_cue(tau_bar, _flat_inertia(M0), V_dot)
 
 
 #: The learner's sensory inputs: eq. (32), or inputs that persist (BelConfig).
-SENSORY_INPUTS = ("paper", "uncertainty")
+SENSORY_INPUTS = _kernel.SENSORY_INPUTS
 
 #: Names of :func:`uncertainty_inputs`, in order.
-UNCERTAINTY_INPUTS = ("1", "v_d", "w_d", "v_d w_d", "w_d^2", "v_d_dot", "w_d_dot")
+UNCERTAINTY_INPUTS = _kernel.UNCERTAINTY_INPUTS
 
 
 def uncertainty_inputs(V_d, V_d_dot) -> list[list[float]]:
@@ -109,7 +113,8 @@ def uncertainty_inputs(V_d, V_d_dot) -> list[list[float]]:
     model-error part proportional to the acceleration (≈ V̇_d once tracking),
     viscous drag (∝ v, w), the centre-of-mass terms of eq. (8) (∝ w², v w) and
     a disturbance (slowly varying: the bias). Every channel senses
-    ``[1, v_d, w_d, v_d w_d, w_d², v̇_d, ẇ_d]`` (:data:`UNCERTAINTY_INPUTS`):
+    ``[1, v_d, w_d, v_d w_d, w_d², v̇_d, ẇ_d]`` (:data:`UNCERTAINTY_INPUTS`,
+    :func:`~drake_wmr.systems.kernels.bel.uncertainty_row`):
     the command V_d stands for the velocity (equal once tracking), because a
     measured V would carry the same sensor noise as EC's difference of V, and
     that correlation biases the learning (the weights drift to their bound;
@@ -126,8 +131,7 @@ def uncertainty_inputs(V_d, V_d_dot) -> list[list[float]]:
     Returns:
         Two rows (channels v, w) of seven inputs each.
     """
-    v, w = V_d
-    row = [1.0, v, w, v * w, w * w, V_d_dot[0], V_d_dot[1]]
+    row = list(_kernel.uncertainty_row(V_d, V_d_dot))
     return [row, list(row)]
 
 
@@ -151,12 +155,14 @@ def sampled_emotional_cue(previous, V, force_now, M0, period, delay):
 
     ``V_dot`` is the backward difference ``(V - V_prev) / h`` (zero before
     the first stored sample) and the force is ``force_now`` (``delay = 0``)
-    or the stored one (``delay = 1``); see :class:`BelSignals`, Timing.
+    or the stored one (``delay = 1``); see :class:`BelSignals`, Timing
+    (:func:`~drake_wmr.systems.kernels.bel.sampled_emotional_cue`).
 
     Args:
         previous: the stored ``[v_prev, w_prev, F_prev, M_prev, has_previous]``.
         V: measured velocity now, pair [m/s, rad/s].
-        force_now: the applied generalized force read now, pair [N, N m].
+        force_now: the applied generalized force read now, pair [N, N m]
+            (None will do with ``delay = 1``).
         M0: nominal inertia, 2 x 2 rows of floats [kg, kg m^2].
         period: the sample period h [s].
         delay: 0 or 1 (``ec_force_delay``).
@@ -164,152 +170,49 @@ def sampled_emotional_cue(previous, V, force_now, M0, period, delay):
     Returns:
         ``EC``, a pair [N, N m].
     """
-    v_prev, w_prev, force, moment, has_previous = previous
-    if delay == 0:
-        force, moment = force_now
-    if has_previous > 0.0:
-        V_dot = ((V[0] - v_prev) / period, (V[1] - w_prev) / period)
-    else:
-        V_dot = (0.0, 0.0)
-    return emotional_cue((force, moment), M0, V_dot)
+    return _kernel.sampled_emotional_cue(
+        previous, V, _force(force_now), _flat_inertia(M0), period, delay
+    )
 
 
 def stored_sample(previous, V, force_now, delay) -> list[float]:
     """The sample :class:`BelSignals` stores at an instant (its discrete update).
 
+    (:func:`~drake_wmr.systems.kernels.bel.stored_sample`.)
+
     Args:
         previous: the stored sample before this instant (five floats).
         V: measured velocity now, pair [m/s, rad/s].
-        force_now: the applied generalized force read now, pair [N, N m].
+        force_now: the applied generalized force read now, pair [N, N m]
+            (None will do with ``delay = 0``).
         delay: 0 or 1; with 1 the force is stored for the next EC.
 
     Returns:
         ``[v, w, F, M, 1.0]``, the force entries kept from ``previous`` when
         ``delay`` is 0.
     """
-    if delay == 1:
-        return [V[0], V[1], force_now[0], force_now[1], 1.0]
-    return [V[0], V[1], previous[2], previous[3], 1.0]
+    return list(_kernel.stored_sample(previous, V, _force(force_now), delay))
 
 
-class BelTsmcKernel:
-    """BEL-TSMC's sample (TSMC + SI/EC + learner) as one function on floats.
+def _flat_inertia(M0):
+    """A 2 x 2 ``M0`` as the kernel's ``(m00, m01, m10, m11)``."""
+    (m00, m01), (m10, m11) = M0
+    return (m00, m01, m10, m11)
 
-    The fused loop's form of :class:`BelTsmcController`: the same pure laws
-    (:func:`~drake_wmr.systems.sliding_mode.sample_update`,
-    :func:`sensory_rows`, :func:`sampled_emotional_cue`,
-    :func:`~drake_wmr.systems.bel.bel_output`,
-    :func:`~drake_wmr.systems.bel.bel_update`) in the order of the diagram's
-    events: every part reads the values held before the instant.
 
-    State: ``[τ̄ (2), e (2), ė (2), s (2), G_A (2 n), G_OC (2 n), stored (5)]``
-    with n the inputs per channel (2 for the paper's SI, 7 for
-    ``inputs = "uncertainty"``) and ``stored`` the sample of
-    :class:`BelSignals`; with ``inputs = "uncertainty"`` four more, V̇_d of
-    the last two samples. With n = 2 the weights are logged as ``G_A`` and
-    ``G_OC``; otherwise those columns are zero (the weights stay in the state).
+#: The force the EC laws do not read (``force_now`` given as None).
+_NO_FORCE = (0.0, 0.0)
 
-    Args:
-        tsmc: the TSMC's :class:`~drake_wmr.systems.sliding_mode.SampleKernel`
-            (it adds MO).
-        bel_config: the :class:`BelConfig` (copied).
-        M0: nominal inertia, 2 x 2.
-        initial_weights: ``(G_A, G_OC)`` flat channel-major, 2 n floats each.
-    """
 
-    def __init__(self, tsmc, bel_config, M0, initial_weights):
-        self.tsmc = tsmc
-        self.config = dataclasses.replace(bel_config)
-        self.M0 = tuple(tuple(float(x) for x in row) for row in np.asarray(M0))
-        self.initial_weights = [float(x) for x in np.concatenate(initial_weights)]
-        self.n_inputs = 2 if bel_config.inputs == "paper" else len(UNCERTAINTY_INPUTS)
-        if len(self.initial_weights) != 4 * self.n_inputs:
-            fail(
-                "initial_weights",
-                len(self.initial_weights),
-                f"hold 2 x 2 x {self.n_inputs} weights",
-            )
-        # The V̇_d of the last two samples (uncertainty inputs only).
-        self.lagged = 0 if bel_config.inputs == "paper" else 4
-        # The low-passed EC (with ec_filter only).
-        self.filtered = 2 if bel_config.ec_filter > 0.0 else 0
-        self.size = 8 + 4 * self.n_inputs + 5 + self.lagged + self.filtered
+def _force(force_now):
+    """``force_now``, or a placeholder where it is None (and not read)."""
+    return _NO_FORCE if force_now is None else force_now
 
-    def initial_state(self) -> list[float]:
-        """The TSMC's initial state, the initial weights, nothing stored."""
-        return [
-            *self.tsmc.initial_state(),
-            *self.initial_weights,
-            *(0.0,) * (5 + self.lagged + self.filtered),
-        ]
 
-    def weights(self, x) -> tuple[list[list[float]], list[list[float]]]:
-        """``(G_A, G_OC)`` of a state ``x``, one row per channel.
-
-        Args:
-            x: a state of this kernel.
-        """
-        n = self.n_inputs
-        a, o = 8, 8 + 2 * n
-        return [x[a : a + n], x[a + n : a + 2 * n]], [
-            x[o : o + n],
-            x[o + n : o + 2 * n],
-        ]
-
-    def step(self, x, V_d, V_d_dot, V, saturated, tau_applied):
-        """One sample: ``(new state, logged)`` (see ``SampleKernel.step``).
-
-        Args:
-            x: the state list before the sample.
-            V_d: desired velocity, pair.
-            V_d_dot: its derivative, pair.
-            V: measured velocity, pair.
-            saturated: whether the held torque was limited.
-            tau_applied: the applied generalized force, pair [N, N m].
-        """
-        c = self.config
-        tsmc = self.tsmc
-        stored = 8 + 4 * self.n_inputs
-        lagged = x[stored + 5 : stored + 5 + self.lagged]  # V̇_d at k - 1, then k - 2
-        sensed = V_d_dot if not lagged else (lagged[2], lagged[3])
-        si = sensory_rows(c, (x[2], x[3]), (x[4], x[5]), V_d, sensed)
-        G_A, G_OC = self.weights(x)
-        mo = bel_output(si, G_A, G_OC)
-        e, e_dot, s, tau = tsmc.update(x, V_d, V_d_dot, V, saturated, mo)
-        previous = x[stored : stored + 5]
-        delay = c.ec_force_delay
-        ec = sampled_emotional_cue(
-            previous, V, tau_applied, self.M0, tsmc.period, delay
-        )
-        if self.filtered:  # learn from the low-passed EC (and log it)
-            held = x[self.size - 2 :]
-            if previous[4] > 0.0:
-                a = min(1.0, tsmc.period / c.ec_filter)
-                ec = (held[0] + a * (ec[0] - held[0]), held[1] + a * (ec[1] - held[1]))
-            else:
-                ec = (held[0], held[1])
-        new_G_A, new_G_OC = bel_update(
-            si,
-            ec,
-            G_A,
-            G_OC,
-            c.gamma,
-            c.upsilon,
-            c.normalized_step,
-            c.weight_bound,
-            c.dead_zone,
-            c.leakage,
-        )
-        logged = [x[2], x[3], x[6], x[7], x[0], x[1], mo[0], mo[1], ec[0], ec[1]]
-        logged += x[8:16] if self.n_inputs == 2 else [0.0] * 8
-        new = [tau[0], tau[1], e[0], e[1], e_dot[0], e_dot[1], s[0], s[1]]
-        new += new_G_A[0] + new_G_A[1] + new_G_OC[0] + new_G_OC[1]
-        new += stored_sample(previous, V, tau_applied, delay)
-        if lagged:
-            new += [V_d_dot[0], V_d_dot[1], lagged[0], lagged[1]]
-        if self.filtered:
-            new += [ec[0], ec[1]]
-        return new, logged
+#: BEL-TSMC's sample (TSMC + SI/EC + learner) as one kernel: state
+#: ``[τ̄, e, ė, s, G_A, G_OC, stored, ...]``
+#: (:class:`drake_wmr.systems.kernels.bel.BelTsmcKernel`).
+BelTsmcKernel = _kernel.BelTsmcKernel
 
 
 # ----------------------------------------------------------------------------
@@ -793,19 +696,17 @@ class BelTsmcController(Diagram):
 
 
 def _make_sensory_input(e_port, e_dot_port, mu1, mu2):
-    """``si`` of :class:`BelSignals`: :func:`sensory_input`, flattened channel-major."""
+    """``si`` of :class:`BelSignals`: the kernel's SI (32), flattened channel-major."""
     eval_e = e_port.Eval
     eval_e_dot = e_dot_port.Eval
+    sensory_pair = _kernel.sensory_pair
 
     def calc(context, output):
-        (a, b), (c, d) = sensory_input(
-            eval_e(context).tolist(), eval_e_dot(context).tolist(), mu1, mu2
-        )
+        e = eval_e(context)
+        e_dot = eval_e_dot(context)
         value = output.get_mutable_value()
-        value[0] = a
-        value[1] = b
-        value[2] = c
-        value[3] = d
+        value[0], value[1] = sensory_pair(e[0], e_dot[0], mu1, mu2)
+        value[2], value[3] = sensory_pair(e[1], e_dot[1], mu1, mu2)
 
     return calc
 
@@ -825,19 +726,19 @@ def _make_applied_force(tau_applied_port, tau_bar_port):
 
 
 def _make_emotional_cue(V_port, tau_applied_port, tau_bar_port, M0, period, delay):
-    """``ec`` of :class:`BelSignals`: :func:`emotional_cue` of a differenced V."""
+    """``ec`` of :class:`BelSignals`: the kernel's EC (33) of a differenced V."""
     eval_V = V_port.Eval
     applied_force = _make_applied_force(tau_applied_port, tau_bar_port)
+    cue = _kernel.sampled_emotional_cue
+    inertia = _flat_inertia(M0)
 
     def calc(context, output):
-        previous = context.get_discrete_state_vector().get_value().tolist()
-        force_now = applied_force(context) if delay == 0 else None
-        ec_v, ec_w = sampled_emotional_cue(
-            previous, eval_V(context).tolist(), force_now, M0, period, delay
-        )
+        previous = context.get_discrete_state_vector().get_value()
+        force_now = applied_force(context) if delay == 0 else _NO_FORCE
         value = output.get_mutable_value()
-        value[0] = ec_v
-        value[1] = ec_w
+        value[0], value[1] = cue(
+            previous, eval_V(context), force_now, inertia, period, delay
+        )
 
     return calc
 
@@ -846,12 +747,11 @@ def _make_store_sample(V_port, tau_applied_port, tau_bar_port, delay):
     """The periodic update of :class:`BelSignals`: remember V (and the force)."""
     eval_V = V_port.Eval
     applied_force = _make_applied_force(tau_applied_port, tau_bar_port)
+    store = _kernel.stored_sample
 
     def update(context, discrete_state):
         previous = discrete_state.get_mutable_value()
-        force_now = applied_force(context) if delay == 1 else None
-        previous[:] = stored_sample(
-            previous.tolist(), eval_V(context).tolist(), force_now, delay
-        )
+        force_now = applied_force(context) if delay == 1 else _NO_FORCE
+        previous[:] = store(previous, eval_V(context), force_now, delay)
 
     return update

@@ -32,6 +32,7 @@ from dataclasses import field
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
+from drake_wmr.systems.kernels import plant as _plant
 from drake_wmr.systems.validation import (
     fail,
     require_nonnegative,
@@ -335,7 +336,8 @@ def _make_chassis_calc(system: ChassisDisturbance, start: int, disturbance):
 def chassis_wrench(F_d, M_d, theta, v, w, b_v, b_w) -> tuple[float, float, float]:
     """The planar wrench on the chassis: ``−(τ̄_d + b V)`` along the heading.
 
-    The one implementation for :class:`ChassisDisturbance` and the fused loop.
+    The plant kernel's (:mod:`drake_wmr.systems.kernels.plant`), which
+    :class:`ChassisDisturbance` and the fused loop call.
 
     Args:
         F_d: disturbance force along the heading [N].
@@ -349,8 +351,7 @@ def chassis_wrench(F_d, M_d, theta, v, w, b_v, b_w) -> tuple[float, float, float
     Returns:
         ``(yaw torque [N m], f_x [N], f_y [N])`` in world.
     """
-    F = -(F_d + b_v * v)
-    return -(M_d + b_w * w), F * math.cos(theta), F * math.sin(theta)
+    return _plant.chassis_wrench(F_d, M_d, theta, v, w, b_v, b_w)
 
 
 def _validated_copy(disturbance):

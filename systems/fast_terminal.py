@@ -23,24 +23,22 @@ s = 0 the error reaches zero in finite time, faster than on eq. (18) while
 
 The defaults take γ2 = 5/3 and k2 = 5^(−5/3) so that near e = 0 the surface
 slides like the paper's TSMC (ė ≈ −5 e^(3/5), its l = 5, α/β = 3/5), γ1 = 2,
-k1 = 1. The law has the interface of the sliding-mode laws
-(``law(e, e_dot, V_d_dot, V, model, gains) -> (s, τ̄)``), so the digital
-controller, its sample (:func:`~drake_wmr.systems.sliding_mode.sample_update`)
-and its kernel are those of :mod:`drake_wmr.systems.sliding_mode`.
+k1 = 1. The law is a sliding-mode kernel's ``control``
+(:class:`~drake_wmr.systems.kernels.fast_terminal.FastTerminalKernel`), so the
+digital controller and its sample are those of
+:mod:`drake_wmr.systems.sliding_mode`.
 """
 
 import dataclasses
 from dataclasses import field
 
+from drake_wmr.systems.kernels import fast_terminal as _kernel
 from drake_wmr.systems.sliding_mode import (
     NominalDynamics,
     _require_bool,
     _require_positive_pair,
     _SampledVelocityController,
     nominal_dynamics,
-    nominal_force,
-    odd_power,
-    sign_switching,
 )
 from drake_wmr.systems.validation import require, require_positive, require_vector
 
@@ -98,15 +96,16 @@ def fast_terminal_surface(e, e_dot, gains: FastTerminalGains):
     Returns:
         s, pair [m, rad].
     """
-    k1, k2, g1, g2 = gains.k1, gains.k2, gains.gamma1, gains.gamma2
-    return tuple(
-        e[i] + k1[i] * odd_power(e[i], g1, 1.0) + k2[i] * odd_power(e_dot[i], g2, 1.0)
-        for i in (0, 1)
+    return _kernel.fast_terminal_surface(
+        e, e_dot, gains.k1, gains.k2, gains.gamma1, gains.gamma2
     )
 
 
 def fast_terminal_control(e, e_dot, V_d_dot, V, model: NominalDynamics, gains):
     """The NFTSM law of the module docstring: ``(s, τ̄)``.
+
+    (:class:`~drake_wmr.systems.kernels.fast_terminal.FastTerminalKernel`'s
+    ``control``.)
 
     Args:
         e: integrated velocity error, pair [m, rad].
@@ -119,19 +118,9 @@ def fast_terminal_control(e, e_dot, V_d_dot, V, model: NominalDynamics, gains):
     Returns:
         ``(s, τ̄)``: s in [m, rad], τ̄ in [N, N m].
     """
-    s = fast_terminal_surface(e, e_dot, gains)
-    k1, k2, g1, g2, K_p = gains.k1, gains.k2, gains.gamma1, gains.gamma2, gains.K_p
-    a = [
-        V_d_dot[i]
-        + odd_power(e_dot[i], 2.0 - g2, 1.0)
-        * (1.0 + k1[i] * g1 * abs(e[i]) ** (g1 - 1.0))
-        / (k2[i] * g2)
-        + K_p[i] * s[i]
-        for i in (0, 1)
-    ]
-    f, m = nominal_force(a, V, model)
-    f_s, m_s = sign_switching(s, gains.rho)
-    return s, (f + f_s, m + m_s)
+    kernel = _kernel.FastTerminalKernel(model, gains, 1.0)
+    s0, s1, f, m = kernel.control(e, e_dot, V_d_dot, V)
+    return (s0, s1), (f, m)
 
 
 class FastTerminalController(_SampledVelocityController):
@@ -139,7 +128,8 @@ class FastTerminalController(_SampledVelocityController):
 
     Input ports: V_d, V_d_dot, V (2 each), saturated (1, read with
     ``anti_windup``). Output ports (held): tau_bar, s, e, e_dot. State: e, ė,
-    s, τ̄. Its ``kernel()`` is a ``SampleKernel`` of :func:`fast_terminal_control`.
+    s, τ̄. Its ``kernel()`` is a
+    :class:`~drake_wmr.systems.kernels.fast_terminal.FastTerminalKernel`.
 
     Args:
         M0: nominal inertia M̄0, 2x2 [kg, kg m²].
@@ -153,7 +143,7 @@ class FastTerminalController(_SampledVelocityController):
             nominal_dynamics(M0),
             gains,
             control_period,
-            law=fast_terminal_control,
+            kernel_type=_kernel.FastTerminalKernel,
             mo_input=False,
         )
 

@@ -6,13 +6,13 @@ the paper simulates. Its true parameters may differ from the nominal model the
 controllers use, which makes it the paper's "uncertain" plant.
 """
 
-import math
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
+from drake_wmr.systems.kernels import plant as _plant
 from drake_wmr.systems.validation import (
     require_finite,
     require_nonnegative,
@@ -237,8 +237,9 @@ def ideal_dynamics(parameters: IdealPlantParameters) -> IdealDynamics:
 def ideal_derivatives(theta, v, w, tau_R, tau_L, F_d, M_d, model: IdealDynamics):
     """Eq. (8)-(9): d/dt [x, y, θ, v, w] for wheel torques and a disturbance.
 
-    The one implementation for :class:`IdealWmrPlant` and the fused loop's
-    fixed-step integration (:func:`rk3_step`).
+    The plant kernel's (:class:`~drake_wmr.systems.kernels.plant.IdealDynamicsKernel`),
+    which :class:`IdealWmrPlant` and the fused loop's fixed-step integration
+    (:func:`rk3_step`) call.
 
     Args:
         theta: heading [rad].
@@ -253,12 +254,9 @@ def ideal_derivatives(theta, v, w, tau_R, tau_L, F_d, M_d, model: IdealDynamics)
     Returns:
         ``(ẋ, ẏ, θ̇, v̇, ẇ)``.
     """
-    m, I, md, bv, bw, r, R = model  # noqa: E741
-    F = (tau_R + tau_L) / r
-    M = R * (tau_R - tau_L) / r
-    v_dot = (F + md * w * w - bv * v - F_d) / m
-    w_dot = (M - md * v * w - bw * w - M_d) / I
-    return v * math.cos(theta), v * math.sin(theta), w, v_dot, w_dot
+    return _plant.IdealDynamicsKernel(model).derivatives(
+        theta, v, w, tau_R, tau_L, F_d, M_d
+    )
 
 
 def rk3_step(x, t, h, tau, force, model: IdealDynamics) -> list[float]:
@@ -281,22 +279,16 @@ def rk3_step(x, t, h, tau, force, model: IdealDynamics) -> list[float]:
     Returns:
         The state at ``t + h``.
     """
-    tau_R, tau_L = tau
     half = 0.5 * h
-    k1 = ideal_derivatives(x[2], x[3], x[4], tau_R, tau_L, *force(t), model)
-    x2 = [a + half * k for a, k in zip(x, k1, strict=True)]
-    k2 = ideal_derivatives(x2[2], x2[3], x2[4], tau_R, tau_L, *force(t + half), model)
-    x3 = [a + h * (2.0 * b - k) for a, k, b in zip(x, k1, k2, strict=True)]
-    k3 = ideal_derivatives(x3[2], x3[3], x3[4], tau_R, tau_L, *force(t + h), model)
-    sixth = h / 6.0
-    return [
-        a + sixth * (k + 4.0 * b + c) for a, k, b, c in zip(x, k1, k2, k3, strict=True)
-    ]
+    forces = (*force(t), *force(t + half), *force(t + h))
+    state = np.array(x, dtype=float)
+    _plant.IdealDynamicsKernel(model).rk3_step(state, 0, t, h, *tau, forces, state, 0)
+    return state.tolist()
 
 
 def _make_derivatives(plant: IdealWmrPlant):
     """Eq. (8)-(9) on floats, a closure over the plant's constants and ports."""
-    model = plant.dynamics
+    dynamics = _plant.IdealDynamicsKernel(plant.dynamics).derivatives
     eval_tau = plant.wheel_torque_input.Eval
     has_disturbance = plant.disturbance_input.HasValue
     eval_disturbance = plant.disturbance_input.Eval
@@ -312,7 +304,7 @@ def _make_derivatives(plant: IdealWmrPlant):
         else:
             F_d = M_d = 0.0
         output.get_mutable_vector().SetFromVector(
-            array(ideal_derivatives(theta, v, w, tau_R, tau_L, F_d, M_d, model))
+            array(dynamics(theta, v, w, tau_R, tau_L, F_d, M_d))
         )
 
     return derivatives

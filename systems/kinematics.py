@@ -25,7 +25,7 @@ import math
 
 from pydrake.systems.framework import LeafSystem
 
-from drake_wmr.systems.angles import wrap_angle
+from drake_wmr.systems.kernels import kinematics as _kernel
 from drake_wmr.systems.validation import require, require_positive
 
 
@@ -221,6 +221,9 @@ def _make_calcs(gains, q_r_port, V_r_port, V_r_dot_port, q_port, V_port):
     Closures over the ports' bound methods (attribute access on a pydrake
     LeafSystem costs about 0.5 µs per lookup) that call the pure functions.
     """
+    law = _kernel.KinematicLawKernel(gains)
+    command = law.command
+    command_rate = law.command_rate
     eval_q_r = q_r_port.Eval
     eval_V_r = V_r_port.Eval
     eval_V_r_dot = V_r_dot_port.Eval
@@ -236,19 +239,18 @@ def _make_calcs(gains, q_r_port, V_r_port, V_r_dot_port, q_port, V_port):
 
     def calc_V_d(context, output):
         e_q = pose_error(eval_q_r(context).tolist(), eval_q(context).tolist())
-        v_d, w_d = kinematic_law(e_q, eval_V_r(context).tolist(), gains)
+        v_d, w_d = command(e_q, eval_V_r(context).tolist())
         value = output.get_mutable_value()
         value[0] = v_d
         value[1] = w_d
 
     def calc_V_d_dot(context, output):
         e_q = pose_error(eval_q_r(context).tolist(), eval_q(context).tolist())
-        v_d_dot, w_d_dot = kinematic_law_derivative(
+        v_d_dot, w_d_dot = command_rate(
             e_q,
             eval_V_r(context).tolist(),
             eval_V_r_dot(context).tolist(),
             eval_V(context).tolist(),
-            gains,
         )
         value = output.get_mutable_value()
         value[0] = v_d_dot
@@ -257,27 +259,12 @@ def _make_calcs(gains, q_r_port, V_r_port, V_r_dot_port, q_port, V_port):
     return calc_V_d, calc_V_d_dot, calc_pose_error
 
 
-def pose_error(q_r, q):
-    """Tracking error in the robot frame, eq. (15) read as e_q = T(θ)(q_r − q).
-
-    T(θ) = [[cos θ, sin θ, 0], [−sin θ, cos θ, 0], [0, 0, 1]] (erratum 1), so
-    e1 is the error along the robot's heading, e2 across it (m), and
-    e3 = θ_r − θ wrapped to (−π, π] (rad).
-
-    Args:
-        q_r: reference pose [x_r m, y_r m, θ_r rad], three floats.
-        q: robot pose [x m, y m, θ rad], three floats.
-
-    Returns:
-        e_q = (e1, e2, e3), a tuple [m, m, rad].
-    """
-    x_r, y_r, theta_r = q_r
-    x, y, theta = q
-    c = math.cos(theta)
-    s = math.sin(theta)
-    dx = x_r - x
-    dy = y_r - y
-    return (c * dx + s * dy, c * dy - s * dx, wrap_angle(theta_r - theta))
+#: The wrap of e3 to (−π, π] (the kernel's).
+wrap_angle = _kernel.wrap_angle
+#: Eq. (15) (the kernel's, compiled from the same source where built).
+pose_error = _kernel.pose_error
+#: ė_q (the kernel's).
+pose_error_rate = _kernel.pose_error_rate
 
 
 def kinematic_law(e_q, V_r, gains: KinematicGains):
@@ -308,34 +295,7 @@ def kinematic_law(e_q, V_r, gains: KinematicGains):
     Returns:
         V_d = (v_d, w_d), a tuple [m/s, rad/s].
     """
-    e1, e2, e3 = e_q
-    v_r, w_r = V_r
-    if not gains.bounded:
-        return (
-            gains.k1 * e1 + v_r * math.cos(e3),
-            w_r + v_r * (gains.k2 * e2 + gains.k3 * math.sin(e3)),
-        )
-    v_d, w_d = _bounded_terms(e_q, V_r, gains)[:2]
-    return _clip(v_d, gains.max_speed), _clip(w_d, gains.max_turn_rate)
-
-
-def _bounded_terms(e_q, V_r, gains: KinematicGains):
-    """The bounded law before its clips, and the pieces its derivative needs.
-
-    Returns:
-        ``(v_d, w_d, ρ, cos e3, sin e3, φ(e1; k1, a_v), φ(sin e3; k3 v_r, α_w))``
-        with each φ as :func:`shaped` returns it (value and slopes).
-    """
-    e1, e2, e3 = e_q
-    v_r, w_r = V_r
-    rho = math.sqrt(1.0 + (e1 * e1 + e2 * e2) / (gains.length * gains.length))
-    c3 = math.cos(e3)
-    s3 = math.sin(e3)
-    along = shaped(e1, gains.k1, gains.max_acceleration)
-    heading = shaped(s3, gains.k3 * v_r, gains.max_angular_acceleration)
-    v_d = v_r * c3 + along[0]
-    w_d = w_r + gains.k2 * v_r * e2 / rho + heading[0]
-    return v_d, w_d, rho, c3, s3, along, heading
+    return _kernel.KinematicLawKernel(gains).command(e_q, V_r)
 
 
 def shaped(x, k, a):
@@ -356,42 +316,7 @@ def shaped(x, k, a):
     Returns:
         (φ, ∂φ/∂x, ∂φ/∂k).
     """
-    if a is None or k == 0.0 or abs(x) * k * k <= a:
-        return k * x, k, x
-    root = math.sqrt(2.0 * a * abs(x) - a * a / (k * k))
-    k_abs = abs(k)
-    phi = root if (x > 0) == (k > 0) else -root
-    return (
-        phi,
-        (a if k > 0 else -a) / root,
-        (1.0 if x > 0 else -1.0) * a * a / (k_abs * k_abs * k_abs * root),
-    )
-
-
-def _clip(x, limit):
-    """x clipped to [−limit, limit]."""
-    return limit if x > limit else (-limit if x < -limit else x)
-
-
-def pose_error_rate(e_q, V_r, V):
-    """Time derivative of e_q for a robot and a reference that roll without slip.
-
-        ė1 = w e2 − v + v_r cos e3,  ė2 = −w e1 + v_r sin e3,  ė3 = w_r − w
-
-    (NOTES.md item 3; derived in :func:`kinematic_law_derivative`).
-
-    Args:
-        e_q: pose error [e1 m, e2 m, e3 rad], three floats.
-        V_r: reference velocity [v_r m/s, w_r rad/s], two floats.
-        V: robot velocity [v m/s, w rad/s], two floats.
-
-    Returns:
-        ė_q, a tuple [m/s, m/s, rad/s].
-    """
-    e1, e2, e3 = e_q
-    v_r, w_r = V_r
-    v, w = V
-    return (w * e2 - v + v_r * math.cos(e3), -w * e1 + v_r * math.sin(e3), w_r - w)
+    return _kernel.shaped(x, k, math.inf if a is None else a)
 
 
 def kinematic_law_derivative(e_q, V_r, V_r_dot, V, gains: KinematicGains):
@@ -430,28 +355,7 @@ def kinematic_law_derivative(e_q, V_r, V_r_dot, V, gains: KinematicGains):
         V: robot velocity [v m/s, w rad/s], two floats.
         gains: :class:`KinematicGains`.
 
-    Returns:
-        V̇_d, a tuple [m/s², rad/s²].
-    """
-    if gains.bounded:
-        return _bounded_law_derivative(e_q, V_r, V_r_dot, V, gains)
-    _, e2, e3 = e_q
-    v_r = V_r[0]
-    v_r_dot, w_r_dot = V_r_dot
-    e1_dot, e2_dot, e3_dot = pose_error_rate(e_q, V_r, V)
-    c3 = math.cos(e3)
-    s3 = math.sin(e3)
-    return (
-        gains.k1 * e1_dot + v_r_dot * c3 - v_r * s3 * e3_dot,
-        w_r_dot
-        + gains.k2 * (v_r_dot * e2 + v_r * e2_dot)
-        + gains.k3 * (v_r_dot * s3 + v_r * c3 * e3_dot),
-    )
-
-
-def _bounded_law_derivative(e_q, V_r, V_r_dot, V, gains: KinematicGains):
-    """V̇_d of the bounded law: the chain rule through ρ, zero where clipped.
-
+    The bounded law's V̇_d is the chain rule through ρ, zero where clipped.
     With n2 = e2/ρ, ρ̇ = (e1 ė1 + e2 ė2)/(L² ρ), ṅ2 = (ė2 − n2 ρ̇)/ρ and φ, φ'
     of :func:`shaped` (k = k1 on e1; k = k3 v_r on sin e3, a gain that moves
     with v_r):
@@ -462,26 +366,8 @@ def _bounded_law_derivative(e_q, V_r, V_r_dot, V, gains: KinematicGains):
 
     and 0 in a channel whose command is at its limit (the derivative of the
     clipped value; exact except at the instant it reaches the limit).
+
+    Returns:
+        V̇_d, a tuple [m/s², rad/s²].
     """
-    e1, e2, _ = e_q
-    v_r = V_r[0]
-    v_r_dot, w_r_dot = V_r_dot
-    e1_dot, e2_dot, e3_dot = pose_error_rate(e_q, V_r, V)
-    v_d, w_d, rho, c3, s3, along, heading = _bounded_terms(e_q, V_r, gains)
-    slope1 = along[1]
-    _, slope3, dphi_dk = heading
-    L2 = gains.length * gains.length
-    rho_dot = (e1 * e1_dot + e2 * e2_dot) / (L2 * rho)
-    n2 = e2 / rho
-    n2_dot = (e2_dot - n2 * rho_dot) / rho
-    v_d_dot = slope1 * e1_dot + v_r_dot * c3 - v_r * s3 * e3_dot
-    w_d_dot = (
-        w_r_dot
-        + gains.k2 * (v_r_dot * n2 + v_r * n2_dot)
-        + slope3 * c3 * e3_dot
-        + dphi_dk * gains.k3 * v_r_dot
-    )
-    return (
-        0.0 if abs(v_d) > gains.max_speed else v_d_dot,
-        0.0 if abs(w_d) > gains.max_turn_rate else w_d_dot,
-    )
+    return _kernel.KinematicLawKernel(gains).command_rate(e_q, V_r, V_r_dot, V)

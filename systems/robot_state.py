@@ -6,9 +6,10 @@ signals.
 
 from __future__ import annotations
 
-import math
-
+import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
+
+from drake_wmr.systems.kernels import plant as _plant
 
 
 class RobotStateReader(LeafSystem):
@@ -168,24 +169,14 @@ def wheel_angle_indices(wheel_joints) -> tuple[int, int]:
     return right, left
 
 
-def _yaw(qw, qx, qy, qz) -> float:
-    """Yaw of a (not necessarily unit) quaternion [w, x, y, z], rad in (−π, π]."""
-    norm2 = qw * qw + qx * qx + qy * qy + qz * qz
-    # atan2 is invariant to a common scale of its arguments except through
-    # the "1" below, so normalize explicitly.
-    return math.atan2(
-        2.0 * (qw * qz + qx * qy) / norm2, 1.0 - 2.0 * (qy * qy + qz * qz) / norm2
-    )
-
-
 def planar_state(x, previous_heading, quaternion, velocity, wheel_rates, r, R):
     """The robot's signals from a plant state list, as :class:`RobotStateReader`.
 
-    The one implementation of the readout: the reader's output ports and the
-    fused loop (:mod:`drake_wmr.systems.fused_loop`) call it.
+    The plant kernel's readout (:func:`drake_wmr.systems.kernels.plant.planar_state`),
+    which the reader's output ports and the fused loop call.
 
     Args:
-        x: the plant's state ``[q_plant; v_plant]`` as a list of floats.
+        x: the plant's state ``[q_plant; v_plant]`` (an array or a list).
         previous_heading: the heading branch held since the last sample [rad].
         quaternion: index of the base's quaternion [w, x, y, z] in ``x``
             (followed by its position).
@@ -199,31 +190,10 @@ def planar_state(x, previous_heading, quaternion, velocity, wheel_rates, r, R):
         ``(px, py, θ, v, w, slip_R, slip_L, height, tilt)``: θ on the branch
         nearest ``previous_heading``; v along the heading, w the yaw rate.
     """
-    i = quaternion
-    j = velocity
-    qw, qx, qy, qz = x[i], x[i + 1], x[i + 2], x[i + 3]
-    norm2 = qw * qw + qx * qx + qy * qy + qz * qz
-    yaw = _yaw(qw, qx, qy, qz)
-    theta = previous_heading + math.remainder(yaw - previous_heading, _TWO_PI)
-    v = math.cos(yaw) * x[j + 3] + math.sin(yaw) * x[j + 4]
-    w = x[j + 2]
-    Rw = R * w
-    cos_tilt = 1.0 - 2.0 * (qx * qx + qy * qy) / norm2
-    tilt = math.acos(max(-1.0, min(1.0, cos_tilt)))
-    return (
-        x[i + 4],
-        x[i + 5],
-        theta,
-        v,
-        w,
-        x[wheel_rates[0]] * r - (v + Rw),
-        x[wheel_rates[1]] * r - (v - Rw),
-        x[i + 6],
-        tilt,
-    )
-
-
-_TWO_PI = 2.0 * math.pi
+    return _plant.planar_state(
+        np.ascontiguousarray(x, dtype=float), previous_heading, quaternion,
+        velocity, wheel_rates[0], wheel_rates[1], r, R,
+    )  # fmt: skip
 
 
 def _make_callbacks(port, heading, quaternion, velocity, wheel_rates, r, R):
@@ -233,16 +203,12 @@ def _make_callbacks(port, heading, quaternion, velocity, wheel_rates, r, R):
     callback as a list and take their entries of :func:`planar_state`.
     """
     eval_state = port.Eval
+    readout = _plant.planar_state
+    right, left = wheel_rates
 
     def read(context, previous=0.0):
-        return planar_state(
-            eval_state(context).tolist(),
-            previous,
-            quaternion,
-            velocity,
-            wheel_rates,
-            r,
-            R,
+        return readout(
+            eval_state(context), previous, quaternion, velocity, right, left, r, R
         )
 
     def update_heading(context, discrete_state):

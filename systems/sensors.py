@@ -26,6 +26,7 @@ from typing import NamedTuple
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
+from drake_wmr.systems.kernels import sensors as _sensors
 from drake_wmr.systems.validation import require, require_positive, require_vector
 
 
@@ -81,20 +82,26 @@ class NoiseTable:
             self._rows += self._generator.standard_normal((self._block, 5)).tolist()
         return self._rows[k]
 
+    def offsets(self, t) -> tuple[float, float, float, float, float]:
+        """The noise added at ``t`` to [x, y, θ, v, w]: σ times this sample's draws.
+
+        Args:
+            t: the time [s] (rounded to the nearest sample).
+        """
+        n = self.row(max(0, math.floor(t / self.period + 0.5)))
+        s = self.sigma
+        return (s[0] * n[0], s[1] * n[1], s[2] * n[2], s[3] * n[3], s[4] * n[4])
+
     def measure(self, t, q, V):
-        """What the controller reads at ``t``: q and V plus this sample's noise.
+        """What the controller reads at ``t``: q and V plus :meth:`offsets`.
 
         Args:
             t: the time [s] (rounded to the nearest sample).
             q: the true pose, three floats.
             V: the true velocity, two floats.
         """
-        n = self.row(max(0, math.floor(t / self.period + 0.5)))
-        s = self.sigma
-        return (
-            (q[0] + s[0] * n[0], q[1] + s[1] * n[1], q[2] + s[2] * n[2]),
-            (V[0] + s[3] * n[3], V[1] + s[4] * n[4]),
-        )
+        n = self.offsets(t)
+        return (q[0] + n[0], q[1] + n[1], q[2] + n[2]), (V[0] + n[3], V[1] + n[4])
 
 
 class MeasurementNoise(LeafSystem):
@@ -143,9 +150,12 @@ def delayed(buffer, q, V):
         ``(q_old, V_old, next_buffer)``: the sample of N samples ago, and the
         buffer with the oldest sample dropped and this one appended.
     """
-    q_old = (buffer[0], buffer[1], buffer[2])
-    V_old = (buffer[3], buffer[4])
-    return q_old, V_old, [*buffer[5:], q[0], q[1], q[2], V[0], V[1]]
+    held = np.asarray(buffer, dtype=float)
+    shifted = np.empty(len(held))
+    x, y, theta, v, w = _sensors.delayed(
+        held, 0, len(held), q[0], q[1], q[2], V[0], V[1], shifted, 0
+    )
+    return (x, y, theta), (v, w), shifted.tolist()
 
 
 class SensorDelay(LeafSystem):
@@ -243,7 +253,7 @@ def encoder_count(angle, counts_per_revolution) -> float:
     Returns:
         The whole number of counts, as a float.
     """
-    return float(math.floor(angle * counts_per_revolution / (2.0 * math.pi)))
+    return float(_sensors.encoder_count(angle, counts_per_revolution))
 
 
 class Odometry(NamedTuple):
@@ -278,23 +288,14 @@ def odometry(angles, held, V_true, encoder: Odometry):
         ``(V_measured, next_held)``: [v, w] from the count differences over
         one period, and the state for the next sample.
     """
-    n, h, r, R = encoder
-    v, w = V_true
-    if angles is None:
-        v0, w0 = held[4], held[5]
-        angle_R = held[2] + h * ((v0 + R * w0) + (v + R * w)) / (2.0 * r)
-        angle_L = held[3] + h * ((v0 - R * w0) + (v - R * w)) / (2.0 * r)
-    else:
-        angle_R, angle_L = angles
-    count_R = encoder_count(angle_R, n)
-    count_L = encoder_count(angle_L, n)
-    per_count = 2.0 * math.pi / n / h  # wheel rate of one count per sample
-    omega_R = (count_R - held[0]) * per_count
-    omega_L = (count_L - held[1]) * per_count
-    return (
-        (r * (omega_R + omega_L) / 2.0, r * (omega_R - omega_L) / (2.0 * R)),
-        [count_R, count_L, angle_R, angle_L, v, w],
+    state = np.asarray(held, dtype=float)
+    new = np.empty(ODOMETRY_SIZE)
+    integrate = angles is None
+    angle_R, angle_L = (0.0, 0.0) if integrate else angles
+    V = _sensors.OdometryKernel(encoder).sample(
+        state, 0, integrate, angle_R, angle_L, V_true[0], V_true[1], new, 0
     )
+    return V, new.tolist()
 
 
 def initial_odometry(V0, encoder: Odometry) -> list[float]:

@@ -72,6 +72,7 @@ from dataclasses import field
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
+from drake_wmr.systems.kernels import sliding_mode as _kernel
 from drake_wmr.systems.validation import (
     fail,
     require,
@@ -240,79 +241,14 @@ def nominal_dynamics(M0, C0=None) -> NominalDynamics:
     )
 
 
-def odd_power(x, alpha, beta):
-    """Real odd power ``sign(x) |x|^(α/β)`` of a float (NOTES item 4).
-
-    With α and β odd this is the real branch of x^(α/β) used in eq. (18),
-    (20), (34): odd in x, e.g. 32^(3/5) = 8 and (−32)^(3/5) = −8.
-
-    Args:
-        x: the base, a float.
-        alpha: numerator α of the exponent.
-        beta: denominator β of the exponent.
-
-    Returns:
-        ``sign(x) |x|^(α/β)``, a float.
-    """
-    return math.copysign(abs(x) ** (alpha / beta), x)
-
-
-def linear_surface(e, e_dot, l):  # noqa: E741
-    """Linear sliding variable of the SMC baseline, ``s = ė + l e`` (NOTES item 5).
-
-    Args:
-        e: integrated velocity error, pair [m, rad].
-        e_dot: its rate ė = V_d − V, pair [m/s, rad/s].
-        l: surface slope, pair [1/s].
-
-    Returns:
-        s, pair [m/s, rad/s].
-    """
-    return (e_dot[0] + l[0] * e[0], e_dot[1] + l[1] * e[1])
-
-
-def terminal_surface(e, e_dot, l, alpha, beta):  # noqa: E741
-    """Terminal sliding variable, eq. (18): ``s = ė + l e^(α/β)`` (odd root).
-
-    Args:
-        e: integrated velocity error, pair [m, rad].
-        e_dot: its rate ė = V_d − V, pair [m/s, rad/s].
-        l: surface gain, pair.
-        alpha: numerator α of the exponent (odd).
-        beta: denominator β of the exponent (odd, > α).
-
-    Returns:
-        s, pair [m/s, rad/s].
-    """
-    return (
-        e_dot[0] + l[0] * odd_power(e[0], alpha, beta),
-        e_dot[1] + l[1] * odd_power(e[1], alpha, beta),
-    )
-
-
-def nonsingular_surface(e, e_dot, l, alpha, beta):  # noqa: E741
-    """Nonsingular terminal surface ``s = e + (1/γ) ė^(β/α)``, γ = l^(β/α).
-
-    Feng, Yu, Man (2002), with their p/q = β/α (1 < β/α < 2). Not in the paper.
-    On s = 0 it gives ė = −l e^(α/β), exactly the sliding dynamics of eq. (18),
-    so the convergence time (34) is the same; its equivalent control has no
-    negative power of e. Here s is in units of e [m, rad].
-
-    Args:
-        e: integrated velocity error, pair [m, rad].
-        e_dot: its rate ė = V_d − V, pair [m/s, rad/s].
-        l: surface gain of the equivalent terminal surface, pair.
-        alpha: numerator α (odd).
-        beta: denominator β (odd, α < β < 2α).
-
-    Returns:
-        s, pair [m, rad].
-    """
-    p = beta / alpha
-    return (
-        e[0] + odd_power(e_dot[0], beta, alpha) / l[0] ** p,
-        e[1] + odd_power(e_dot[1], beta, alpha) / l[1] ** p,
-    )
+# The equations on pairs are the kernels' (compiled from the same source where
+# built): one implementation, re-exported here under the paper's names.
+odd_power = _kernel.odd_power
+linear_surface = _kernel.linear_surface
+terminal_surface = _kernel.terminal_surface
+nonsingular_surface = _kernel.nonsingular_surface
+nonsingular_term = _kernel.nonsingular_term
+sign_switching = _kernel.sign_switching
 
 
 def terminal_singular_term(e, e_dot, l, alpha, beta, epsilon=1e-3, limit=None):  # noqa: E741
@@ -334,36 +270,8 @@ def terminal_singular_term(e, e_dot, l, alpha, beta, epsilon=1e-3, limit=None): 
     Returns:
         The term, pair [m/s², rad/s²].
     """
-    p = alpha / beta
-    q = p - 1.0
-    r0 = abs(e[0])
-    r1 = abs(e[1])
-    t0 = p * l[0] * (r0 if r0 > epsilon else epsilon) ** q * e_dot[0]
-    t1 = p * l[1] * (r1 if r1 > epsilon else epsilon) ** q * e_dot[1]
-    if limit is not None:
-        t0 = limit if t0 > limit else (-limit if t0 < -limit else t0)
-        t1 = limit if t1 > limit else (-limit if t1 < -limit else t1)
-    return (t0, t1)
-
-
-def nonsingular_term(e_dot, l, alpha, beta):  # noqa: E741
-    """The term ``γ (α/β) ė^(2 − β/α)`` of the nonsingular equivalent control.
-
-    Args:
-        e_dot: velocity error ė, pair [m/s, rad/s].
-        l: surface gain, pair (γ = l^(β/α)).
-        alpha: numerator α (odd).
-        beta: denominator β (odd, α < β < 2α).
-
-    Returns:
-        The term, pair [m/s², rad/s²].
-    """
-    p = beta / alpha
-    c = alpha / beta
-    k = 2 * alpha - beta
-    return (
-        l[0] ** p * c * odd_power(e_dot[0], k, alpha),
-        l[1] ** p * c * odd_power(e_dot[1], k, alpha),
+    return _kernel.terminal_singular_term(
+        e, e_dot, l, alpha, beta, epsilon, math.inf if limit is None else limit
     )
 
 
@@ -378,34 +286,7 @@ def nominal_force(acceleration, V, model: NominalDynamics):
     Returns:
         τ̄, pair [N, N·m].
     """
-    (m00, m01), (m10, m11) = model.M0
-    a0, a1 = acceleration
-    if model.C0 is None:
-        return (m00 * a0 + m01 * a1, m10 * a0 + m11 * a1)
-    (c00, c01), (c10, c11) = model.C0
-    v0, v1 = V
-    return (
-        m00 * a0 + m01 * a1 + c00 * v0 + c01 * v1,
-        m10 * a0 + m11 * a1 + c10 * v0 + c11 * v1,
-    )
-
-
-def sign_switching(s, rho):
-    """Switching term ``τ̄_s = ρ sgn(s)``, per channel, eq. (21) and (30).
-
-    Args:
-        s: sliding variable, pair.
-        rho: switching gain ρ, pair [N, N·m].
-
-    Returns:
-        τ̄_s, pair [N, N·m] (0 in a channel where s is exactly 0).
-    """
-    s0, s1 = s
-    rho0, rho1 = rho
-    return (
-        rho0 if s0 > 0.0 else (-rho0 if s0 < 0.0 else 0.0),
-        rho1 if s1 > 0.0 else (-rho1 if s1 < 0.0 else 0.0),
-    )
+    return _kernel.NominalModel(model).force(acceleration, V)
 
 
 def smoothed_switching(s, model: NominalDynamics, rho0, eta):
@@ -425,15 +306,7 @@ def smoothed_switching(s, model: NominalDynamics, rho0, eta):
     Returns:
         τ̄_s, pair [N, N·m].
     """
-    s0, s1 = s
-    (i00, i01), (i10, i11) = model.M0_inverse
-    u0 = i00 * s0 + i10 * s1
-    u1 = i01 * s0 + i11 * s1
-    u_squared = u0 * u0 + u1 * u1
-    if u_squared < eta * eta:
-        u_squared = eta * eta
-    gain = math.sqrt(s0 * s0 + s1 * s1) * model.M0_inverse_norm / u_squared
-    return (rho0[0] * u0 * gain, rho0[1] * u1 * gain)
+    return _kernel.NominalModel(model).smoothed_switching(s, rho0, eta)
 
 
 def sliding_mode_control(e, e_dot, V_d_dot, V, model: NominalDynamics, gains: SmcGains):
@@ -444,6 +317,7 @@ def sliding_mode_control(e, e_dot, V_d_dot, V, model: NominalDynamics, gains: Sm
     ṡ = ë + l ė = V̇_d − V̇ + l ė. Substituting the nominal model
     V̇ = M̄0⁻¹ (τ̄ − C̄0 V) and this τ̄ gives ṡ = −M̄0⁻¹ K_r sgn(s), so s reaches
     zero in finite time, after which e decays as e^(−l t).
+    (:class:`~drake_wmr.systems.kernels.sliding_mode.SmcKernel`'s ``control``.)
 
     Args:
         e: integrated velocity error, pair [m, rad].
@@ -456,13 +330,8 @@ def sliding_mode_control(e, e_dot, V_d_dot, V, model: NominalDynamics, gains: Sm
     Returns:
         ``(s, τ̄)``: two pairs, [m/s, rad/s] and [N, N·m].
     """
-    l = gains.l  # noqa: E741
-    s = linear_surface(e, e_dot, l)
-    f, m = nominal_force(
-        (V_d_dot[0] + l[0] * e_dot[0], V_d_dot[1] + l[1] * e_dot[1]), V, model
-    )
-    f_s, m_s = sign_switching(s, gains.K_r)
-    return s, (f + f_s, m + m_s)
+    s0, s1, f, m = _kernel.SmcKernel(model, gains, 1.0).control(e, e_dot, V_d_dot, V)
+    return (s0, s1), (f, m)
 
 
 def terminal_equivalent_control(s, e, e_dot, V_d_dot, V, model, gains: TsmcGains):
@@ -484,19 +353,10 @@ def terminal_equivalent_control(s, e, e_dot, V_d_dot, V, model, gains: TsmcGains
     Returns:
         τ̄0, pair [N, N·m].
     """
-    K_p = gains.K_p
-    t0, t1 = terminal_singular_term(
-        e,
-        e_dot,
-        gains.l,
-        gains.alpha,
-        gains.beta,
-        gains.singularity_epsilon,
-        gains.singular_term_limit,
+    kernel = _kernel.TsmcKernel(
+        model, dataclasses.replace(gains, surface="terminal"), 1.0
     )
-    return nominal_force(
-        (V_d_dot[0] + K_p[0] * s[0] + t0, V_d_dot[1] + K_p[1] * s[1] + t1), V, model
-    )
+    return kernel.equivalent_control(s, e, e_dot, V_d_dot, V)
 
 
 def nonsingular_equivalent_control(s, e_dot, V_d_dot, V, model, gains: TsmcGains):
@@ -518,11 +378,10 @@ def nonsingular_equivalent_control(s, e_dot, V_d_dot, V, model, gains: TsmcGains
     Returns:
         τ̄0, pair [N, N·m].
     """
-    K_p = gains.K_p
-    t0, t1 = nonsingular_term(e_dot, gains.l, gains.alpha, gains.beta)
-    return nominal_force(
-        (V_d_dot[0] + K_p[0] * s[0] + t0, V_d_dot[1] + K_p[1] * s[1] + t1), V, model
+    kernel = _kernel.TsmcKernel(
+        model, dataclasses.replace(gains, surface="nonsingular"), 1.0
     )
+    return kernel.equivalent_control(s, (0.0, 0.0), e_dot, V_d_dot, V)
 
 
 def terminal_sliding_mode_control(e, e_dot, V_d_dot, V, model, gains: TsmcGains):
@@ -532,6 +391,7 @@ def terminal_sliding_mode_control(e, e_dot, V_d_dot, V, model, gains: TsmcGains)
     :func:`terminal_equivalent_control`) or the nonsingular one (τ̄0 of
     :func:`nonsingular_equivalent_control`); τ̄_s is ``ρ sgn(s)``
     (``gains.switching = "sign"``) or eq. (41) (``"smoothed"``).
+    (:class:`~drake_wmr.systems.kernels.sliding_mode.TsmcKernel`'s ``control``.)
 
     Args:
         e: integrated velocity error, pair [m, rad].
@@ -545,17 +405,8 @@ def terminal_sliding_mode_control(e, e_dot, V_d_dot, V, model, gains: TsmcGains)
         ``(s, τ̄)``: two pairs, s in [m/s, rad/s] ([m, rad] if nonsingular)
         and τ̄ in [N, N·m].
     """
-    if gains.surface == "terminal":
-        s = terminal_surface(e, e_dot, gains.l, gains.alpha, gains.beta)
-        f, m = terminal_equivalent_control(s, e, e_dot, V_d_dot, V, model, gains)
-    else:
-        s = nonsingular_surface(e, e_dot, gains.l, gains.alpha, gains.beta)
-        f, m = nonsingular_equivalent_control(s, e_dot, V_d_dot, V, model, gains)
-    if gains.switching == "sign":
-        f_s, m_s = sign_switching(s, gains.rho)
-    else:
-        f_s, m_s = smoothed_switching(s, model, gains.rho, gains.eta)
-    return s, (f + f_s, m + m_s)
+    s0, s1, f, m = _kernel.TsmcKernel(model, gains, 1.0).control(e, e_dot, V_d_dot, V)
+    return (s0, s1), (f, m)
 
 
 def terminal_convergence_time(e0, l, alpha, beta):  # noqa: E741
@@ -583,18 +434,19 @@ def terminal_convergence_time(e0, l, alpha, beta):  # noqa: E741
 class _SampledVelocityController(LeafSystem):
     """Ports, state and the sampled integrator shared by SMC and TSMC.
 
-    ``law(e, e_dot, V_d_dot, V, model, gains) -> (s, τ̄)`` is the control law
-    (:func:`sliding_mode_control` or :func:`terminal_sliding_mode_control`),
-    called with plain floats at every sample.
+    ``kernel_type`` is the law's kernel (a
+    :class:`~drake_wmr.systems.kernels.sliding_mode.SlidingModeKernel`), whose
+    ``update`` the periodic event calls at every sample.
     """
 
-    def __init__(self, model, gains, control_period, law, mo_input):
+    def __init__(self, model, gains, control_period, kernel_type, mo_input):
         super().__init__()
         require_positive("control_period", control_period)
         self._model = model
         self._gains = dataclasses.replace(gains)
         self._period = float(control_period)
-        self._law = law
+        # A private copy of the gains, so that the law reads fixed values.
+        self._kernel = kernel_type(model, self._gains, self._period)
 
         self._V_d = self.DeclareVectorInputPort(name="V_d", size=2)
         self._V_d_dot = self.DeclareVectorInputPort(name="V_d_dot", size=2)
@@ -611,11 +463,7 @@ class _SampledVelocityController(LeafSystem):
             period_sec=self._period,
             offset_sec=0.0,
             update=_make_update(
-                law,
-                model,
-                # A private copy, so that the law reads fixed gains.
-                dataclasses.replace(gains),
-                self._period,
+                self._kernel,
                 self._V_d,
                 self._V_d_dot,
                 self._V,
@@ -674,13 +522,13 @@ class _SampledVelocityController(LeafSystem):
         """A copy of the gains."""
         return dataclasses.replace(self._gains)
 
-    def kernel(self) -> "SampleKernel":
-        """This controller's sample as a :class:`SampleKernel` (same law, gains, h).
+    def kernel(self) -> _kernel.SlidingModeKernel:
+        """This controller's sample as a kernel (the one its update runs).
 
         Without a ``mo`` input only: BEL-TSMC's kernel adds the learner
         (:meth:`~drake_wmr.systems.bel_tsmc.BelTsmcController.kernel`).
         """
-        return SampleKernel(self._law, self._model, self._gains, self._period)
+        return self._kernel
 
 
 class SlidingModeController(_SampledVelocityController):
@@ -717,7 +565,7 @@ class SlidingModeController(_SampledVelocityController):
             nominal_dynamics(M0, C0),
             gains,
             control_period,
-            law=sliding_mode_control,
+            kernel_type=_kernel.SmcKernel,
             mo_input=False,
         )
 
@@ -776,7 +624,7 @@ class TerminalSlidingModeController(_SampledVelocityController):
             nominal_dynamics(M0, C0),
             gains,
             control_period,
-            law=terminal_sliding_mode_control,
+            kernel_type=_kernel.TsmcKernel,
             mo_input=use_compensation_input,
         )
 
@@ -790,124 +638,8 @@ class TerminalSlidingModeController(_SampledVelocityController):
         return self._mo
 
 
-def sample_update(law, model, gains, h, e, e_dot, V_d, V_d_dot, V, saturated, mo):
-    """One sample of the digital controller (module docstring), on floats.
-
-    Integrates ``e`` by forward Euler over the last period with the previous
-    ``e_dot`` (skipped while ``saturated`` and ``gains.anti_windup``), samples
-    ``ė = V_d − V``, evaluates ``law`` and adds the compensation ``mo``. The
-    LeafSystems and the fused loop (:mod:`drake_wmr.systems.fused_loop`) both
-    call this: one implementation of the sample.
-
-    Args:
-        law: :func:`sliding_mode_control` or :func:`terminal_sliding_mode_control`.
-        model: the :class:`NominalDynamics`.
-        gains: the law's gains (:class:`SmcGains` or :class:`TsmcGains`).
-        h: the sample period [s].
-        e: the integrated error held since the last sample, pair [m, rad].
-        e_dot: the ė held since the last sample, pair [m/s, rad/s].
-        V_d: desired velocity now, pair [m/s, rad/s].
-        V_d_dot: its derivative now, pair [m/s², rad/s²].
-        V: measured velocity now, pair [m/s, rad/s].
-        saturated: whether the torque held over the last period was limited.
-        mo: BEL-TSMC's compensation τ̄_p (pair [N, N·m]) or None.
-
-    Returns:
-        ``(e, ė, s, τ̄)``, four pairs: the new held values.
-    """
-    e0, e1 = e
-    if not (saturated and gains.anti_windup):
-        e0 += h * e_dot[0]
-        e1 += h * e_dot[1]
-    d0 = V_d[0] - V[0]
-    d1 = V_d[1] - V[1]
-    (s0, s1), (f, m) = law((e0, e1), (d0, d1), V_d_dot, V, model, gains)
-    if mo is not None:
-        f += mo[0]
-        m += mo[1]
-    return (e0, e1), (d0, d1), (s0, s1), (f, m)
-
-
-class SampleKernel:
-    """The sample of SMC or TSMC as a plain function on floats (the fused loop's).
-
-    State (a flat list, the first two entries are always the held τ̄):
-    ``[τ̄ (2), e (2), ė (2), s (2)]``. :meth:`step` is :func:`sample_update`
-    on it. A controller system's ``kernel()`` returns its kernel, so the fused
-    loop runs the same law with the same gains.
-
-    Args:
-        law: the control law (see :func:`sample_update`).
-        model: the :class:`NominalDynamics`.
-        gains: the law's gains (copied).
-        control_period: the sample period h [s].
-    """
-
-    #: Length of the state list.
-    size = 8
-
-    def __init__(self, law, model, gains, control_period):
-        self.law = law
-        self.model = model
-        self.gains = dataclasses.replace(gains)
-        self.period = float(control_period)
-
-    def initial_state(self) -> list[float]:
-        """τ̄ = 0, e = ``gains.initial_e``, ė = 0, s = 0."""
-        e0, e1 = (float(x) for x in self.gains.initial_e)
-        return [0.0, 0.0, e0, e1, 0.0, 0.0, 0.0, 0.0]
-
-    def update(self, x, V_d, V_d_dot, V, saturated, mo):
-        """:func:`sample_update` of the state ``x``: ``(e, ė, s, τ̄)``.
-
-        Args:
-            x: the state list before the sample.
-            V_d: desired velocity, pair.
-            V_d_dot: its derivative, pair.
-            V: measured velocity, pair.
-            saturated: whether the held torque was limited.
-            mo: a compensation added to τ̄ (pair), or None.
-        """
-        return sample_update(
-            self.law,
-            self.model,
-            self.gains,
-            self.period,
-            (x[2], x[3]),
-            (x[4], x[5]),
-            V_d,
-            V_d_dot,
-            V,
-            saturated,
-            mo,
-        )
-
-    def step(self, x, V_d, V_d_dot, V, saturated, tau_applied):
-        """One sample: ``(new state, logged)``.
-
-        ``logged`` is what a logger sees at this instant before the update,
-        ``[e (2), s (2), τ̄ (2), mo (2), ec (2), G_A (4), G_OC (4)]`` (the
-        learner's entries zero).
-
-        Args:
-            x: the state list before the sample.
-            V_d: desired velocity, pair.
-            V_d_dot: its derivative, pair.
-            V: measured velocity, pair.
-            saturated: whether the held torque was limited.
-            tau_applied: the applied generalized force (unused here).
-        """
-        e, e_dot, s, tau = self.update(x, V_d, V_d_dot, V, saturated, None)
-        logged = [x[2], x[3], x[6], x[7], x[0], x[1], *_NO_LEARNER]
-        return [tau[0], tau[1], e[0], e[1], e_dot[0], e_dot[1], s[0], s[1]], logged
-
-
-#: The learner's logged entries (mo, ec, G_A, G_OC) of a controller without one.
-_NO_LEARNER = (0.0,) * 12
-
-
-def _make_update(law, model, gains, h, V_d, V_d_dot, V, saturated, mo, indices):
-    """The periodic update: :func:`sample_update` on the sampled inputs.
+def _make_update(kernel, V_d, V_d_dot, V, saturated, mo, indices):
+    """The periodic update: the kernel's ``update`` on the sampled inputs.
 
     A closure over the ports' bound methods: attribute access on a pydrake
     LeafSystem costs about 0.5 µs per lookup.
@@ -919,6 +651,8 @@ def _make_update(law, model, gains, h, V_d, V_d_dot, V, saturated, mo, indices):
     saturated_connected = None if saturated is None else saturated.HasValue
     eval_saturated = None if saturated is None else saturated.Eval
     e_index, e_dot_index, s_index, tau_bar_index = indices
+    update_kernel = kernel.update
+    no_mo = (0.0, 0.0)
 
     def update(context, discrete_state):
         # Drake hands the handler a copy of the current discrete state: read
@@ -930,18 +664,15 @@ def _make_update(law, model, gains, h, V_d, V_d_dot, V, saturated, mo, indices):
             and saturated_connected(context)
             and eval_saturated(context)[0] > 0.5
         )
-        (e0, e1), (d0, d1), (s0, s1), (f, m) = sample_update(
-            law,
-            model,
-            gains,
-            h,
+        e0, e1, d0, d1, s0, s1, f, m = update_kernel(
             e_value.tolist(),
             e_dot_value.tolist(),
             eval_V_d(context).tolist(),
             eval_V_d_dot(context).tolist(),
             eval_V(context).tolist(),
             is_saturated,
-            None if eval_mo is None else eval_mo(context).tolist(),
+            eval_mo is not None,
+            no_mo if eval_mo is None else eval_mo(context).tolist(),
         )
         e_value[0] = e0
         e_value[1] = e1

@@ -30,21 +30,21 @@ Digital implementation, as the other controllers (:mod:`sliding_mode`): at the
 sample t_k, e and ν first integrate over the last period by forward Euler
 with the held ė and sgn(s) (both skipped while the applied torque was
 saturated, with ``anti_windup``), then ė, s and τ̄ are computed from the
-sampled inputs. The sample is one pure function, :func:`super_twisting_sample`;
-:class:`SuperTwistingKernel` holds it for the fused loop and
+sampled inputs. The sample is :class:`SuperTwistingKernel`'s (the loop's
+kernel, :mod:`drake_wmr.systems.kernels.super_twisting`); the fused loop runs it
+and
 :class:`~drake_wmr.systems.kernel_controller.KernelController` runs the same
 kernel as a LeafSystem for the modular diagram.
 """
 
 import dataclasses
-import math
 from dataclasses import field
 
+from drake_wmr.systems.kernels import super_twisting as _kernel
 from drake_wmr.systems.sliding_mode import (
     NominalDynamics,
     _require_bool,
     _require_positive_pair,
-    nominal_force,
 )
 from drake_wmr.systems.validation import require_vector
 
@@ -78,14 +78,17 @@ class SuperTwistingGains:
         require_vector("initial_e", self.initial_e, 2)
 
 
-def _sign(x: float) -> float:
-    return 1.0 if x > 0.0 else (-1.0 if x < 0.0 else 0.0)
+#: The kernel (compiled from the same source where built).
+SuperTwistingKernel = _kernel.SuperTwistingKernel
 
 
 def super_twisting_sample(
     x, V_d, V_d_dot, V, saturated, model: NominalDynamics, gains, h
 ) -> list[float]:
     """One sample of the super-twisting controller; returns the new state.
+
+    (:class:`~drake_wmr.systems.kernels.super_twisting.SuperTwistingKernel`'s
+    sample.)
 
     Args:
         x: the state before the sample, ``[τ̄ (2), e (2), ė (2), s (2), ν (2)]``.
@@ -100,64 +103,8 @@ def super_twisting_sample(
     Returns:
         The state after the sample, the same layout.
     """
-    e0, e1, nu0, nu1 = x[2], x[3], x[8], x[9]
-    if not (saturated and gains.anti_windup):
-        e0 += h * x[4]
-        e1 += h * x[5]
-        nu0 += h * gains.k2[0] * _sign(x[6])
-        nu1 += h * gains.k2[1] * _sign(x[7])
-    l0, l1 = gains.l
-    d0 = V_d[0] - V[0]
-    d1 = V_d[1] - V[1]
-    s0 = d0 + l0 * e0
-    s1 = d1 + l1 * e1
-    f, m = nominal_force((V_d_dot[0] + l0 * d0, V_d_dot[1] + l1 * d1), V, model)
-    f += gains.k1[0] * math.sqrt(abs(s0)) * _sign(s0) + nu0
-    m += gains.k1[1] * math.sqrt(abs(s1)) * _sign(s1) + nu1
-    return [f, m, e0, e1, d0, d1, s0, s1, nu0, nu1]
-
-
-class SuperTwistingKernel:
-    """The super-twisting sample as a kernel (see ``SampleKernel``).
-
-    State: ``[τ̄ (2), e (2), ė (2), s (2), ν (2)]``; ν, the integral term,
-    is the controller's estimate of the lumped uncertainty f once s = 0 (it is
-    in the state, not logged: ``mo`` and ``ec`` are BEL's).
-
-    Args:
-        model: the nominal model.
-        gains: :class:`SuperTwistingGains` (copied).
-        control_period: the sample period h [s].
-    """
-
-    size = 10
-
-    def __init__(self, model: NominalDynamics, gains, control_period):
-        self.model = model
-        self.gains = dataclasses.replace(gains)
-        self.period = float(control_period)
-
-    def initial_state(self) -> list[float]:
-        """τ̄ = 0, e = ``initial_e``, ė = s = ν = 0."""
-        e0, e1 = (float(v) for v in self.gains.initial_e)
-        return [0.0, 0.0, e0, e1, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
-
-    def step(self, x, V_d, V_d_dot, V, saturated, tau_applied):
-        """One sample: ``(new state, logged)`` (see ``SampleKernel.step``).
-
-        Args:
-            x: the state list before the sample.
-            V_d: desired velocity, pair.
-            V_d_dot: its derivative, pair.
-            V: measured velocity, pair.
-            saturated: whether the held torque was limited.
-            tau_applied: the applied generalized force (unused).
-        """
-        new = super_twisting_sample(
-            x, V_d, V_d_dot, V, saturated, self.model, self.gains, self.period
-        )
-        logged = [x[2], x[3], x[6], x[7], x[0], x[1], *(0.0,) * 12]
-        return new, logged
+    kernel = SuperTwistingKernel(model, gains, h)
+    return kernel.step(x, V_d, V_d_dot, V, saturated, (0.0, 0.0))[0]
 
 
 __all__ = [

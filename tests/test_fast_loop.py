@@ -3,6 +3,8 @@
 import dataclasses
 import math
 import os
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -14,7 +16,7 @@ from drake_wmr.fast_loop import add_fused_loop, build_fused_diagram
 from drake_wmr.results import SIGNALS
 from drake_wmr.scenario import BUILT_IN, apply_overrides, load_scenario
 from drake_wmr.simulation import check_times, simulate
-from drake_wmr.systems import fused_loop
+from drake_wmr.systems import kernels
 from drake_wmr.systems.fused_loop import LOGGED
 from drake_wmr.systems.ideal_plant import IdealDynamics, rk3_step
 from drake_wmr.systems.sliding_mode import TerminalSlidingModeController
@@ -59,33 +61,74 @@ def test_fused_and_modular_give_equal_runs(scenario, plant, controller):
         assert error < 1e-7
 
 
+#: Runs every case in a fresh interpreter that loads the kernels' ``.py``
+#: sources (``DRAKE_WMR_FUSED_STEP=python`` is read once, at import) and saves
+#: the runs' arrays.
+_INTERPRETED = """
+import sys
+import numpy as np
+from drake_wmr.scenario import load_scenario
+from drake_wmr.simulation import simulate
+
+out, cases = sys.argv[1], sys.argv[2:]
+arrays = {}
+for case in cases:
+    scenario, plant, controller, *overrides = case.split("|")
+    sc = load_scenario(scenario, overrides).with_plant(plant)
+    r = simulate(sc, controller, duration=1.0, raise_on_failure=False)
+    arrays[case + "|fused_step"] = np.array(r.metadata["fused_step"])
+    arrays[case + "|status"] = np.array(repr((r.status, r.failure_time, r.failure)))
+    arrays[case + "|t"] = r.t
+    for name, value in r.signals.items():
+        arrays[case + "|" + name] = value
+np.savez(out, **arrays)
+"""
+
+
+def _case(scenario, plant, controller, overrides=()):
+    return "|".join([scenario, plant, controller, *overrides])
+
+
+@pytest.fixture(scope="module")
+def interpreted(tmp_path_factory):
+    """Every case's arrays from the interpreted kernels (one subprocess)."""
+    cases = [_case(*c) for c in CASES]
+    cases += [_case("field", "contact", c, FAR) for c in ("SMC", "TSMC", "BEL-TSMC")]
+    out = tmp_path_factory.mktemp("interpreted") / "runs.npz"
+    env = {**os.environ, "DRAKE_WMR_FUSED_STEP": "python"}
+    done = subprocess.run(
+        [sys.executable, "-c", _INTERPRETED, str(out), *cases],
+        env=env,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert done.returncode == 0, done.stderr[-3000:]
+    with np.load(out) as runs:
+        return {name: runs[name] for name in runs.files}
+
+
+def _assert_equal_to_interpreted(run, interpreted, case):
+    assert str(interpreted[case + "|fused_step"]) == "python"
+    assert str(interpreted[case + "|status"]) == repr(
+        (run.status, run.failure_time, run.failure)
+    )
+    assert np.array_equal(interpreted[case + "|t"], run.t)
+    for name in SIGNALS:
+        assert np.array_equal(interpreted[case + "|" + name], run.signals[name]), name
+
+
 @pytest.mark.parametrize("scenario, plant, controller", CASES)
-def test_the_compiled_step_gives_the_python_steps_doubles(
-    scenario, plant, controller, monkeypatch
+def test_the_compiled_kernels_give_the_interpreted_kernels_doubles(
+    scenario, plant, controller, interpreted
 ):
     sc = load_scenario(scenario).with_plant(plant)
-    monkeypatch.setenv("DRAKE_WMR_FUSED_STEP", "python")
-    python = simulate(sc, controller, duration=1.0, raise_on_failure=False)
-    monkeypatch.setenv("DRAKE_WMR_FUSED_STEP", "compiled")
     compiled = simulate(sc, controller, duration=1.0, raise_on_failure=False)
-    assert python.metadata["fused_step"] == "python"
-    entry = sc.all_controllers()[controller]
-    known = type(entry).__name__ in ("Smc", "Tsmc", "BelTsmc")
-    if type(entry).__name__ == "BelTsmc":
-        b = entry.bel
-        known = (b.inputs, b.dead_zone, b.leakage, b.ec_filter) == ("paper", 0, 0, 0)
-    # The C step implements the built-in SMC, TSMC and the paper's BEL-TSMC
-    # without sensors; everything else runs the Python step either way.
-    known = known and not sc.sensor_noise.active() and sc.sensor_delay == 0
-    assert compiled.metadata["fused_step"] == ("compiled" if known else "python")
-    assert (python.status, python.failure_time, python.failure) == (
-        compiled.status,
-        compiled.failure_time,
-        compiled.failure,
+    # Every built-in entry runs the kernels (compiled where they are built).
+    assert compiled.metadata["fused_step"] == kernels.implementation()[0]
+    _assert_equal_to_interpreted(
+        compiled, interpreted, _case(scenario, plant, controller)
     )
-    assert np.array_equal(python.t, compiled.t)
-    for name in SIGNALS:
-        assert np.array_equal(python.signals[name], compiled.signals[name]), name
 
 
 #: Far from the reference the bounded law's square-root branch and speed clip act.
@@ -94,25 +137,24 @@ FAR = ["initial.q=[2.0, 2.0, 0.2617993878]"]
 
 @pytest.mark.parametrize("controller", ["SMC", "TSMC", "BEL-TSMC"])
 def test_the_bounded_law_far_off_is_equal_in_every_structure_and_step(
-    controller, monkeypatch
+    controller, interpreted
 ):
     sc = load_scenario("field", FAR)
     runs = {}
-    monkeypatch.setenv("DRAKE_WMR_FUSED_STEP", "python")
-    runs["python"] = simulate(sc, controller, duration=1.0, raise_on_failure=False)
-    monkeypatch.setenv("DRAKE_WMR_FUSED_STEP", "compiled")
     runs["compiled"] = simulate(sc, controller, duration=1.0, raise_on_failure=False)
     runs["modular"] = simulate(
         sc, controller, duration=1.0, raise_on_failure=False, structure="modular"
     )
-    assert runs["compiled"].metadata["fused_step"] == "compiled"
+    _assert_equal_to_interpreted(
+        runs["compiled"], interpreted, _case("field", "contact", controller, FAR)
+    )
     V_d = runs["compiled"].signals["V_d"]
     gains = sc.kinematic_gains()
     assert np.any(np.abs(V_d[:, 0]) == gains.max_speed)  # the speed clip acted
     # and the along-track term ran on its square-root branch (|e1| > a/k1²).
     e1 = runs["compiled"].signals["pose_error"][:, 0]
     assert np.any(np.abs(e1) * gains.k1**2 > gains.max_acceleration)
-    for other in ("python", "modular"):
+    for other in ("modular",):
         for name in SIGNALS:
             assert np.array_equal(
                 runs["compiled"].signals[name], runs[other].signals[name]
@@ -123,9 +165,8 @@ def test_the_bounded_law_far_off_is_equal_in_every_structure_and_step(
     os.environ.get("DRAKE_WMR_REQUIRE_COMPILED") != "1",
     reason="set DRAKE_WMR_REQUIRE_COMPILED=1 (CI does) to require the build",
 )
-def test_the_compiled_step_is_built():
-    assert fused_loop._fused_step is not None
-    assert len(fused_loop._fused_step.PARAM_NAMES) == len(set(fused_loop._PARAM_NAMES))
+def test_the_kernels_are_compiled():
+    assert kernels.implementation() == ("compiled", "")
 
 
 def test_a_kernel_the_compiled_step_does_not_know_runs_in_python():
@@ -140,8 +181,9 @@ def test_a_kernel_the_compiled_step_does_not_know_runs_in_python():
         sc, controllers={"wrapped": Wrapped(**_fields(sc.controllers["TSMC"]))}
     )
     result = simulate(sc, "wrapped", duration=0.05)
-    # The counting wrapper replaces the kernel's step: not the built-in one.
+    # The counting wrapper's kernel is Python: run through PythonKernel.
     assert result.metadata["fused_step"] == "python"
+    assert "is Python" in result.metadata["fused_step_reason"]
 
 
 @pytest.mark.parametrize("scenario", ["paper", "field"])
@@ -226,7 +268,8 @@ def test_one_step_evaluation_per_sample():
 
 
 class _Counted:
-    """A TSMC whose kernel counts its samples (kernel() of the wrapped one)."""
+    """A TSMC whose kernel counts its samples: a Python kernel around the
+    wrapped one's (``size``, ``initial_state()``, ``step``)."""
 
     def __init__(self, system, calls):
         self._system = system
@@ -234,14 +277,19 @@ class _Counted:
 
     def kernel(self):
         kernel = self._system.kernel()
-        step = kernel.step
+        calls = self._calls
 
-        def counted(*args):
-            self._calls.append(args)
-            return step(*args)
+        class Counting:
+            size = kernel.size
 
-        kernel.step = counted
-        return kernel
+            def initial_state(self):
+                return kernel.initial_state()
+
+            def step(self, *args):
+                calls.append(args)
+                return kernel.step(*args)
+
+        return Counting()
 
 
 def _fields(entry):

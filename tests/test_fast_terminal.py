@@ -9,6 +9,7 @@ from drake_wmr.controllers.fast_terminal import FastTerminal
 from drake_wmr.results import SIGNALS
 from drake_wmr.scenario import apply_overrides, dump_scenario, load_scenario
 from drake_wmr.simulation import simulate
+from drake_wmr.systems import kernels
 from drake_wmr.systems.fast_terminal import fast_terminal_control
 from drake_wmr.systems.sliding_mode import nominal_dynamics
 from drake_wmr.systems.validation import ConfigError
@@ -59,7 +60,7 @@ def test_fused_and_modular_are_equal_on_the_contact_plant():
     modular = simulate(
         scenario, "NFTSM", duration=1.0, raise_on_failure=False, structure="modular"
     )
-    assert fused.metadata["fused_step"] == "python"  # a law C does not know
+    assert fused.metadata["fused_step"] == kernels.implementation()[0]
     for name in SIGNALS:
         assert np.array_equal(fused.signals[name], modular.signals[name]), name
 

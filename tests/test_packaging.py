@@ -23,7 +23,7 @@ _NOT_COPIED_AT_ROOT = {
 }
 # Skipped at any depth.
 # Built extensions are not copied: the wheel build must compile its own.
-_NOT_COPIED_ANYWHERE = ("__pycache__", "*.egg-info", "*.npz", "*.so")
+_NOT_COPIED_ANYWHERE = ("__pycache__", "*.egg-info", "*.npz", "*.so", "*.c")
 
 
 def test_import_paths_resolve_into_repository_layout():
@@ -69,10 +69,20 @@ def test_wheel_contents(tmp_path):
     assert "drake_wmr/urdf/wmr.urdf" in names
     assert "drake_wmr/urdf/package.xml" in names
     assert any(n.endswith("entry_points.txt") for n in names)
-    compiled = [n for n in names if n.startswith("drake_wmr/systems/_fused_step")]
+    sources = {
+        n[: -len(".py")]
+        for n in names
+        if n.startswith("drake_wmr/systems/kernels/") and n.endswith(".py")
+    }
+    compiled = {n.split(".")[0] for n in names if n.endswith(".so")}
+    # Every kernel ships as its source (the interpreted form) and its .pxd.
+    assert "drake_wmr/systems/kernels/loop" in sources
+    assert {
+        n + ".pxd" for n in sources - {"drake_wmr/systems/kernels/__init__"}
+    } <= names
     if os.environ.get("DRAKE_WMR_REQUIRE_COMPILED") == "1":
-        # The fused loop's compiled step, built from systems/_fused_step.c.
-        assert len(compiled) == 1 and compiled[0].endswith(".so"), compiled
+        # ... and compiled by Cython from that source.
+        assert sources - {"drake_wmr/systems/kernels/__init__"} <= compiled, compiled
     assert _checkout_state() == before
 
 

@@ -8,6 +8,7 @@ import pytest
 from drake_wmr.results import SIGNALS
 from drake_wmr.scenario import apply_overrides, load_scenario
 from drake_wmr.simulation import simulate
+from drake_wmr.systems import kernels
 from drake_wmr.systems.sensors import (
     EncoderConfig,
     NoiseTable,
@@ -61,7 +62,7 @@ def test_noise_reaches_the_controller_not_the_log_and_both_structures_agree():
     quiet = simulate(load_scenario("field"), "BEL-TSMC", duration=1.0)
     fused = simulate(scenario, "BEL-TSMC", duration=1.0)
     modular = simulate(scenario, "BEL-TSMC", duration=1.0, structure="modular")
-    assert fused.metadata["fused_step"] == "python"  # the C step has no noise
+    assert fused.metadata["fused_step"] == kernels.implementation()[0]
     for name in SIGNALS:
         assert np.array_equal(fused.signals[name], modular.signals[name]), name
     # The logged q is the robot's: at t = 0 exactly the initial state.
@@ -175,7 +176,7 @@ def test_encoder_odometry_is_equal_in_both_structures(plant):
     modular = simulate(
         scenario, "BEL-TSMC", duration=1.0, raise_on_failure=False, structure="modular"
     )
-    assert fused.metadata["fused_step"] == "python"  # the C step has no encoders
+    assert fused.metadata["fused_step"] == kernels.implementation()[0]
     for name in SIGNALS:
         a, b = modular.signals[name], fused.signals[name]
         if plant == "contact":

@@ -1,0 +1,7 @@
+cpdef (double, double, double) saturate(double t0, double t1, bint has_limit, double limit,
+                                        bint clip)
+
+cdef class TorqueMapKernel:
+    cdef public double b00, b01, b10, b11, i00, i01, i10, i11, limit
+    cdef public bint has_limit, clip
+    cpdef (double, double, double, double, double, double, double) map(self, double f, double m)

@@ -1,0 +1,15 @@
+
+cpdef double yaw(double qw, double qx, double qy, double qz)
+cpdef (double, double, double, double, double, double, double, double, double) planar_state(
+    const double[::1] x, double previous_heading, Py_ssize_t quaternion,
+    Py_ssize_t velocity, Py_ssize_t right, Py_ssize_t left, double r, double R)
+cpdef (double, double, double) chassis_wrench(double F_d, double M_d, double theta,
+                                              double v, double w, double b_v, double b_w)
+
+cdef class IdealDynamicsKernel:
+    cdef public double m, I, md, bv, bw, r, R
+    cpdef (double, double, double, double, double) derivatives(self, double theta, double v, double w, double tau_R,
+                                double tau_L, double F_d, double M_d)
+    cpdef void rk3_step(self, const double[::1] state, Py_ssize_t at, double t,
+                        double h, double tau_R, double tau_L, (double, double, double, double, double, double) forces,
+                        double[::1] out, Py_ssize_t out_at)

@@ -1,0 +1,229 @@
+"""Random inputs over every branch of every kernel, and what each kernel gives.
+
+:func:`evaluate` runs each kernel law on seeded random inputs (with the
+configurations and magnitudes that reach each branch) and returns the outputs
+as float arrays. ``tests/test_kernels.py`` calls it in-process (the compiled
+kernels, where built) and in a subprocess with ``DRAKE_WMR_FUSED_STEP=python``
+(the interpreted ``.py`` sources), and compares the doubles bit for bit.
+Imported from the tests directory only (not part of the package).
+"""
+
+import math
+import sys
+
+import numpy as np
+
+N = 400  # random samples per configuration
+
+
+def evaluate(seed: int = 7) -> dict[str, np.ndarray]:
+    """``{case: outputs}`` of every kernel on seeded inputs (see module docstring)."""
+    from drake_wmr.systems.bel_tsmc import BelConfig
+    from drake_wmr.systems.fast_terminal import FastTerminalGains
+    from drake_wmr.systems.ideal_plant import IdealDynamics
+    from drake_wmr.systems.kernels import (
+        actuation,
+        fast_terminal,
+        kinematics,
+        observer,
+        plant,
+        sensors,
+        sliding_mode,
+        super_twisting,
+    )
+    from drake_wmr.systems.kernels import bel as bel_kernel
+    from drake_wmr.systems.kinematics import KinematicGains
+    from drake_wmr.systems.observer import ObserverConfig
+    from drake_wmr.systems.sensors import Odometry
+    from drake_wmr.systems.sliding_mode import SmcGains, TsmcGains, nominal_dynamics
+    from drake_wmr.systems.super_twisting import SuperTwistingGains
+
+    rng = np.random.default_rng(seed)
+    out: dict[str, list] = {}
+
+    def scaled(n):
+        """Floats over many magnitudes, signs and exact zeros."""
+        x = rng.uniform(-1, 1, n) * 10.0 ** rng.uniform(-6, 1, n)
+        x[rng.random(n) < 0.05] = 0.0
+        return x.tolist()
+
+    def record(case, values):
+        out.setdefault(case, []).append([float(v) for v in values])
+
+    models = {
+        "diag": nominal_dynamics([[10.5, 0.0], [0.0, 5.03]]),
+        "coupled_C0": nominal_dynamics(
+            [[10.0, 0.3], [0.3, 0.5]], [[0.2, 0.0], [0.1, 0.4]]
+        ),
+    }
+    period = 1e-3
+
+    # Controllers: every configuration of each law, saturated or not.
+    controllers = []
+    for name, model in models.items():
+        for surface in ("terminal", "nonsingular"):
+            for switching in ("sign", "smoothed"):
+                for limit in (None, 2.0):
+                    for anti_windup in (False, True):
+                        gains = TsmcGains(
+                            surface=surface,
+                            switching=switching,
+                            singular_term_limit=limit,
+                            anti_windup=anti_windup,
+                        )
+                        tsmc = sliding_mode.TsmcKernel(model, gains, period)
+                        key = f"tsmc/{name}/{surface}/{switching}/{limit}/{anti_windup}"
+                        controllers.append((key, tsmc))
+        smc = sliding_mode.SmcKernel(model, SmcGains(anti_windup=True), period)
+        controllers.append((f"smc/{name}", smc))
+        nftsm = fast_terminal.FastTerminalKernel(
+            model, FastTerminalGains(anti_windup=True), period
+        )
+        controllers.append((f"nftsm/{name}", nftsm))
+        sta = super_twisting.SuperTwistingKernel(
+            model, SuperTwistingGains(anti_windup=True), period
+        )
+        controllers.append((f"sta/{name}", sta))
+        base = sliding_mode.TsmcKernel(model, TsmcGains(anti_windup=True), period)
+        for delay in (0, 1):
+            config = ObserverConfig(force_delay=delay)
+            dob = observer.DobTsmcKernel(base, config, model.M0)
+            controllers.append((f"dob/{name}/{delay}", dob))
+        for inputs in ("paper", "uncertainty"):
+            for normalized in (False, True):
+                for bound in (None, 0.5):
+                    for extras in ((0.0, 0.0, 0.0), (0.05, 1e-3, 0.02)):
+                        for delay in (0, 1):
+                            dead_zone, leakage, ec_filter = extras
+                            config = BelConfig(
+                                inputs=inputs,
+                                normalized_step=normalized,
+                                weight_bound=bound,
+                                dead_zone=dead_zone,
+                                leakage=leakage,
+                                ec_filter=ec_filter,
+                                ec_force_delay=delay,
+                            )
+                            n = 2 if inputs == "paper" else 7
+                            weights = (
+                                rng.uniform(-0.5, 0.5, 2 * n),
+                                rng.uniform(-0.5, 0.5, 2 * n),
+                            )
+                            kernel = bel_kernel.BelTsmcKernel(
+                                base, config, model.M0, weights
+                            )
+                            key = f"bel/{name}/{inputs}/{normalized}/{bound}/"
+                            key += f"{extras}/{delay}"
+                            controllers.append((key, kernel))
+    for case, kernel in controllers:
+        for _ in range(N // 8):
+            x = scaled(kernel.size)
+            if case.startswith(("bel", "dob")):  # has a stored sample, or not yet
+                stored = kernel.stored if case.startswith("bel") else 10
+                x[stored + 4] = float(rng.random() < 0.8)
+            u = scaled(9)
+            new, logged = kernel.step(
+                x, u[0:2], u[2:4], u[4:6], bool(rng.random() < 0.3), u[7:9]
+            )
+            record(case, [*new, *logged])
+
+    # The laws on pairs.
+    for _ in range(N):
+        e, e_dot, l = scaled(2), scaled(2), np.abs(scaled(2)) + 0.1  # noqa: E741
+        rho = np.abs(scaled(2)).tolist()
+        record("odd_power", [sliding_mode.odd_power(v, 3.0, 5.0) for v in e])
+        record("sign_switching", sliding_mode.sign_switching(e, rho))
+        record(
+            "terminal_term",
+            sliding_mode.terminal_singular_term(
+                e, e_dot, l, 3.0, 5.0, 1e-3, math.inf if rng.random() < 0.5 else 1.0
+            ),
+        )
+        record("nonsingular_term", sliding_mode.nonsingular_term(e_dot, l, 3.0, 5.0))
+
+    # The kinematic law: paper and bounded, shaped or not, clipped or not.
+    for bounded in (False, True):
+        for shaped in (False, True):
+            gains = KinematicGains(
+                bounded=bounded,
+                max_acceleration=1.0 if shaped else None,
+                max_angular_acceleration=3.0 if shaped else None,
+            )
+            law = kinematics.KinematicLawKernel(gains)
+            for _ in range(N):
+                size = 10.0 ** rng.uniform(-4, 1)
+                q_r = [*rng.uniform(-size, size, 2), rng.uniform(-7, 7)]
+                q = [*rng.uniform(-size, size, 2), rng.uniform(-7, 7)]
+                V_r, V_r_dot, V = (rng.uniform(-3, 3, 2).tolist() for _ in range(3))
+                e_q = kinematics.pose_error(q_r, q)
+                record(
+                    f"kinematic/{bounded}/{shaped}",
+                    [
+                        *e_q,
+                        *law.command(e_q, V_r),
+                        *law.command_rate(e_q, V_r, V_r_dot, V),
+                        *kinematics.pose_error_rate(e_q, V_r, V),
+                        kinematics.wrap_angle(q[2]),
+                    ],
+                )
+
+    # The torque map: unlimited, scale, clip; inside and beyond the limit.
+    B = (40.0, 40.0, 10.0, -10.0)
+    B_inverse = (0.0125, 0.05, 0.0125, -0.05)
+    for limit, mode in ((None, "scale"), (1.5, "scale"), (1.5, "clip")):
+        torques = actuation.TorqueMapKernel(B, B_inverse, limit, mode)
+        for _ in range(N):
+            f, m = rng.uniform(-200, 200, 2)
+            record(f"torque_map/{limit}/{mode}", torques.map(f, m))
+
+    # The plant side: readout, wrench, ideal dynamics and RK3.
+    ideal = plant.IdealDynamicsKernel(
+        IdealDynamics(11.0, 5.5, 0.2, 0.5, 0.1, 0.08, 0.2)
+    )
+    for _ in range(N):
+        x = rng.normal(size=14)
+        x[0:4] /= np.linalg.norm(x[0:4]) * rng.uniform(0.99, 1.01)
+        record(
+            "planar_state",
+            plant.planar_state(
+                np.ascontiguousarray(x), rng.uniform(-10, 10), 0, 7, 12, 13, 0.08, 0.2
+            ),
+        )
+        record("chassis_wrench", plant.chassis_wrench(*rng.normal(size=7)))
+        state = rng.normal(size=5)
+        forces = tuple(rng.normal(size=6).tolist())
+        result = np.zeros(5)
+        ideal.rk3_step(state, 0, 0.0, 1e-3, *rng.normal(size=2), forces, result, 0)
+        record("rk3", [*ideal.derivatives(*rng.normal(size=7)), *result])
+
+    # The sensors: encoders (given or integrated angles) and the delay line.
+    odometry = sensors.OdometryKernel(Odometry(4096, 1e-3, 0.08, 0.2))
+    for _ in range(N):
+        held = np.ascontiguousarray(rng.normal(size=6) * [100, 100, 5, 5, 1, 1])
+        held[0:2] = np.floor(held[0:2])
+        new = np.zeros(6)
+        integrate = bool(rng.random() < 0.5)
+        angles = rng.normal(size=2)
+        if rng.random() < 0.3:  # the wheels have not moved a count
+            integrate = False
+            angles = (held[0:2] + 0.5) * 2.0 * math.pi / 4096
+        V = odometry.sample(held, 0, integrate, *angles, *rng.normal(size=2), new, 0)
+        buffer = rng.normal(size=15)
+        shifted = np.zeros(15)
+        oldest = sensors.delayed(buffer, 0, 15, *rng.normal(size=5), shifted, 0)
+        record(
+            "sensors",
+            [
+                *V,
+                *new,
+                *oldest,
+                *shifted,
+                sensors.encoder_count(rng.normal() * 10, 4096),
+            ],
+        )
+
+    return {case: np.array(values, dtype=float) for case, values in out.items()}
+
+
+if __name__ == "__main__":
+    np.savez(sys.argv[1], **evaluate())

@@ -1,0 +1,80 @@
+"""The kernels: one source, compiled and interpreted giving the same doubles."""
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import kernel_cases
+import numpy as np
+import pytest
+
+from drake_wmr.systems import kernels
+
+HERE = Path(__file__).resolve().parent
+
+
+@pytest.fixture(scope="module")
+def both_forms(tmp_path_factory):
+    """``(in-process outputs, interpreted outputs)`` of every kernel case."""
+    out = tmp_path_factory.mktemp("kernels") / "interpreted.npz"
+    done = subprocess.run(
+        [sys.executable, str(HERE / "kernel_cases.py"), str(out)],
+        env={**os.environ, "DRAKE_WMR_FUSED_STEP": "python"},
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert done.returncode == 0, done.stderr[-3000:]
+    with np.load(out) as interpreted:
+        return kernel_cases.evaluate(), {k: interpreted[k] for k in interpreted.files}
+
+
+def test_every_kernel_gives_the_same_doubles_in_both_forms(both_forms):
+    here, interpreted = both_forms
+    assert set(here) == set(interpreted)
+    differing = [
+        case
+        for case in here
+        if here[case].shape != interpreted[case].shape
+        or not np.array_equal(
+            here[case].view(np.uint64), interpreted[case].view(np.uint64)
+        )
+    ]
+    assert differing == []
+    # Every controller configuration and every other law took part.
+    assert len([c for c in here if c.startswith("bel/")]) == 2**6
+    assert len([c for c in here if c.startswith("tsmc/")]) == 2**5
+
+
+def test_the_cases_reach_every_branch(both_forms):
+    here, _ = both_forms
+    # The torque map: inside and beyond the limit, in both modes.
+    for mode in ("scale", "clip"):
+        saturated = here[f"torque_map/1.5/{mode}"][:, 4]
+        assert 0 < saturated.sum() < len(saturated)
+    assert not here["torque_map/None/scale"][:, 4].any()
+    # The bounded law: its clips act on some samples and not on others.
+    v_d = here["kinematic/True/True"][:, 3]
+    assert 0 < np.sum(np.abs(v_d) == 3.0) < len(v_d)
+    # The capped singular term is at its cap somewhere.
+    assert np.any(np.abs(here["terminal_term"]) == 1.0)
+    # The encoders: counts that moved and counts that did not.
+    moved = here["sensors"][:, 0] != 0.0
+    assert 0 < moved.sum() < len(moved)
+
+
+def test_the_form_loaded_is_reported():
+    form, reason = kernels.implementation()
+    assert form in kernels.IMPLEMENTATIONS
+    assert (reason == "") == (form == "compiled")
+
+
+def test_a_forced_interpreted_form_says_why():
+    done = subprocess.run(
+        [sys.executable, "-c",
+         "from drake_wmr.systems import kernels; print(kernels.implementation())"],
+        env={**os.environ, "DRAKE_WMR_FUSED_STEP": "python"},
+        capture_output=True, text=True, check=True,
+    )  # fmt: skip
+    assert done.stdout.strip() == "('python', 'DRAKE_WMR_FUSED_STEP=python')"
