@@ -240,7 +240,11 @@ class FusedTrackingStep(LeafSystem):
             control_period,
             noise is not None,
         )  # fmt: skip
-        form, reason = kernels.implementation()
+        fused = self.fused
+        form, reason = kernels.implementation(
+            fused, fused.controller, getattr(kernel, "tsmc", None), fused.law,
+            fused.torques, fused.ideal, fused.odometry,
+        )  # fmt: skip
         if python_kernel:
             form = "python"
             reason = (

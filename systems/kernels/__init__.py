@@ -73,14 +73,28 @@ for _source in _HERE.glob("*.py"):
         sys.modules.setdefault(_alias, _CImported(_alias))
 
 
-def implementation() -> tuple[str, str]:
-    """Which form of the kernels is loaded, and why: ``(form, reason)``.
+def implementation(*kernels) -> tuple[str, str]:
+    """Which form of the kernels runs, and why: ``(form, reason)``.
 
-    ``form`` is "compiled" when every kernel module is, else "python";
-    ``reason`` says why the interpreted form runs ("" for the compiled one).
+    ``form`` is "compiled" when every kernel module in question is, else
+    "python"; ``reason`` says why the interpreted form runs ("" for the
+    compiled one).
+
+    Args:
+        *kernels: the kernel objects of a loop (their classes' modules, bases
+            included, are the ones in question); none: every kernel module.
     """
-    names = sorted(p.stem for p in _HERE.glob("*.py") if p.stem != "__init__")
-    modules = {n: importlib.import_module(f"{__name__}.{n}") for n in names}
+    if kernels:
+        names = {
+            cls.__module__.rpartition(".")[2]
+            for kernel in kernels
+            if kernel is not None
+            for cls in type(kernel).__mro__
+            if cls.__module__.startswith(__name__ + ".")
+        }
+    else:
+        names = {p.stem for p in _HERE.glob("*.py") if p.stem != "__init__"}
+    modules = {n: importlib.import_module(f"{__name__}.{n}") for n in sorted(names)}
     interpreted = [n for n, m in modules.items() if not m.COMPILED]
     if not interpreted:
         return "compiled", ""
