@@ -91,3 +91,28 @@ def test_targets_table(tmp_path, capsys):
     row = table[(table["case"] == "mass_1.3") & (table["controller"] == "TSMC")]
     assert row["status"].item() == run.status
     assert row["peak_slip_m_s"].item() == np.abs(run.signals["wheel_slip"]).max()
+
+
+def test_compare_studies(tmp_path, capsys):
+    import json
+
+    module = load("compare_studies.py")
+    run = {"scenario": "field", "plant": "ideal", "controller": "TSMC",
+           "status": "ok", "wall_time_s": 1.0, "step": "compiled",
+           "metrics": {"rms": 0.25, "peak": [1.0, 2.0], "settle": None}}  # fmt: skip
+    study = {"runs": [run], "ablations": [], "verdicts": {"field/ideal": {"a": 1}}}
+    before = tmp_path / "before.json"
+    before.write_text(json.dumps(study))
+    # How it ran (wall time, the kernels' form) is not a result.
+    same = dict(run, wall_time_s=9.0, step="python")
+    (tmp_path / "same.json").write_text(json.dumps(dict(study, runs=[same])))
+    assert module.main([str(before), str(tmp_path / "same.json")]) == 0
+    assert "field/ideal/TSMC: identical" in capsys.readouterr().out
+    # One ulp in one metric is a difference, unless --rel allows it.
+    nudged = dict(run, metrics=dict(run["metrics"], peak=[1.0, 2.0000000000000004]))
+    (tmp_path / "nudged.json").write_text(json.dumps(dict(study, runs=[nudged])))
+    assert module.main([str(before), str(tmp_path / "nudged.json")]) == 1
+    assert "/metrics/peak[1]" in capsys.readouterr().out
+    assert (
+        module.main([str(before), str(tmp_path / "nudged.json"), "--rel", "1e-15"]) == 0
+    )
