@@ -24,6 +24,7 @@ import numpy as np
 from pydrake.geometry import SceneGraph
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import MatrixGain
 
 from drake_wmr.systems.disturbances import (
     ChassisDisturbance,
@@ -68,7 +69,8 @@ class RobotModel:
     Ī = I + 2 I_w R²/r² the inertia of the rolling robot (eq. 8, I about the
     axle midpoint, wheels included), the true robot has
     ``mass_scale × m̄``, ``inertia_scale × Ī``, its centre of mass
-    ``com_offset`` ahead of the axle and viscous drag b_v v, b_w w. On the
+    ``com_offset`` ahead of the axle, viscous drag b_v v, b_w w and wheels
+    that give ``motor_gain`` times their commanded torque. On the
     contact plant the change of mass and inertia is carried by the chassis
     (a payload, as on a real robot), see :func:`apply_true_model`.
     """
@@ -83,12 +85,18 @@ class RobotModel:
     com_offset: float = 0.0
     # Viscous drag [b_v in N s/m, b_w in N m s/rad].
     viscous_friction: list[float] = field(default_factory=lambda: [0.0, 0.0])
+    # Per-wheel motor gain [right, left]: each wheel gets gain × its commanded
+    # torque (a motor constant or gearbox off its nominal value) [-].
+    motor_gain: list[float] = field(default_factory=lambda: [1.0, 1.0])
 
     def __post_init__(self):
         self.validate()
 
     def validate(self):
         require_urdf("urdf", self.urdf)
+        require_vector("motor_gain", self.motor_gain, 2)
+        for value in self.motor_gain:
+            require_positive("motor_gain", value)
         require_positive("mass_scale", self.mass_scale)
         require_positive("inertia_scale", self.inertia_scale)
         require_finite("com_offset", self.com_offset)
@@ -103,6 +111,7 @@ class RobotModel:
             or self.inertia_scale != 1.0
             or self.com_offset != 0.0
             or any(b != 0.0 for b in self.viscous_friction)
+            or any(g != 1.0 for g in self.motor_gain)
         )
 
 
@@ -498,8 +507,11 @@ def _add_contact_robot(
         )
     geometry = robot_geometry(wmr)
     mb = wmr.plant
+    actuation = _motor_gain(
+        builder, name, model, mb.get_actuation_input_port(wmr.model_instance)
+    )
     if not readout:
-        ports = (mb.get_actuation_input_port(wmr.model_instance), *(None,) * 5)
+        ports = (actuation, *(None,) * 5)
         return ContactRobot(
             name, ports, nominal, geometry, model, wmr, None, plant.friction, plant
         )
@@ -516,7 +528,7 @@ def _add_contact_robot(
     )
     builder.Connect(mb.get_state_output_port(), reader.get_plant_state_input_port())
     ports = (
-        mb.get_actuation_input_port(wmr.model_instance),
+        actuation,
         reader.get_q_output_port(),
         reader.get_V_output_port(),
         reader.get_wheel_slip_output_port(),
@@ -548,6 +560,17 @@ def _add_contact_robot(
     return robot
 
 
+def _motor_gain(builder, name, model: RobotModel, actuation):
+    """The input the wheel torque commands go to: the plant's actuation, or a
+    ``<name>_motor_gain`` (diag(motor_gain)) in front of it when not 1."""
+    gains = [float(g) for g in model.motor_gain]
+    if gains == [1.0, 1.0]:
+        return actuation
+    gain = builder.AddNamedSystem(f"{name}_motor_gain", MatrixGain(np.diag(gains)))
+    builder.Connect(gain.get_output_port(), actuation)
+    return gain.get_input_port()
+
+
 def ideal_plant_parameters(model: RobotModel) -> IdealPlantParameters:
     """The ideal plant's true parameters: ``model``'s URDF robot with its error.
 
@@ -565,6 +588,7 @@ def ideal_plant_parameters(model: RobotModel) -> IdealPlantParameters:
         inertia_scale=model.inertia_scale,
         com_offset=model.com_offset,
         viscous_friction=list(model.viscous_friction),
+        motor_gain=list(model.motor_gain),
     )
 
 

@@ -34,7 +34,8 @@ class IdealPlantParameters:
     (τ̄_d = [F_d, M_d] arrives on the plant's ``disturbance`` input port.)
 
     with m̄ = s_m (m + 2 I_w/r²), Ī = s_I (I + 2 I_w R²/r²) (I about the axle
-    midpoint, wheels included), F = (τ_R + τ_L)/r, M = R (τ_R − τ_L)/r.
+    midpoint, wheels included), F = (g_R τ_R + g_L τ_L)/r,
+    M = R (g_R τ_R − g_L τ_L)/r with the motor gains g (1 by default).
     The defaults equal the URDF robot's nominal model, so with no scaling,
     offset, friction or disturbance the plant is exactly the nominal model.
     """
@@ -57,6 +58,8 @@ class IdealPlantParameters:
     com_offset: float = 0.0
     # Viscous friction [b_v in N s/m, b_w in N m s/rad].
     viscous_friction: list[float] = field(default_factory=lambda: [0.0, 0.0])
+    # Per-wheel motor gain [right, left]: a wheel gets gain × its torque [-].
+    motor_gain: list[float] = field(default_factory=lambda: [1.0, 1.0])
 
     def __post_init__(self):
         self.validate()
@@ -73,6 +76,9 @@ class IdealPlantParameters:
         require_vector("viscous_friction", self.viscous_friction, 2)
         for value in self.viscous_friction:
             require_nonnegative("viscous_friction", value)
+        require_vector("motor_gain", self.motor_gain, 2)
+        for value in self.motor_gain:
+            require_positive("motor_gain", value)
 
     def inertia(self) -> tuple[float, float]:
         """True (m̄, Ī) of eq. (8) [kg, kg m²]."""
@@ -202,7 +208,7 @@ class IdealDynamics(NamedTuple):
     ``m``, ``I``: the true mass and yaw inertia seen by v and w [kg, kg m²]
     (:meth:`IdealPlantParameters.inertia`); ``md``: mass times the
     centre-of-mass offset [kg m]; ``bv``, ``bw``: viscous drag; ``r``, ``R``:
-    wheel radius and half axle [m].
+    wheel radius and half axle [m]; ``g_R``, ``g_L``: the motor gains [-].
     """
 
     m: float
@@ -212,6 +218,8 @@ class IdealDynamics(NamedTuple):
     bw: float
     r: float
     R: float
+    g_R: float = 1.0
+    g_L: float = 1.0
 
 
 def ideal_dynamics(parameters: IdealPlantParameters) -> IdealDynamics:
@@ -231,6 +239,7 @@ def ideal_dynamics(parameters: IdealPlantParameters) -> IdealDynamics:
         bw,
         float(parameters.wheel_radius),
         float(parameters.half_axle),
+        *(float(g) for g in parameters.motor_gain),
     )
 
 

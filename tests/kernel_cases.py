@@ -178,7 +178,7 @@ def evaluate(seed: int = 7) -> dict[str, np.ndarray]:
 
     # The plant side: readout, wrench, ideal dynamics and RK3.
     ideal = plant.IdealDynamicsKernel(
-        IdealDynamics(11.0, 5.5, 0.2, 0.5, 0.1, 0.08, 0.2)
+        IdealDynamics(11.0, 5.5, 0.2, 0.5, 0.1, 0.08, 0.2, 1.1, 0.9)
     )
     for _ in range(N):
         x = rng.normal(size=14)

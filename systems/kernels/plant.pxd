@@ -7,7 +7,7 @@ cpdef (double, double, double) chassis_wrench(double F_d, double M_d, double the
                                               double v, double w, double b_v, double b_w)
 
 cdef class IdealDynamicsKernel:
-    cdef public double m, I, md, bv, bw, r, R
+    cdef public double m, I, md, bv, bw, r, R, g_R, g_L
     cpdef (double, double, double, double, double) derivatives(self, double theta, double v, double w, double tau_R,
                                 double tau_L, double F_d, double M_d)
     cpdef void rk3_step(self, const double[::1] state, Py_ssize_t at, double t,

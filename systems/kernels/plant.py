@@ -103,9 +103,8 @@ class IdealDynamicsKernel:
     """
 
     def __init__(self, dynamics):
-        self.m, self.I, self.md, self.bv, self.bw, self.r, self.R = (
-            float(x) for x in dynamics
-        )
+        (self.m, self.I, self.md, self.bv, self.bw, self.r, self.R, self.g_R,
+         self.g_L) = (float(x) for x in dynamics)  # fmt: skip
 
     def derivatives(self, theta, v, w, tau_R, tau_L, F_d, M_d):
         """``(ẋ, ẏ, θ̇, v̇, ẇ)`` for wheel torques and a disturbance.
@@ -122,6 +121,8 @@ class IdealDynamicsKernel:
         Returns:
             ``(ẋ, ẏ, θ̇, v̇, ẇ)`` [m/s, m/s, rad/s, m/s², rad/s²].
         """
+        tau_R = self.g_R * tau_R  # what the motors give
+        tau_L = self.g_L * tau_L
         F = (tau_R + tau_L) / self.r
         M = self.R * (tau_R - tau_L) / self.r
         v_dot = (F + self.md * w * w - self.bv * v - F_d) / self.m
