@@ -189,7 +189,8 @@ def loop_time(scenario, controller: str, duration: float, structure: str) -> flo
         scenario: the scenario.
         controller: one of its controller entries.
         duration: simulated time [s].
-        structure: "fused", "fused_python" (its Python step) or "modular".
+        structure: "fused", "fused_python" (its interpreted kernels, in a
+            fresh process) or "modular".
     """
     if structure == "fused_python":
         return _interpreted_loop_time(scenario, controller, duration)

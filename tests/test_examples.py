@@ -4,6 +4,7 @@ import importlib.util
 import os
 
 import numpy as np
+import pytest
 
 EXAMPLES = os.path.join(os.path.dirname(os.path.dirname(__file__)), "examples")
 
@@ -116,3 +117,17 @@ def test_compare_studies(tmp_path, capsys):
     assert (
         module.main([str(before), str(tmp_path / "nudged.json"), "--rel", "1e-15"]) == 0
     )
+
+
+def test_instructions_inner_run_and_reader(tmp_path):
+    module = load("instructions.py")
+    # The inner run (what valgrind counts): a loop, and the plant alone.
+    assert module.run("field", [], "ideal", "TSMC", 0.05) == "compiled"
+    assert module.run("field", [], "contact", module.PLANT, 0.05) == "plant alone"
+    # The callgrind output's total.
+    out = tmp_path / "callgrind.out"
+    out.write_text("version: 1\ncmd: python\nevents: Ir\nsummary: 123456789\n")
+    assert module.callgrind_total(out) == 123456789
+    (tmp_path / "other.txt").write_text("no counts here\n")
+    with pytest.raises(ValueError, match="no summary line"):
+        module.callgrind_total(tmp_path / "other.txt")

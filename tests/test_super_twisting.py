@@ -69,7 +69,7 @@ def test_fused_and_modular_are_equal_on_the_contact_plant():
     modular = simulate(
         scenario, "STA", duration=1.0, raise_on_failure=False, structure="modular"
     )
-    # A kernel the compiled step does not know: the Python step runs it.
+    # Its kernel runs in the form the kernels were installed in (compiled).
     assert fused.metadata["fused_step"] == kernels.implementation()[0]
     assert fused.status == modular.status
     for name in SIGNALS:
