@@ -18,7 +18,7 @@ height and tilt out) and the same nominal model, whichever plant it is.
 
 import functools
 from dataclasses import dataclass, field
-from typing import ClassVar, NamedTuple, Union
+from typing import ClassVar, NamedTuple
 
 import numpy as np
 from pydrake.geometry import SceneGraph
@@ -33,6 +33,7 @@ from drake_wmr.systems.disturbances import (
     NoDisturbance,
 )
 from drake_wmr.systems.ideal_plant import IdealPlantParameters, IdealWmrPlant
+from drake_wmr.systems.registry import Registry
 from drake_wmr.systems.robot_state import RobotStateReader
 from drake_wmr.systems.validation import (
     ConfigError,
@@ -143,9 +144,13 @@ class IdealPlant:
         pass
 
 
-#: The plants a scenario may choose (YAML tags ``!ContactPlant``, ``!IdealPlant``).
-PLANT_TYPES = (ContactPlant, IdealPlant)
-Plant = Union[ContactPlant, IdealPlant]  # noqa: UP007 (pydrake's YAML reads typing.Union)
+#: The plants a scenario may choose (YAML tags ``!ContactPlant``, ``!IdealPlant``;
+#: the contact plant is the default), and those of modules ``drake_wmr.plant_*``.
+PLANTS = Registry("plant", "drake_wmr", prefix="plant_")
+PLANTS.register(ContactPlant)
+PLANTS.register(IdealPlant)
+PLANT_TYPES = PLANTS.types()
+Plant = PLANTS.union()
 #: Plant names, as used in file paths and on the command line.
 PLANT_NAMES = tuple(cls.name for cls in PLANT_TYPES)
 

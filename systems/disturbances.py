@@ -26,13 +26,13 @@ forces on the contact plant's chassis.
 import copy
 import dataclasses
 import math
-import typing
 from dataclasses import field
 
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from drake_wmr.systems.kernels import plant as _plant
+from drake_wmr.systems.registry import Registry
 from drake_wmr.systems.validation import (
     fail,
     require_nonnegative,
@@ -42,7 +42,12 @@ from drake_wmr.systems.validation import (
 
 _TWO_PI = 2.0 * math.pi
 
+#: The disturbance profiles: the built-in ones below, then those of any module
+#: ``drake_wmr.systems.disturbance_<name>``.
+DISTURBANCES = Registry("disturbance", "drake_wmr.systems", prefix="disturbance_")
 
+
+@DISTURBANCES.register
 @dataclasses.dataclass
 class NoDisturbance:
     """No disturbance: τ̄_d = 0."""
@@ -59,6 +64,7 @@ class NoDisturbance:
         return 0.0, 0.0
 
 
+@DISTURBANCES.register
 @dataclasses.dataclass
 class ConstantDisturbance:
     """A constant disturbance: τ̄_d = magnitude at all times.
@@ -86,6 +92,7 @@ class ConstantDisturbance:
         return float(F), float(M)
 
 
+@DISTURBANCES.register
 @dataclasses.dataclass
 class StepDisturbance:
     """A step: τ̄_d = magnitude for t ≥ start_time, 0 before.
@@ -118,6 +125,7 @@ class StepDisturbance:
         return float(F), float(M)
 
 
+@DISTURBANCES.register
 @dataclasses.dataclass
 class SinusoidDisturbance:
     """A sinusoid: τ̄_d = magnitude · sin(2π frequency t) for t ≥ start_time.
@@ -158,24 +166,13 @@ class SinusoidDisturbance:
 
 
 #: The disturbance profiles, in the order of :data:`Disturbance`.
-DISTURBANCE_TYPES = (
-    NoDisturbance,
-    ConstantDisturbance,
-    StepDisturbance,
-    SinusoidDisturbance,
-)
+DISTURBANCE_TYPES = DISTURBANCES.types()
 
 #: A disturbance as configuration: a scenario field ``disturbance:
 #: Disturbance`` loads one with a YAML tag (``!ConstantDisturbance
 #: {magnitude: [1, 0]}``); untagged it is a NoDisturbance, the first (default)
-#: type. Spelled typing.Union so that typing.get_origin(Disturbance) is
-#: typing.Union on every supported Python.
-Disturbance = typing.Union[  # noqa: UP007
-    NoDisturbance,
-    ConstantDisturbance,
-    StepDisturbance,
-    SinusoidDisturbance,
-]
+#: type.
+Disturbance = DISTURBANCES.union()
 
 
 class DisturbanceSource(LeafSystem):

@@ -37,18 +37,22 @@ the unicycle equations above (the heading is the direction of travel and
 v_r > 0) and with θ_r continuous in t. :func:`velocity_along_curve` turns the
 first three time derivatives of a curve x(t), y(t) into V_r and V̇_r. Pass an
 instance to ``ReferenceTrajectory(shape)``; it satisfies
-:class:`TrajectoryShape` by having that method, no registration needed.
+:class:`TrajectoryShape` by having that method. To make it a scenario's
+``trajectory:`` (a YAML tag), put it in a module
+``systems/trajectory_<name>.py`` decorated with ``@TRAJECTORIES.register``:
+the registry finds the module (:mod:`drake_wmr.systems.registry`), nothing
+else changes (``trajectory_ellipse.py`` is one).
 """
 
 import copy
 import dataclasses
 import math
-import typing
 from dataclasses import field
 from typing import Protocol, runtime_checkable
 
 from pydrake.systems.framework import LeafSystem
 
+from drake_wmr.systems.registry import Registry
 from drake_wmr.systems.spline import (
     SplineCurve,
     TrajectorySample,
@@ -64,6 +68,10 @@ from drake_wmr.systems.validation import (
 )
 
 _TWO_PI = 2.0 * math.pi
+
+#: The reference shapes: the built-in ones below, then those of any module
+#: ``drake_wmr.systems.trajectory_<name>`` (a new shape is such a module).
+TRAJECTORIES = Registry("trajectory", "drake_wmr.systems", prefix="trajectory_")
 
 
 @runtime_checkable
@@ -87,6 +95,7 @@ class _Shape:
         return ReferenceTrajectory(self)
 
 
+@TRAJECTORIES.register
 @dataclasses.dataclass
 class CircleTrajectory(_Shape):
     """A circle at constant V_r = [v, w] (the paper's section 5 reference).
@@ -143,6 +152,7 @@ class CircleTrajectory(_Shape):
         return (x, y, theta), (v, w), (0.0, 0.0)
 
 
+@TRAJECTORIES.register
 @dataclasses.dataclass
 class FigureEightTrajectory(_Shape):
     """A figure eight: the lemniscate of Gerono, at a constant parameter rate.
@@ -214,6 +224,7 @@ class FigureEightTrajectory(_Shape):
         return q_r, (v, w), (v_dot, w_dot)
 
 
+@TRAJECTORIES.register
 @dataclasses.dataclass
 class LineTrajectory(_Shape):
     """A straight line from ``start`` along its heading θ0.
@@ -273,6 +284,7 @@ class LineTrajectory(_Shape):
         return q_r, (v, 0.0), (v_dot, 0.0)
 
 
+@TRAJECTORIES.register
 @dataclasses.dataclass
 class WaypointTrajectory(_Shape):
     """A smooth curve through waypoints, run at a constant speed.
@@ -353,25 +365,13 @@ class WaypointTrajectory(_Shape):
         return points, self.speed, self.closed
 
 
-#: The built-in shapes, in the order of :data:`Trajectory`.
-TRAJECTORY_TYPES = (
-    CircleTrajectory,
-    FigureEightTrajectory,
-    LineTrajectory,
-    WaypointTrajectory,
-)
+#: Every shape, in the order of :data:`Trajectory` (the circle first).
+TRAJECTORY_TYPES = TRAJECTORIES.types()
 
 #: A reference shape as configuration: a scenario field ``trajectory:
 #: Trajectory`` loads one with a YAML tag (``!LineTrajectory {speed: 2}``);
-#: untagged it is a CircleTrajectory, the first (default) type. Spelled
-#: typing.Union so that typing.get_origin(Trajectory) is typing.Union on every
-#: supported Python (``X | Y`` gives types.UnionType before 3.14).
-Trajectory = typing.Union[  # noqa: UP007
-    CircleTrajectory,
-    FigureEightTrajectory,
-    LineTrajectory,
-    WaypointTrajectory,
-]
+#: untagged it is a CircleTrajectory, the first (default) type.
+Trajectory = TRAJECTORIES.union()
 
 
 class ReferenceTrajectory(LeafSystem):

@@ -25,12 +25,12 @@ The system an entry builds has the ports of the sliding-mode controllers of
 """
 
 import colorsys
-import importlib
-import pkgutil
 from dataclasses import dataclass
 from typing import ClassVar, NamedTuple
 
 from pydrake.systems.framework import System
+
+from drake_wmr.systems.registry import Registry
 
 __all__ = [
     "ControllerEntry",
@@ -96,24 +96,20 @@ class ControllerStyle(NamedTuple):
     color: str
 
 
-_TYPES: list[type] = []
+#: The entry types: every ``ControllerEntry`` of this package's modules.
+_REGISTRY = Registry("controller entry", __name__)
 
 
 def register(cls: type) -> type:
     """Class decorator: register ``cls``, a ControllerEntry dataclass."""
     if not (isinstance(cls, type) and issubclass(cls, ControllerEntry)):
         raise TypeError(f"{cls!r} is not a ControllerEntry")
-    if cls not in _TYPES:
-        _TYPES.append(cls)
-    return cls
+    return _REGISTRY.register(cls)
 
 
 def controller_types() -> tuple[type, ...]:
     """Every registered entry type, in ``order`` (imports this package's modules)."""
-    for module in pkgutil.iter_modules(__path__):
-        if not module.name.startswith("_"):
-            importlib.import_module(f"{__name__}.{module.name}")
-    return tuple(sorted(_TYPES, key=lambda cls: (cls.order, cls.__name__)))
+    return _REGISTRY.types()
 
 
 def controller_styles(entries: dict) -> dict[str, ControllerStyle]:
