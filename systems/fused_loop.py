@@ -69,7 +69,6 @@ from drake_wmr.systems.kernels.actuation import TorqueMapKernel
 from drake_wmr.systems.kernels.controller import ControllerKernel, PythonKernel
 from drake_wmr.systems.kernels.kinematics import KinematicLawKernel
 from drake_wmr.systems.kernels.loop import FusedStep
-from drake_wmr.systems.kernels.plant import IdealDynamicsKernel
 from drake_wmr.systems.kernels.sensors import OdometryKernel
 from drake_wmr.systems.kinematics import KinematicGains
 from drake_wmr.systems.sensors import ODOMETRY_SIZE, Odometry, initial_odometry
@@ -224,7 +223,7 @@ class FusedTrackingStep(LeafSystem):
             ideal = None
         else:
             readout = None
-            ideal = IdealDynamicsKernel(plant)
+            ideal = plant
             viscous_friction = (0.0, 0.0)  # inside the ideal dynamics
         #: The composed kernels (:class:`~drake_wmr.systems.kernels.loop.FusedStep`).
         self.fused = FusedStep(

@@ -7,7 +7,6 @@ controllers use, which makes it the paper's "uncertain" plant.
 """
 
 from dataclasses import dataclass, field
-from typing import NamedTuple
 
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
@@ -202,24 +201,13 @@ class IdealWmrPlant(LeafSystem):
         output.SetFromVector(context.get_continuous_state_vector().CopyToVector()[3:])
 
 
-class IdealDynamics(NamedTuple):
-    """The constants of eq. (8)-(9) on floats (see :func:`ideal_derivatives`).
-
-    ``m``, ``I``: the true mass and yaw inertia seen by v and w [kg, kg m²]
-    (:meth:`IdealPlantParameters.inertia`); ``md``: mass times the
-    centre-of-mass offset [kg m]; ``bv``, ``bw``: viscous drag; ``r``, ``R``:
-    wheel radius and half axle [m]; ``g_R``, ``g_L``: the motor gains [-].
-    """
-
-    m: float
-    I: float  # noqa: E741
-    md: float
-    bv: float
-    bw: float
-    r: float
-    R: float
-    g_R: float = 1.0
-    g_L: float = 1.0
+#: The constants of eq. (8)-(9) as doubles: ``m``, ``I`` (the true mass and
+#: yaw inertia seen by v and w, :meth:`IdealPlantParameters.inertia`), ``md``
+#: (mass times the centre-of-mass offset), ``bv``, ``bw`` (viscous drag), ``r``,
+#: ``R`` (wheel radius, half axle), ``g_R``, ``g_L`` (motor gains). It is the
+#: plant kernel itself (its ``derivatives`` and ``rk3_step``), the one object
+#: the IdealWmrPlant and the fused loop step.
+IdealDynamics = _plant.IdealDynamicsKernel
 
 
 def ideal_dynamics(parameters: IdealPlantParameters) -> IdealDynamics:
@@ -231,6 +219,7 @@ def ideal_dynamics(parameters: IdealPlantParameters) -> IdealDynamics:
     parameters.validate()
     m, I = parameters.inertia()  # noqa: E741
     bv, bw = (float(b) for b in parameters.viscous_friction)
+    g_R, g_L = (float(g) for g in parameters.motor_gain)
     return IdealDynamics(
         float(m),
         float(I),
@@ -239,7 +228,8 @@ def ideal_dynamics(parameters: IdealPlantParameters) -> IdealDynamics:
         bw,
         float(parameters.wheel_radius),
         float(parameters.half_axle),
-        *(float(g) for g in parameters.motor_gain),
+        g_R,
+        g_L,
     )
 
 
@@ -263,9 +253,7 @@ def ideal_derivatives(theta, v, w, tau_R, tau_L, F_d, M_d, model: IdealDynamics)
     Returns:
         ``(ẋ, ẏ, θ̇, v̇, ẇ)``.
     """
-    return _plant.IdealDynamicsKernel(model).derivatives(
-        theta, v, w, tau_R, tau_L, F_d, M_d
-    )
+    return model.derivatives(theta, v, w, tau_R, tau_L, F_d, M_d)
 
 
 def rk3_step(x, t, h, tau, force, model: IdealDynamics) -> list[float]:
@@ -291,13 +279,13 @@ def rk3_step(x, t, h, tau, force, model: IdealDynamics) -> list[float]:
     half = 0.5 * h
     forces = (*force(t), *force(t + half), *force(t + h))
     state = np.array(x, dtype=float)
-    _plant.IdealDynamicsKernel(model).rk3_step(state, 0, t, h, *tau, forces, state, 0)
+    model.rk3_step(state, 0, t, h, *tau, forces, state, 0)
     return state.tolist()
 
 
 def _make_derivatives(plant: IdealWmrPlant):
     """Eq. (8)-(9) on floats, a closure over the plant's constants and ports."""
-    dynamics = _plant.IdealDynamicsKernel(plant.dynamics).derivatives
+    dynamics = plant.dynamics.derivatives
     eval_tau = plant.wheel_torque_input.Eval
     has_disturbance = plant.disturbance_input.HasValue
     eval_disturbance = plant.disturbance_input.Eval

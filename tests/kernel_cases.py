@@ -177,9 +177,7 @@ def evaluate(seed: int = 7) -> dict[str, np.ndarray]:
             record(f"torque_map/{limit}/{mode}", torques.map(f, m))
 
     # The plant side: readout, wrench, ideal dynamics and RK3.
-    ideal = plant.IdealDynamicsKernel(
-        IdealDynamics(11.0, 5.5, 0.2, 0.5, 0.1, 0.08, 0.2, 1.1, 0.9)
-    )
+    ideal = IdealDynamics(11.0, 5.5, 0.2, 0.5, 0.1, 0.08, 0.2, 1.1, 0.9)
     for _ in range(N):
         x = rng.normal(size=14)
         x[0:4] /= np.linalg.norm(x[0:4]) * rng.uniform(0.99, 1.01)

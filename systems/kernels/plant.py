@@ -98,13 +98,43 @@ def chassis_wrench(F_d, M_d, theta, v, w, b_v, b_w):
 class IdealDynamicsKernel:
     """Eq. (8)-(9) with the true robot's constants as doubles.
 
+    The one object that carries them from the plant's parameters
+    (:func:`~drake_wmr.systems.ideal_plant.ideal_dynamics`) to the
+    ``IdealWmrPlant`` and the fused loop; ``IdealDynamics`` in
+    :mod:`drake_wmr.systems.ideal_plant`.
+
     Args:
-        dynamics: an :class:`~drake_wmr.systems.ideal_plant.IdealDynamics`.
+        m: the true mass seen by v, m̄ [kg].
+        I: the true yaw inertia seen by w, Ī [kg m²].
+        md: mass times the centre-of-mass offset [kg m].
+        bv: viscous drag on v [N s/m].
+        bw: viscous drag on w [N m s/rad].
+        r: wheel radius [m].
+        R: half the wheel separation [m].
+        g_R: right motor gain [-].
+        g_L: left motor gain [-].
     """
 
-    def __init__(self, dynamics):
-        (self.m, self.I, self.md, self.bv, self.bw, self.r, self.R, self.g_R,
-         self.g_L) = (float(x) for x in dynamics)  # fmt: skip
+    def __init__(self, m, I, md, bv, bw, r, R, g_R=1.0, g_L=1.0):  # noqa: E741
+        self.m = m
+        self.I = I
+        self.md = md
+        self.bv = bv
+        self.bw = bw
+        self.r = r
+        self.R = R
+        self.g_R = g_R
+        self.g_L = g_L
+
+    def __repr__(self):
+        names = ("m", "I", "md", "bv", "bw", "r", "R", "g_R", "g_L")
+        values = (self.m, self.I, self.md, self.bv, self.bw, self.r, self.R,
+                  self.g_R, self.g_L)  # fmt: skip
+        return (
+            "IdealDynamics("
+            + ", ".join(f"{n}={v!r}" for n, v in zip(names, values, strict=True))
+            + ")"
+        )
 
     def derivatives(self, theta, v, w, tau_R, tau_L, F_d, M_d):
         """``(ẋ, ẏ, θ̇, v̇, ẇ)`` for wheel torques and a disturbance.
