@@ -11,7 +11,7 @@ from cython.cimports.libc.math import fabs
 
 COMPILED = cython.compiled
 
-INFINITY = float("inf")
+INFINITY = cython.declare(cython.double, float("inf"))
 
 
 def saturate(t0, t1, has_limit, limit, clip):

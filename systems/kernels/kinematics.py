@@ -13,9 +13,9 @@ from cython.cimports.libc.math import cos, fabs, sin, sqrt
 
 COMPILED = cython.compiled
 
-INFINITY = float("inf")
-PI = 3.141592653589793
-TWO_PI = 2.0 * 3.141592653589793
+INFINITY = cython.declare(cython.double, float("inf"))
+PI = cython.declare(cython.double, 3.141592653589793)
+TWO_PI = cython.declare(cython.double, 2.0 * 3.141592653589793)
 
 
 def wrap_angle(angle):

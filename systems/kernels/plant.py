@@ -12,7 +12,7 @@ from cython.cimports.libc.math import acos, atan2, cos, remainder, sin
 
 COMPILED = cython.compiled
 
-TWO_PI = 2.0 * 3.141592653589793
+TWO_PI = cython.declare(cython.double, 2.0 * 3.141592653589793)
 
 
 def yaw(qw, qx, qy, qz):

@@ -12,7 +12,7 @@ from cython.cimports.libc.math import floor
 
 COMPILED = cython.compiled
 
-PI = 3.141592653589793
+PI = cython.declare(cython.double, 3.141592653589793)
 
 
 def encoder_count(angle, counts_per_revolution):

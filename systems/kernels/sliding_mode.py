@@ -16,7 +16,7 @@ from cython.cimports.libc.math import copysign, fabs, pow, sqrt
 
 COMPILED = cython.compiled
 
-INFINITY = float("inf")
+INFINITY = cython.declare(cython.double, float("inf"))
 
 
 def odd_power(x, alpha, beta):
