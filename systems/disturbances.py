@@ -330,25 +330,11 @@ def _make_chassis_calc(system: ChassisDisturbance, start: int, disturbance):
     return calc
 
 
-def chassis_wrench(F_d, M_d, theta, v, w, b_v, b_w) -> tuple[float, float, float]:
-    """The planar wrench on the chassis: ``−(τ̄_d + b V)`` along the heading.
-
-    The plant kernel's (:mod:`drake_wmr.systems.kernels.plant`), which
-    :class:`ChassisDisturbance` and the fused loop call.
-
-    Args:
-        F_d: disturbance force along the heading [N].
-        M_d: disturbance yaw moment [N m].
-        theta: heading [rad].
-        v: forward speed [m/s].
-        w: yaw rate [rad/s].
-        b_v: viscous drag on v [N s/m].
-        b_w: viscous drag on w [N m s/rad].
-
-    Returns:
-        ``(yaw torque [N m], f_x [N], f_y [N])`` in world.
-    """
-    return _plant.chassis_wrench(F_d, M_d, theta, v, w, b_v, b_w)
+#: The planar wrench on the chassis, ``−(τ̄_d + b V)`` along the heading:
+#: ``chassis_wrench(F_d, M_d, θ, v, w, b_v, b_w) -> (yaw torque, f_x, f_y)``
+#: in world. The plant kernel's, which :class:`ChassisDisturbance` and the
+#: fused loop call.
+chassis_wrench = _plant.chassis_wrench
 
 
 def _validated_copy(disturbance):
