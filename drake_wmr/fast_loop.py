@@ -97,6 +97,7 @@ def add_fused_loop(
     controller: str,
     *,
     name: str = "wmr",
+    kernel=None,
 ) -> FusedLoop:
     """Add the fused loop of ``scenario``'s entry ``controller`` to ``builder``.
 
@@ -111,12 +112,16 @@ def add_fused_loop(
         controller: the name of one of its controller entries; its system must
             have a ``kernel()`` (else use the modular loop).
         name: the robot's name (distinct for several loops in one diagram).
+        kernel: the entry's kernel if the caller has built it already
+            (:func:`fused_kernel`), so the controller is not built twice;
+            None: built here.
     """
     scenario = validated(scenario)
     entry_name, entry = controller_entry(scenario, controller)
     nominal = read_nominal_model(scenario.nominal.urdf)
     h = scenario.control_period
-    kernel = fused_kernel(entry, nominal.M0, h)
+    if kernel is None:
+        kernel = fused_kernel(entry, nominal.M0, h)
     if kernel is None:
         fail(
             "controller",
@@ -211,7 +216,9 @@ def _noise(scenario):
     )
 
 
-def build_fused_diagram(scenario: Scenario, controller: str, meshcat=None):
+def build_fused_diagram(
+    scenario: Scenario, controller: str, meshcat=None, *, kernel=None
+):
     """Build the diagram of one fused loop, with one logger of every signal.
 
     Each logged signal is also an output port of the diagram, by name.
@@ -221,13 +228,14 @@ def build_fused_diagram(scenario: Scenario, controller: str, meshcat=None):
         controller: the name of one of the scenario's controller entries.
         meshcat: an optional ``pydrake.geometry.Meshcat`` to draw the contact
             plant's scene in while simulating.
+        kernel: the entry's kernel if already built (see :func:`add_fused_loop`).
 
     Returns:
         (diagram, loop, log): the Diagram, the :class:`FusedLoop` and a
         :class:`~drake_wmr.signal_log.SignalLog` of every signal.
     """
     builder = DiagramBuilder()
-    loop = add_fused_loop(builder, scenario, controller)
+    loop = add_fused_loop(builder, scenario, controller, kernel=kernel)
     layout = loop.step.layout
     log = SignalLog.of_vector(
         builder,

@@ -512,9 +512,13 @@ def simulate(
     else:
         check_run_length("duration", duration, scenario)
         duration = float(duration)
-    structure = _structure(scenario, controller, structure)
-    build = build_fused_diagram if structure == "fused" else build_tracking_diagram
-    diagram, loop, log = build(scenario, controller, meshcat)
+    structure, kernel = _structure(scenario, controller, structure)
+    if structure == "fused":  # with the kernel _structure built (not twice)
+        diagram, loop, log = build_fused_diagram(
+            scenario, controller, meshcat, kernel=kernel
+        )
+    else:
+        diagram, loop, log = build_tracking_diagram(scenario, controller, meshcat)
     log.reserve(duration)
     context = diagram.CreateDefaultContext()
     diagram.SetRandomContext(context, RandomGenerator(scenario.random_seed))
@@ -582,22 +586,24 @@ def _say_why_interpreted(reason: str) -> None:
 
 
 def _structure(scenario, controller, structure):
-    """The structure to build: the one asked for, or the default for the entry."""
+    """``(structure, kernel)``: the one asked for or the entry's default, and
+    the entry's kernel when fused (built once, here)."""
     if structure is not None:
         require_choice("structure", structure, STRUCTURES)
         if structure == "modular":
-            return structure
+            return structure, None
     name, entry = controller_entry(scenario, controller)
     h = scenario.control_period
-    if fused_kernel(entry, read_nominal_model(scenario.nominal.urdf).M0, h) is None:
+    kernel = fused_kernel(entry, read_nominal_model(scenario.nominal.urdf).M0, h)
+    if kernel is None:
         if structure == "fused":
             fail(
                 "structure",
                 structure,
                 f"be 'modular' for {name!r}: its system has no kernel()",
             )
-        return "modular"
-    return "fused"
+        return "modular", None
+    return "fused", kernel
 
 
 def check_times(duration: float, period: float, *, h: float) -> list[float]:

@@ -360,3 +360,22 @@ def test_an_entry_without_a_kernel_runs_modular():
 
 class _WithoutKernel(TerminalSlidingModeController):
     kernel = None
+
+
+@pytest.mark.parametrize("structure", [None, "fused", "modular"])
+def test_a_run_builds_its_controller_once(structure):
+    builds = []
+
+    @dataclasses.dataclass
+    class CountedBuilds(Tsmc):
+        def build(self, M0, *, control_period):
+            builds.append(control_period)
+            return super().build(M0, control_period=control_period)
+
+    sc = load_scenario("field")
+    sc = dataclasses.replace(
+        sc, controllers={"counted": CountedBuilds(**_fields(sc.controllers["TSMC"]))}
+    )
+    result = simulate(sc, "counted", duration=0.01, structure=structure)
+    assert result.metadata["structure"] == (structure or "fused")
+    assert len(builds) == 1
