@@ -233,29 +233,6 @@ def ideal_dynamics(parameters: IdealPlantParameters) -> IdealDynamics:
     )
 
 
-def ideal_derivatives(theta, v, w, tau_R, tau_L, F_d, M_d, model: IdealDynamics):
-    """Eq. (8)-(9): d/dt [x, y, θ, v, w] for wheel torques and a disturbance.
-
-    The plant kernel's (:class:`~drake_wmr.systems.kernels.plant.IdealDynamicsKernel`),
-    which :class:`IdealWmrPlant` and the fused loop's fixed-step integration
-    (:func:`rk3_step`) call.
-
-    Args:
-        theta: heading [rad].
-        v: forward speed [m/s].
-        w: yaw rate [rad/s].
-        tau_R: right wheel torque [N m].
-        tau_L: left wheel torque [N m].
-        F_d: disturbance force [N].
-        M_d: disturbance moment [N m].
-        model: the :class:`IdealDynamics`.
-
-    Returns:
-        ``(ẋ, ẏ, θ̇, v̇, ẇ)``.
-    """
-    return model.derivatives(theta, v, w, tau_R, tau_L, F_d, M_d)
-
-
 def rk3_step(x, t, h, tau, force, model: IdealDynamics) -> list[float]:
     """One step of Drake's third-order Runge-Kutta (Kutta's) rule on eq. (8)-(9).
 

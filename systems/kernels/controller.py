@@ -40,8 +40,7 @@ LOGGED = (
     ("G_OC", 4),
 )
 
-#: Length of the inputs and of the logged values.
-INPUT_SIZE = 9
+#: Length of the logged values.
 LOGGED_SIZE = 18
 
 
@@ -151,7 +150,6 @@ class PythonKernel(ControllerKernel):
 
 __all__ = [
     "INPUTS",
-    "INPUT_SIZE",
     "LOGGED",
     "LOGGED_SIZE",
     "ControllerKernel",
