@@ -16,8 +16,9 @@ a :class:`Robot`: the same ports (wheel torque in; q, V, wheel slip, chassis
 height and tilt out) and the same nominal model, whichever plant it is.
 """
 
+import dataclasses
 import functools
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import ClassVar, NamedTuple
 
 import numpy as np
@@ -32,7 +33,11 @@ from drake_wmr.systems.disturbances import (
     DisturbanceSource,
     NoDisturbance,
 )
-from drake_wmr.systems.ideal_plant import IdealPlantParameters, IdealWmrPlant
+from drake_wmr.systems.ideal_plant import (
+    IdealPlantParameters,
+    IdealWmrPlant,
+    ModelMismatch,
+)
 from drake_wmr.systems.registry import Registry
 from drake_wmr.systems.robot_state import RobotStateReader
 from drake_wmr.systems.validation import (
@@ -40,10 +45,6 @@ from drake_wmr.systems.validation import (
     fail,
     require,
     require_choice,
-    require_finite,
-    require_nonnegative,
-    require_positive,
-    require_vector,
 )
 from drake_wmr.wmr_plant import (
     BASE_LINK,
@@ -63,57 +64,22 @@ from drake_wmr.wmr_plant import (
 
 
 @dataclass
-class RobotModel:
+class RobotModel(ModelMismatch):
     """The true robot: its URDF and the model error applied to it (either plant).
 
-    The model error is the same on both plants. With m̄ = m + 2 I_w/r² and
-    Ī = I + 2 I_w R²/r² the inertia of the rolling robot (eq. 8, I about the
-    axle midpoint, wheels included), the true robot has
-    ``mass_scale × m̄``, ``inertia_scale × Ī``, its centre of mass
-    ``com_offset`` ahead of the axle, viscous drag b_v v, b_w w and wheels
-    that give ``motor_gain`` times their commanded torque. On the
+    The model error (:class:`~drake_wmr.systems.ideal_plant.ModelMismatch`'s
+    fields: ``mass_scale``, ``inertia_scale``, ``com_offset``,
+    ``viscous_friction``, ``motor_gain``) is the same on both plants. On the
     contact plant the change of mass and inertia is carried by the chassis
     (a payload, as on a real robot), see :func:`apply_true_model`.
     """
 
     # URDF of the simulated robot: a package://drake_wmr/... URL or a file path.
     urdf: str = DEFAULT_URDF
-    # True m̄ = mass_scale × the URDF's m̄ [-].
-    mass_scale: float = 1.0
-    # True Ī = inertia_scale × the URDF's Ī [-].
-    inertia_scale: float = 1.0
-    # Centre of mass ahead of the axle, d [m].
-    com_offset: float = 0.0
-    # Viscous drag [b_v in N s/m, b_w in N m s/rad].
-    viscous_friction: list[float] = field(default_factory=lambda: [0.0, 0.0])
-    # Per-wheel motor gain [right, left]: each wheel gets gain × its commanded
-    # torque (a motor constant or gearbox off its nominal value) [-].
-    motor_gain: list[float] = field(default_factory=lambda: [1.0, 1.0])
-
-    def __post_init__(self):
-        self.validate()
 
     def validate(self):
         require_urdf("urdf", self.urdf)
-        require_vector("motor_gain", self.motor_gain, 2)
-        for value in self.motor_gain:
-            require_positive("motor_gain", value)
-        require_positive("mass_scale", self.mass_scale)
-        require_positive("inertia_scale", self.inertia_scale)
-        require_finite("com_offset", self.com_offset)
-        require_vector("viscous_friction", self.viscous_friction, 2)
-        for value in self.viscous_friction:
-            require_nonnegative("viscous_friction", value)
-
-    def has_model_error(self) -> bool:
-        """True unless the robot is exactly its URDF (no scale, offset or drag)."""
-        return (
-            self.mass_scale != 1.0
-            or self.inertia_scale != 1.0
-            or self.com_offset != 0.0
-            or any(b != 0.0 for b in self.viscous_friction)
-            or any(g != 1.0 for g in self.motor_gain)
-        )
+        super().validate()
 
 
 @dataclass
@@ -589,11 +555,7 @@ def ideal_plant_parameters(model: RobotModel) -> IdealPlantParameters:
         half_axle=geometry.half_axle,
         wheel_radius=geometry.wheel_radius,
         wheel_spin_inertia=geometry.wheel_spin_inertia,
-        mass_scale=model.mass_scale,
-        inertia_scale=model.inertia_scale,
-        com_offset=model.com_offset,
-        viscous_friction=list(model.viscous_friction),
-        motor_gain=list(model.motor_gain),
+        **dataclasses.asdict(model.mismatch()),
     )
 
 

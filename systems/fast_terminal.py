@@ -37,7 +37,7 @@ from drake_wmr.systems.sliding_mode import (
     NominalDynamics,
     _require_bool,
     _require_positive_pair,
-    _SampledVelocityController,
+    _SlidingModeSystem,
     nominal_dynamics,
 )
 from drake_wmr.systems.validation import require, require_positive, require_vector
@@ -123,12 +123,12 @@ def fast_terminal_control(e, e_dot, V_d_dot, V, model: NominalDynamics, gains):
     return (s0, s1), (f, m)
 
 
-class FastTerminalController(_SampledVelocityController):
+class FastTerminalController(_SlidingModeSystem):
     """The NFTSM as a digital controller (the ports of the sliding-mode ones).
 
     Input ports: V_d, V_d_dot, V (2 each), saturated (1, read with
-    ``anti_windup``). Output ports (held): tau_bar, s, e, e_dot. State: e, ė,
-    s, τ̄. Its ``kernel()`` is a
+    ``anti_windup``). Output ports (held): tau_bar, s, e, e_dot, logged.
+    State: ``[τ̄, e, ė, s]``. Its ``kernel()`` is a
     :class:`~drake_wmr.systems.kernels.fast_terminal.FastTerminalKernel`.
 
     Args:
@@ -140,11 +140,7 @@ class FastTerminalController(_SampledVelocityController):
     def __init__(self, M0, gains: FastTerminalGains, *, control_period=1e-3):
         gains.validate()
         super().__init__(
-            nominal_dynamics(M0),
-            gains,
-            control_period,
-            kernel_type=_kernel.FastTerminalKernel,
-            mo_input=False,
+            nominal_dynamics(M0), gains, control_period, _kernel.FastTerminalKernel
         )
 
 

@@ -6,7 +6,7 @@ the paper simulates. Its true parameters may differ from the nominal model the
 controllers use, which makes it the paper's "uncertain" plant.
 """
 
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field, fields
 
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
@@ -21,7 +21,57 @@ from drake_wmr.systems.validation import (
 
 
 @dataclass
-class IdealPlantParameters:
+class ModelMismatch:
+    """How the true robot differs from the model the controllers are told.
+
+    With m̄ = m + 2 I_w/r² and Ī = I + 2 I_w R²/r² the inertia of the rolling
+    robot (eq. 8, I about the axle midpoint, wheels included), the true robot
+    has ``mass_scale × m̄``, ``inertia_scale × Ī``, its centre of mass
+    ``com_offset`` ahead of the axle, viscous drag b_v v, b_w w and wheels
+    that give ``motor_gain`` times their commanded torque. Declared (and
+    validated) once here: the scenario's ``robot`` (``RobotModel``) and the
+    ideal plant's :class:`IdealPlantParameters` are this plus their own fields.
+    """
+
+    # Model error: true m̄ = mass_scale × nominal m̄ [-].
+    mass_scale: float = 1.0
+    # Model error: true Ī = inertia_scale × nominal Ī [-].
+    inertia_scale: float = 1.0
+    # Centre of mass ahead of the axle, d [m] (gives the C̄ terms).
+    com_offset: float = 0.0
+    # Viscous friction [b_v in N s/m, b_w in N m s/rad].
+    viscous_friction: list[float] = field(default_factory=lambda: [0.0, 0.0])
+    # Per-wheel motor gain [right, left]: each wheel gets gain × its commanded
+    # torque (a motor constant or gearbox off its nominal value) [-].
+    motor_gain: list[float] = field(default_factory=lambda: [1.0, 1.0])
+
+    def __post_init__(self):
+        self.validate()
+
+    def validate(self):
+        require_positive("mass_scale", self.mass_scale)
+        require_positive("inertia_scale", self.inertia_scale)
+        require_finite("com_offset", self.com_offset)
+        require_vector("viscous_friction", self.viscous_friction, 2)
+        for value in self.viscous_friction:
+            require_nonnegative("viscous_friction", value)
+        require_vector("motor_gain", self.motor_gain, 2)
+        for value in self.motor_gain:
+            require_positive("motor_gain", value)
+
+    def mismatch(self) -> "ModelMismatch":
+        """These fields alone, as a new :class:`ModelMismatch`."""
+        values = asdict(self)  # copies of the lists
+        return ModelMismatch(**{f.name: values[f.name] for f in fields(ModelMismatch)})
+
+    def has_model_error(self) -> bool:
+        """True unless the robot is exactly its nominal model (no scale, offset,
+        drag or motor gain)."""
+        return self.mismatch() != ModelMismatch()
+
+
+@dataclass
+class IdealPlantParameters(ModelMismatch):
     """True parameters of the reduced model (defaults: the URDF robot).
 
     With the centre of mass a distance d ahead of the axle (Fierro & Lewis),
@@ -34,7 +84,8 @@ class IdealPlantParameters:
 
     with m̄ = s_m (m + 2 I_w/r²), Ī = s_I (I + 2 I_w R²/r²) (I about the axle
     midpoint, wheels included), F = (g_R τ_R + g_L τ_L)/r,
-    M = R (g_R τ_R − g_L τ_L)/r with the motor gains g (1 by default).
+    M = R (g_R τ_R − g_L τ_L)/r with the motor gains g (1 by default). The
+    fields: the robot's geometry below and the :class:`ModelMismatch` ones.
     The defaults equal the URDF robot's nominal model, so with no scaling,
     offset, friction or disturbance the plant is exactly the nominal model.
     """
@@ -49,19 +100,6 @@ class IdealPlantParameters:
     wheel_radius: float = 0.05
     # Spin inertia of one wheel about its axle I_w [kg m²].
     wheel_spin_inertia: float = 6.25e-4
-    # Model error: true m̄ = mass_scale × nominal m̄ [-].
-    mass_scale: float = 1.0
-    # Model error: true Ī = inertia_scale × nominal Ī [-].
-    inertia_scale: float = 1.0
-    # Centre of mass ahead of the axle, d [m] (gives the C̄ terms).
-    com_offset: float = 0.0
-    # Viscous friction [b_v in N s/m, b_w in N m s/rad].
-    viscous_friction: list[float] = field(default_factory=lambda: [0.0, 0.0])
-    # Per-wheel motor gain [right, left]: a wheel gets gain × its torque [-].
-    motor_gain: list[float] = field(default_factory=lambda: [1.0, 1.0])
-
-    def __post_init__(self):
-        self.validate()
 
     def validate(self):
         require_positive("mass", self.mass)
@@ -69,15 +107,7 @@ class IdealPlantParameters:
         require_positive("half_axle", self.half_axle)
         require_positive("wheel_radius", self.wheel_radius)
         require_nonnegative("wheel_spin_inertia", self.wheel_spin_inertia)
-        require_positive("mass_scale", self.mass_scale)
-        require_positive("inertia_scale", self.inertia_scale)
-        require_finite("com_offset", self.com_offset)
-        require_vector("viscous_friction", self.viscous_friction, 2)
-        for value in self.viscous_friction:
-            require_nonnegative("viscous_friction", value)
-        require_vector("motor_gain", self.motor_gain, 2)
-        for value in self.motor_gain:
-            require_positive("motor_gain", value)
+        super().validate()
 
     def inertia(self) -> tuple[float, float]:
         """True (m̄, Ī) of eq. (8) [kg, kg m²]."""

@@ -22,6 +22,8 @@ class KernelController(LeafSystem):
             limited; 0 when unconnected.
         tau_applied (2, optional to connect): the applied generalized force
             [N, N m]; the held τ̄ when unconnected.
+        mo (2, only for a kernel with ``compensated`` true): a compensation
+            its sample adds to τ̄ (BEL's MO in BEL-TSMC's diagram) [N, N m].
 
     Output ports:
         tau_bar (2), e (2), e_dot (2), s (2): the first eight state entries
@@ -50,6 +52,9 @@ class KernelController(LeafSystem):
         self._V = self.DeclareVectorInputPort("V", 2)
         self._saturated = self.DeclareVectorInputPort("saturated", 1)
         self._tau_applied = self.DeclareVectorInputPort("tau_applied", 2)
+        self._mo = None
+        if getattr(kernel, "compensated", False):
+            self._mo = self.DeclareVectorInputPort("mo", 2)
         state = self.DeclareDiscreteState(BasicVector(kernel.initial_state()))
         self.DeclarePeriodicDiscreteUpdateEvent(
             self._period, 0.0, _make_update(self, kernel.step)
@@ -80,6 +85,48 @@ class KernelController(LeafSystem):
         """The kernel this system runs (the fused loop runs it too)."""
         return self._kernel
 
+    def get_V_d_input_port(self):
+        return self.get_input_port(0)
+
+    def get_V_d_dot_input_port(self):
+        return self.get_input_port(1)
+
+    def get_V_input_port(self):
+        return self.get_input_port(2)
+
+    def get_saturated_input_port(self):
+        return self.get_input_port(3)
+
+    def get_tau_applied_input_port(self):
+        return self.get_input_port(4)
+
+    def get_mo_input_port(self):
+        """The ``mo`` input; only for a kernel whose ``compensated`` is true."""
+        if self._mo is None:
+            raise RuntimeError(
+                f"{type(self).__name__} has no mo input; construct it with "
+                "use_compensation_input=True (a kernel with compensated = True)"
+            )
+        return self._mo
+
+    def get_tau_bar_output_port(self):
+        return self.GetOutputPort("tau_bar")
+
+    def get_e_output_port(self):
+        return self.GetOutputPort("e")
+
+    def get_e_dot_output_port(self):
+        return self.GetOutputPort("e_dot")
+
+    def get_s_output_port(self):
+        return self.GetOutputPort("s")
+
+    def get_logged_output_port(self):
+        return self.GetOutputPort("logged")
+
+    def get_mo_output_port(self):
+        return self.GetOutputPort("mo")
+
     def control_period(self) -> float:
         """The sample period h [s]."""
         return self._period
@@ -92,6 +139,7 @@ def _make_sample(system, step):
     eval_V = system._V.Eval
     saturated_port = system._saturated
     applied_port = system._tau_applied
+    eval_mo = None if system._mo is None else system._mo.Eval
 
     def sample(context, x):
         saturated = (
@@ -101,14 +149,16 @@ def _make_sample(system, step):
             applied = applied_port.Eval(context).tolist()
         else:
             applied = [x[0], x[1]]
-        return step(
-            x,
+        inputs = (
             eval_V_d(context).tolist(),
             eval_V_d_dot(context).tolist(),
             eval_V(context).tolist(),
             saturated,
             applied,
         )
+        if eval_mo is None:
+            return step(x, *inputs)
+        return step(x, *inputs, eval_mo(context).tolist())
 
     return sample
 

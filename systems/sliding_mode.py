@@ -47,9 +47,11 @@ each channel reaches e = 0 at ``t_s = β / (l (β − α)) |e(t0)|^(1 − α/β)
 
 Digital implementation. Each controller is a LeafSystem with a periodic
 discrete update every ``control_period`` s (a constructor argument, default
-1 ms; ``ControllerConfig.control_period`` in a TrackingController). Discrete
-state (four groups of two, all held outputs, zero-order hold): e_k, ė_k, s_k,
-τ̄_k. At the sample t_{k+1} the integrator first advances by forward Euler,
+1 ms; ``ControllerConfig.control_period`` in a TrackingController): a
+:class:`~drake_wmr.systems.kernel_controller.KernelController` running the
+law's kernel, the sample the fused loop runs. Discrete state (one group
+``[τ̄_k, e_k, ė_k, s_k]``, held outputs, zero-order hold). At the sample
+t_{k+1} the integrator first advances by forward Euler,
 ``e_{k+1} = e_k + h ė_k`` (h the period), then ``ė_{k+1} = V_d − V`` from the
 sampled inputs, ``s_{k+1}`` and ``τ̄_{k+1}`` from the law. This is the same
 sequence as "at t_k use e_k, then integrate", with the integration step done
@@ -70,8 +72,8 @@ import math
 from dataclasses import field
 
 import numpy as np
-from pydrake.systems.framework import LeafSystem
 
+from drake_wmr.systems.kernel_controller import KernelController
 from drake_wmr.systems.kernels import sliding_mode as _kernel
 from drake_wmr.systems.validation import (
     fail,
@@ -431,80 +433,17 @@ def terminal_convergence_time(e0, l, alpha, beta):  # noqa: E741
 # ---------------------------------------------------------------------------
 
 
-class _SampledVelocityController(LeafSystem):
-    """Ports, state and the sampled integrator shared by SMC and TSMC.
+class _SlidingModeSystem(KernelController):
+    """A sliding-mode kernel as a LeafSystem, with the model and gains of it."""
 
-    ``kernel_type`` is the law's kernel (a
-    :class:`~drake_wmr.systems.kernels.sliding_mode.SlidingModeKernel`), whose
-    ``update`` the periodic event calls at every sample.
-    """
-
-    def __init__(self, model, gains, control_period, kernel_type, mo_input):
-        super().__init__()
+    def __init__(self, model, gains, control_period, kernel_type):
         require_positive("control_period", control_period)
         self._model = model
-        self._gains = dataclasses.replace(gains)
-        self._period = float(control_period)
         # A private copy of the gains, so that the law reads fixed values.
-        self._kernel = kernel_type(model, self._gains, self._period)
-
-        self._V_d = self.DeclareVectorInputPort(name="V_d", size=2)
-        self._V_d_dot = self.DeclareVectorInputPort(name="V_d_dot", size=2)
-        self._V = self.DeclareVectorInputPort(name="V", size=2)
-        self._saturated = self.DeclareVectorInputPort(name="saturated", size=1)
-        self._mo = self.DeclareVectorInputPort(name="mo", size=2) if mo_input else None
-
-        e_index = self.DeclareDiscreteState([float(x) for x in gains.initial_e])
-        e_dot_index = self.DeclareDiscreteState(2)
-        s_index = self.DeclareDiscreteState(2)
-        tau_bar_index = self.DeclareDiscreteState(2)
-        self._e_index = e_index
-        self.DeclarePeriodicDiscreteUpdateEvent(
-            period_sec=self._period,
-            offset_sec=0.0,
-            update=_make_update(
-                self._kernel,
-                self._V_d,
-                self._V_d_dot,
-                self._V,
-                self._saturated if gains.anti_windup else None,
-                self._mo,
-                (e_index, e_dot_index, s_index, tau_bar_index),
-            ),
+        self._gains = dataclasses.replace(gains)
+        super().__init__(
+            kernel_type(model, self._gains, float(control_period)), control_period
         )
-
-        self._tau_bar_out = self.DeclareStateOutputPort("tau_bar", tau_bar_index)
-        self._s_out = self.DeclareStateOutputPort("s", s_index)
-        self._e_out = self.DeclareStateOutputPort("e", e_index)
-        self._e_dot_out = self.DeclareStateOutputPort("e_dot", e_dot_index)
-
-    def get_V_d_input_port(self):
-        return self._V_d
-
-    def get_V_d_dot_input_port(self):
-        return self._V_d_dot
-
-    def get_V_input_port(self):
-        return self._V
-
-    def get_saturated_input_port(self):
-        return self._saturated
-
-    def get_tau_bar_output_port(self):
-        return self._tau_bar_out
-
-    def get_s_output_port(self):
-        return self._s_out
-
-    def get_e_output_port(self):
-        return self._e_out
-
-    def get_e_dot_output_port(self):
-        return self._e_dot_out
-
-    def e_state_index(self):
-        """Index of the discrete state group holding e (for SetDiscreteState)."""
-        return self._e_index
 
     def nominal_inertia(self):
         """A copy of M̄0 (2x2 array)."""
@@ -514,29 +453,21 @@ class _SampledVelocityController(LeafSystem):
         """The :class:`NominalDynamics` the law uses (immutable)."""
         return self._model
 
-    def control_period(self):
-        """The sample period h, s."""
-        return self._period
-
     def gains(self):
         """A copy of the gains."""
         return dataclasses.replace(self._gains)
 
-    def kernel(self) -> _kernel.SlidingModeKernel:
-        """This controller's sample as a kernel (the one its update runs).
 
-        Without a ``mo`` input only: BEL-TSMC's kernel adds the learner
-        (:meth:`~drake_wmr.systems.bel_tsmc.BelTsmcController.kernel`).
-        """
-        return self._kernel
-
-
-class SlidingModeController(_SampledVelocityController):
+class SlidingModeController(_SlidingModeSystem):
     """The paper's SMC baseline: s = ė + l e, τ̄ = M̄0 (V̇_d + l ė) + C̄0 V + K_r sgn(s).
 
     See :func:`sliding_mode_control` for the law and its derivation (our
     reading: the paper does not print it) and the module docstring for the
-    sampling scheme.
+    sampling scheme. A :class:`~drake_wmr.systems.kernel_controller.KernelController`
+    running :class:`~drake_wmr.systems.kernels.sliding_mode.SmcKernel` (the
+    sample the fused loop runs), with its ports and its state
+    ``[τ̄, e, ė, s]`` (one group of eight, updated every ``control_period``
+    s from t = 0).
 
     Input ports:
         V_d (2): desired velocity [v, w] from the kinematic law, [m/s, rad/s].
@@ -544,13 +475,13 @@ class SlidingModeController(_SampledVelocityController):
         V (2): measured velocity [v, w], [m/s, rad/s].
         saturated (1, optional to connect): > 0.5 when the last applied torque
             was limited (``WheelTorqueMap``); read only if ``anti_windup``.
-    Output ports (discrete state, held between samples):
+        tau_applied (2, optional, unused by this law).
+    Output ports (held between samples):
         tau_bar (2): [F, M], [N, N·m].
         s (2): sliding variable, [m/s, rad/s].
         e (2): integrated velocity error used at this sample, [m, rad].
         e_dot (2): ė = V_d − V at this sample, [m/s, rad/s].
-    State: four discrete groups e, ė, s, τ̄ (indices 0-3), updated every
-        ``control_period`` s starting at t = 0.
+        logged (18) and its slices mo, ec, G_A, G_OC (zero for this law).
 
     Args:
         M0: nominal inertia M̄0, 2x2 symmetric positive definite [kg, kg·m²].
@@ -562,15 +493,11 @@ class SlidingModeController(_SampledVelocityController):
     def __init__(self, M0, gains: SmcGains, *, control_period=1e-3, C0=None):
         gains.validate()
         super().__init__(
-            nominal_dynamics(M0, C0),
-            gains,
-            control_period,
-            kernel_type=_kernel.SmcKernel,
-            mo_input=False,
+            nominal_dynamics(M0, C0), gains, control_period, _kernel.SmcKernel
         )
 
 
-class TerminalSlidingModeController(_SampledVelocityController):
+class TerminalSlidingModeController(_SlidingModeSystem):
     """TSMC of eq. (18)-(21), the switching term of eq. (21) or smoothed (41).
 
     ``τ̄ = M̄0 (V̇_d + K_p s + (α/β) l |e|^(α/β−1) ė) + C̄0 V + τ̄_s`` with
@@ -580,11 +507,15 @@ class TerminalSlidingModeController(_SampledVelocityController):
     and, if set, ``gains.singular_term_limit`` (per-channel cap), see the
     module docstring. With ``gains.surface = "nonsingular"`` it uses
     :func:`nonsingular_surface` and :func:`nonsingular_equivalent_control`
-    instead (no singular term).
+    instead (no singular term). A
+    :class:`~drake_wmr.systems.kernel_controller.KernelController` running
+    :class:`~drake_wmr.systems.kernels.sliding_mode.TsmcKernel`, state
+    ``[τ̄, e, ė, s]``.
 
     With ``use_compensation_input=True`` it has an extra input ``mo`` (2,
     [N, N·m]) whose sampled value is added to τ̄ (the held ``tau_bar``
-    includes it): this is BEL-TSMC's τ̄ = τ̄0 + τ̄_s + τ̄_p, eq. (28), (31).
+    includes it; ``logged`` logs it as mo): this is BEL-TSMC's
+    τ̄ = τ̄0 + τ̄_s + τ̄_p, eq. (28), (31).
 
     Input ports:
         V_d (2): desired velocity [v, w] from the kinematic law, [m/s, rad/s].
@@ -592,14 +523,14 @@ class TerminalSlidingModeController(_SampledVelocityController):
         V (2): measured velocity [v, w], [m/s, rad/s].
         saturated (1, optional to connect): > 0.5 when the last applied torque
             was limited (``WheelTorqueMap``); read only if ``anti_windup``.
+        tau_applied (2, optional, unused by this law).
         mo (2, only with use_compensation_input): compensation τ̄_p [N, N·m].
-    Output ports (discrete state, held between samples):
+    Output ports (held between samples):
         tau_bar (2): [F, M], [N, N·m].
         s (2): sliding variable, [m/s, rad/s] ([m, rad] if nonsingular).
         e (2): integrated velocity error used at this sample, [m, rad].
         e_dot (2): ė = V_d − V at this sample, [m/s, rad/s].
-    State: four discrete groups e, ė, s, τ̄ (indices 0-3), updated every
-        ``control_period`` s starting at t = 0.
+        logged (18) and its slices mo, ec, G_A, G_OC.
 
     Args:
         M0: nominal inertia M̄0, 2x2 symmetric positive definite [kg, kg·m²].
@@ -620,72 +551,16 @@ class TerminalSlidingModeController(_SampledVelocityController):
         use_compensation_input: bool = False,
     ):
         gains.validate()
+        _require_bool("use_compensation_input", use_compensation_input)
+        self._compensated = use_compensation_input
         super().__init__(
-            nominal_dynamics(M0, C0),
-            gains,
-            control_period,
-            kernel_type=_kernel.TsmcKernel,
-            mo_input=use_compensation_input,
+            nominal_dynamics(M0, C0), gains, control_period, self._tsmc_kernel
         )
 
-    def get_mo_input_port(self):
-        """The ``mo`` input; only with ``use_compensation_input=True``."""
-        if self._mo is None:
-            raise RuntimeError(
-                "TerminalSlidingModeController has no mo input; construct it "
-                "with use_compensation_input=True"
-            )
-        return self._mo
-
-
-def _make_update(kernel, V_d, V_d_dot, V, saturated, mo, indices):
-    """The periodic update: the kernel's ``update`` on the sampled inputs.
-
-    A closure over the ports' bound methods: attribute access on a pydrake
-    LeafSystem costs about 0.5 µs per lookup.
-    """
-    eval_V_d = V_d.Eval
-    eval_V_d_dot = V_d_dot.Eval
-    eval_V = V.Eval
-    eval_mo = None if mo is None else mo.Eval
-    saturated_connected = None if saturated is None else saturated.HasValue
-    eval_saturated = None if saturated is None else saturated.Eval
-    e_index, e_dot_index, s_index, tau_bar_index = indices
-    update_kernel = kernel.update
-    no_mo = (0.0, 0.0)
-
-    def update(context, discrete_state):
-        # Drake hands the handler a copy of the current discrete state: read
-        # e_k and ė_k from it (fewer calls into the context), then overwrite.
-        e_value = discrete_state.get_mutable_value(e_index)
-        e_dot_value = discrete_state.get_mutable_value(e_dot_index)
-        is_saturated = (
-            eval_saturated is not None
-            and saturated_connected(context)
-            and eval_saturated(context)[0] > 0.5
-        )
-        e0, e1, d0, d1, s0, s1, f, m = update_kernel(
-            e_value.tolist(),
-            e_dot_value.tolist(),
-            eval_V_d(context).tolist(),
-            eval_V_d_dot(context).tolist(),
-            eval_V(context).tolist(),
-            is_saturated,
-            eval_mo is not None,
-            no_mo if eval_mo is None else eval_mo(context).tolist(),
-        )
-        e_value[0] = e0
-        e_value[1] = e1
-        e_dot_value[0] = d0
-        e_dot_value[1] = d1
-        x = discrete_state.get_mutable_value(s_index)
-        x[0] = s0
-        x[1] = s1
-        x = discrete_state.get_mutable_value(tau_bar_index)
-        x[0] = f
-        x[1] = m
-
-    return update
+    def _tsmc_kernel(self, model, gains, control_period):
+        kernel = _kernel.TsmcKernel(model, gains, control_period)
+        kernel.compensated = self._compensated
+        return kernel
 
 
 # ---------------------------------------------------------------------------

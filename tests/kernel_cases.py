@@ -74,6 +74,9 @@ def evaluate(seed: int = 7) -> dict[str, np.ndarray]:
                         tsmc = sliding_mode.TsmcKernel(model, gains, period)
                         key = f"tsmc/{name}/{surface}/{switching}/{limit}/{anti_windup}"
                         controllers.append((key, tsmc))
+        compensated = sliding_mode.TsmcKernel(model, TsmcGains(), period)
+        compensated.compensated = True  # adds the input mo (BEL-TSMC's diagram)
+        controllers.append((f"tsmc/{name}/compensated", compensated))
         smc = sliding_mode.SmcKernel(model, SmcGains(anti_windup=True), period)
         controllers.append((f"smc/{name}", smc))
         nftsm = fast_terminal.FastTerminalKernel(
@@ -121,9 +124,9 @@ def evaluate(seed: int = 7) -> dict[str, np.ndarray]:
             if case.startswith(("bel", "dob")):  # has a stored sample, or not yet
                 stored = kernel.stored if case.startswith("bel") else 10
                 x[stored + 4] = float(rng.random() < 0.8)
-            u = scaled(9)
+            u = scaled(11)
             new, logged = kernel.step(
-                x, u[0:2], u[2:4], u[4:6], bool(rng.random() < 0.3), u[7:9]
+                x, u[0:2], u[2:4], u[4:6], bool(rng.random() < 0.3), u[7:9], u[9:11]
             )
             record(case, [*new, *logged])
 

@@ -210,9 +210,9 @@ def test_bel_tsmc_one_sample_by_hand():
     learner = controller.learner()
     signals = controller.bel_signals()
     tsmc_context = tsmc.GetMyMutableContextFromRoot(context)
-    # Held TSMC state from the previous sample: e_{k-1}, e_dot_{k-1}.
-    tsmc_context.SetDiscreteState(0, [0.2, -0.1])
-    tsmc_context.SetDiscreteState(1, [0.3, 0.4])
+    # Held TSMC state [τ̄, e, ė, s] from the previous sample: e_{k-1}, e_dot_{k-1}.
+    held = [0.0, 0.0, 0.2, -0.1, 0.3, 0.4, 0.0, 0.0]
+    tsmc_context.SetDiscreteState(held)
     G_A = [[0.5, -1.0], [0.2, 0.1]]
     G_OC = [[0.1, 0.2], [0.0, -0.3]]
     learner.set_weights(learner.GetMyMutableContextFromRoot(context), G_A, G_OC)
@@ -245,8 +245,7 @@ def test_bel_tsmc_one_sample_by_hand():
         M0, BelTsmcGains(switching="sign"), use_compensation_input=True
     )
     reference_context = reference.CreateDefaultContext()
-    reference_context.SetDiscreteState(0, [0.2, -0.1])
-    reference_context.SetDiscreteState(1, [0.3, 0.4])
+    reference_context.SetDiscreteState(held)
     reference.get_V_d_input_port().FixValue(reference_context, [1.0, 0.5])
     reference.get_V_d_dot_input_port().FixValue(reference_context, [0.0, 0.0])
     reference.get_V_input_port().FixValue(reference_context, [0.901, 0.198])

@@ -44,7 +44,7 @@ def test_every_kernel_gives_the_same_doubles_in_both_forms(both_forms):
     assert differing == []
     # Every controller configuration and every other law took part.
     assert len([c for c in here if c.startswith("bel/")]) == 2**6
-    assert len([c for c in here if c.startswith("tsmc/")]) == 2**5
+    assert len([c for c in here if c.startswith("tsmc/")]) == 2**5 + 2  # + mo input
 
 
 def test_the_cases_reach_every_branch(both_forms):

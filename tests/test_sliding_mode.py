@@ -300,8 +300,20 @@ def test_finite_time_on_the_sliding_surface(e0, gain, alpha, beta):
 # LeafSystems in isolation
 # ---------------------------------------------------------------------------
 
-INPUTS = [("V_d", 2), ("V_d_dot", 2), ("V", 2), ("saturated", 1)]
-OUTPUTS = [("tau_bar", 2), ("s", 2), ("e", 2), ("e_dot", 2)]
+INPUTS = [("V_d", 2), ("V_d_dot", 2), ("V", 2), ("saturated", 1), ("tau_applied", 2)]
+# The held state's slices, then the kernel's logged values and their slices
+# (KernelController's ports).
+OUTPUTS = [
+    ("tau_bar", 2),
+    ("e", 2),
+    ("e_dot", 2),
+    ("s", 2),
+    ("logged", 18),
+    ("mo", 2),
+    ("ec", 2),
+    ("G_A", 4),
+    ("G_OC", 4),
+]
 
 
 def _ports(system):
@@ -341,12 +353,19 @@ def test_ports_state_and_no_feedthrough(make, extra_inputs):
     assert system.get_e_output_port().get_name() == "e"
     assert system.get_e_dot_output_port().get_name() == "e_dot"
     context = system.CreateDefaultContext()
-    assert context.num_discrete_state_groups() == 4
-    assert [context.get_discrete_state(i).size() for i in range(4)] == [2] * 4
+    # One group [τ̄, e, ė, s]: τ̄ and ė zero, e the initial e, s zero.
+    assert context.num_discrete_state_groups() == 1
+    np.testing.assert_array_equal(
+        context.get_discrete_state_vector().get_value(),
+        [0.0, 0.0, *system.gains().initial_e, 0.0, 0.0, 0.0, 0.0],
+    )
     assert context.num_continuous_states() == 0
+    # The held outputs do not feed through (the loop closes through them);
+    # the logged values of the instant are the sample's, on the inputs.
     for i in range(system.num_input_ports()):
-        for j in range(system.num_output_ports()):
+        for j in range(4):
             assert not system.HasDirectFeedthrough(i, j)
+        assert system.HasDirectFeedthrough(i, 4)
 
 
 def test_mo_port_only_with_compensation():
@@ -372,7 +391,9 @@ def _fixed_context(system, V_d=V_D, V_d_dot=V_D_DOT, V=V_MEAS):
 
 
 def _state(discrete_values):
-    return [discrete_values.get_vector(i).CopyToVector() for i in range(4)]
+    """``[e, ė, s, τ̄]`` of a controller's state ``[τ̄, e, ė, s]``."""
+    x = discrete_values.get_vector().CopyToVector()
+    return [x[2:4], x[4:6], x[6:8], x[0:2]]
 
 
 def _expected_tsmc(gains, e, e_dot, M0, C0, V=V_MEAS, V_d_dot=V_D_DOT):
@@ -486,6 +507,11 @@ def test_compensation_input_is_added_to_tau_bar():
     plain_context = _fixed_context(plain)
     tau_without = _state(plain.EvalUniquePeriodicDiscreteUpdate(plain_context))[3]
     np.testing.assert_allclose(tau_with - tau_without, [3.5, -1.25], rtol=1e-12)
+    # The logged values of the instant carry the mo the sample added.
+    np.testing.assert_array_equal(
+        compensated.get_mo_output_port().Eval(context), [3.5, -1.25]
+    )
+    np.testing.assert_array_equal(plain.get_mo_output_port().Eval(plain_context), 0)
 
 
 @pytest.mark.parametrize(
@@ -508,9 +534,8 @@ def test_anti_windup_stops_integration_while_saturated(
             M0_PAPER, TsmcGains(anti_windup=anti_windup)
         )
     context = _fixed_context(system)
-    e_index = system.e_state_index()
-    context.SetDiscreteState(e_index, [0.3, -0.4])
-    context.SetDiscreteState(1, [2.0, -5.0])  # ė of the previous sample
+    # e = [0.3, -0.4] and ė = [2, -5] held from the previous sample
+    context.SetDiscreteState([0.0, 0.0, 0.3, -0.4, 2.0, -5.0, 0.0, 0.0])
     if saturated is not None:
         system.get_saturated_input_port().FixValue(context, [saturated])
     e = _state(system.EvalUniquePeriodicDiscreteUpdate(context))[0]

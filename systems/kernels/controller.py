@@ -5,7 +5,7 @@ A controller kernel is the whole sample of a digital controller on flat
 doubles. Its state (``size`` doubles) always starts with the held τ̄ (2),
 e (2), ė (2) and s (2); its sample reads the inputs
 
-    u = [V_d (2), V_d_dot (2), V (2), saturated (1), tau_applied (2)]
+    u = [V_d (2), V_d_dot (2), V (2), saturated (1), tau_applied (2), mo (2)]
 
 (:data:`INPUTS`) and writes the state after the sample and what a logger
 sees at the instant, before the update (:data:`LOGGED`, 18 doubles):
@@ -27,7 +27,17 @@ import cython
 COMPILED = cython.compiled
 
 #: The sample's inputs, in order, with their widths.
-INPUTS = (("V_d", 2), ("V_d_dot", 2), ("V", 2), ("saturated", 1), ("tau_applied", 2))
+INPUTS = (
+    ("V_d", 2),
+    ("V_d_dot", 2),
+    ("V", 2),
+    ("saturated", 1),
+    ("tau_applied", 2),
+    ("mo", 2),
+)
+
+#: Length of the inputs.
+INPUTS_SIZE = 11
 
 #: What the sample logs, in order, with their widths.
 LOGGED = (
@@ -71,7 +81,7 @@ class ControllerKernel:
         """
         raise NotImplementedError
 
-    def step(self, x, V_d, V_d_dot, V, saturated, tau_applied):
+    def step(self, x, V_d, V_d_dot, V, saturated, tau_applied, mo=(0.0, 0.0)):
         """:meth:`sample` on Python values: ``(new state, logged)`` as lists.
 
         Args:
@@ -81,6 +91,8 @@ class ControllerKernel:
             V: measured velocity, pair [m/s, rad/s].
             saturated: whether the torque held over the last period was limited.
             tau_applied: the applied generalized force, pair [N, N m].
+            mo: a compensation added to τ̄ by a kernel that reads it (a
+                learner's MO), pair [N, N m]; others ignore it.
         """
         n = self.size
         if len(x) != n:
@@ -88,7 +100,8 @@ class ControllerKernel:
                 f"a state of {type(self).__name__} has {n} entries, got {len(x)}"
             )
         u = [V_d[0], V_d[1], V_d_dot[0], V_d_dot[1], V[0], V[1],
-             1.0 if saturated else 0.0, tau_applied[0], tau_applied[1]]  # fmt: skip
+             1.0 if saturated else 0.0, tau_applied[0], tau_applied[1], mo[0],
+             mo[1]]  # fmt: skip
         if cython.compiled:
             xa: cython.double[::1] = array.array("d", x)
             ua: cython.double[::1] = array.array("d", u)
@@ -150,6 +163,7 @@ class PythonKernel(ControllerKernel):
 
 __all__ = [
     "INPUTS",
+    "INPUTS_SIZE",
     "LOGGED",
     "LOGGED_SIZE",
     "ControllerKernel",

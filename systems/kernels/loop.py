@@ -201,7 +201,7 @@ class FusedStep:
         c0 = self.c0
         at = self.log_at
         if cython.compiled:
-            u = cython.declare(cython.double[9])
+            u = cython.declare(cython.double[11])
             y = cython.declare(cython.double[18])
             u[0] = v_d
             u[1] = w_d
@@ -212,11 +212,13 @@ class FusedStep:
             u[6] = saturated
             u[7] = f_a
             u[8] = m_a
+            u[9] = 0.0
+            u[10] = 0.0
             self.controller.sample(
                 cython.address(held[c0]), u, cython.address(out[c0]), y
             )
         else:
-            u = [v_d, w_d, v_d_dot, w_d_dot, v_c, w_c, saturated, f_a, m_a]
+            u = [v_d, w_d, v_d_dot, w_d_dot, v_c, w_c, saturated, f_a, m_a, 0.0, 0.0]
             y = [0.0] * 18
             xn = [0.0] * (self.c1 - c0)
             self.controller.sample(held[c0 : self.c1], u, xn, y)

@@ -25,7 +25,7 @@ cdef class SlidingModeKernel(ControllerKernel):
     cdef public NominalModel nominal
     cdef public object model, gains
     cdef public double initial_e0, initial_e1
-    cdef public bint anti_windup
+    cdef public bint anti_windup, compensated
     cpdef (double, double, double, double) control(self, (double, double) e, (double, double) e_dot,
                                                    (double, double) V_d_dot, (double, double) V)
     cpdef (double, double, double, double, double, double, double, double) update(

@@ -226,6 +226,8 @@ class SlidingModeKernel(ControllerKernel):
         self.gains = gains
         self.anti_windup = bool(gains.anti_windup)
         self.initial_e0, self.initial_e1 = (float(x) for x in gains.initial_e)
+        # Whether the sample adds the input mo to τ̄ (BEL-TSMC's TSMC, eq. 28).
+        self.compensated = False
 
     def initial_state(self) -> list[float]:
         """τ̄ = 0, e = ``gains.initial_e``, ė = 0, s = 0."""
@@ -286,10 +288,13 @@ class SlidingModeKernel(ControllerKernel):
         """
         e0, e1, d0, d1, s0, s1, f, m = self.update(
             (x[2], x[3]), (x[4], x[5]), (u[0], u[1]), (u[2], u[3]), (u[4], u[5]),
-            u[6] > 0.5, False, (0.0, 0.0),
+            u[6] > 0.5, self.compensated, (u[9], u[10]),
         )  # fmt: skip
         write_state(xn, f, m, e0, e1, d0, d1, s0, s1)
-        write_logged(y, x, 0.0, 0.0, 0.0, 0.0)
+        if self.compensated:
+            write_logged(y, x, u[9], u[10], 0.0, 0.0)
+        else:
+            write_logged(y, x, 0.0, 0.0, 0.0, 0.0)
 
 
 def write_state(xn, f, m, e0, e1, d0, d1, s0, s1):
