@@ -56,6 +56,7 @@ from drake_wmr.systems.validation import (
     fail,
     require,
     require_in_open_interval,
+    require_nonnegative,
     require_positive,
 )
 
@@ -212,6 +213,10 @@ class BrainEmotionalLearner(LeafSystem):
         normalized_step: divide the increments by ``1 + |SI_i|^2``.
         weight_bound: clip the weights to ``[-weight_bound, weight_bound]``,
             or None.
+        dead_zone: a channel learns nothing while ``|MO_i - EC_i| <=
+            dead_zone`` (0: always learns; not in the paper).
+        leakage: each weight also loses this share of itself per sample
+            (σ-modification, in [0, 1); 0: none; not in the paper).
     """
 
     def __init__(
@@ -225,6 +230,8 @@ class BrainEmotionalLearner(LeafSystem):
         initial_G_OC=None,
         normalized_step: bool = False,
         weight_bound: float | None = None,
+        dead_zone: float = 0.0,
+        leakage: float = 0.0,
     ):
         super().__init__()
         for name, value in (("n_channels", n_channels), ("n_inputs", n_inputs)):
@@ -239,6 +246,9 @@ class BrainEmotionalLearner(LeafSystem):
         require_positive("period", period)
         if weight_bound is not None:
             require_positive("weight_bound", weight_bound)
+        require_nonnegative("dead_zone", dead_zone)
+        require_nonnegative("leakage", leakage)
+        require(leakage < 1.0, "leakage", leakage, "be below 1")
         self._n_channels = int(n_channels)
         self._n_inputs = int(n_inputs)
         self._size = self._n_channels * self._n_inputs
@@ -287,6 +297,8 @@ class BrainEmotionalLearner(LeafSystem):
                 float(upsilon),
                 bool(normalized_step),
                 None if weight_bound is None else float(weight_bound),
+                float(dead_zone),
+                float(leakage),
             ),
         )
 
@@ -414,8 +426,9 @@ def _make_calc_mo(si_port, n_inputs, n_channels):
 
 
 def _make_update(
-    si_port, ec_port, n_inputs, n_channels, gamma, upsilon, normalized, bound
-):
+    si_port, ec_port, n_inputs, n_channels, gamma, upsilon, normalized, bound,
+    dead_zone, leakage,
+):  # fmt: skip
     """The learning sample: the kernel's step on the sampled SI, EC, weights."""
     eval_si = si_port.Eval
     eval_ec = ec_port.Eval
@@ -436,8 +449,8 @@ def _make_update(
             upsilon,
             normalized,
             bound,
-            0.0,
-            0.0,
+            dead_zone,
+            leakage,
         )
 
     return update

@@ -298,7 +298,7 @@ class BelConfig:
 
 
 class BelSignals(LeafSystem):
-    """Sensory input (32) and emotional cue (33) of BEL-TSMC, two channels [v, w].
+    """Sensory input and emotional cue (33) of BEL-TSMC, two channels [v, w].
 
     Input ports:
         e (2): integrated velocity error ``[e_v, e_w]`` [m, rad] (TSMC output).
@@ -309,19 +309,29 @@ class BelSignals(LeafSystem):
             ``applied_tau_bar`` (which accounts for saturation). When it is
             not connected, ``tau_bar`` is used.
         tau_bar (2): the controller's own held command [N, N m], the fallback.
+        V_d, V_d_dot (2 each, only with ``inputs = "uncertainty"``): the
+            command and its derivative, what those inputs are made of.
 
     Output ports:
-        si (4): ``SI = [mu1 e_v, mu2 e_dot_v, mu1 e_w, mu2 e_dot_w]`` (32),
-            channel-major; depends on ``e`` and ``e_dot`` only.
+        si (2 n): with ``inputs = "paper"`` (n = 2) ``SI = [mu1 e_v, mu2
+            e_dot_v, mu1 e_w, mu2 e_dot_w]`` (32), channel-major, from ``e``
+            and ``e_dot`` only; with ``"uncertainty"`` (n = 7) the row
+            :func:`uncertainty_inputs` of V_d and of V̇_d two samples before,
+            for each channel.
         ec (2): ``EC = tau - M0 V_dot`` (33) [N, N m], with V_dot the backward
             difference ``(V_k - V_{k-1}) / h`` of the sampled velocity and tau
-            the force that produced that change (see Timing).
+            the force that produced that change (see Timing); with
+            ``ec_filter`` > 0 the first-order low-pass of it (time constant
+            ``ec_filter``, one Euler step per sample, gain min(1, h /
+            ec_filter); held at its last value before the first sample).
 
     State:
         One discrete group ``[v_prev, w_prev, F_prev, M_prev, has_previous]``:
         V and the applied force sampled at the last sample instant, and 1 once
-        there is one. A periodic update at ``period`` (first at t = 0) stores
-        them. Before the first sample V_dot is taken as zero.
+        there is one; with ``"uncertainty"`` four more, V̇_d of the last two
+        samples (k − 1, then k − 2); with ``ec_filter`` two more, the filtered
+        EC. A periodic update at ``period`` (first at t = 0) stores them.
+        Before the first sample V_dot is taken as zero.
 
     Timing. Everything is read at a sample instant t_k before the updates of
     t_k (which is when the learner reads ``ec``). The controller's force
@@ -347,9 +357,14 @@ class BelSignals(LeafSystem):
         mu2: SI weight of e_dot in (32), in (0, 1).
         period: sample period h [s].
         force_delay: 0 or 1, see Timing.
+        inputs: ``"paper"`` (32) or ``"uncertainty"`` (``BelConfig.inputs``).
+        ec_filter: time constant of EC's low-pass [s] (0: none).
     """
 
-    def __init__(self, M0, mu1: float, mu2: float, period: float, force_delay=0):
+    def __init__(
+        self, M0, mu1: float, mu2: float, period: float, force_delay=0, *,
+        inputs: str = "paper", ec_filter: float = 0.0,
+    ):  # fmt: skip
         super().__init__()
         M0 = np.asarray(M0, dtype=float)
         require(
@@ -362,55 +377,64 @@ class BelSignals(LeafSystem):
         require_in_open_interval("mu2", mu2, 0.0, 1.0)
         require_positive("period", period)
         require(force_delay in (0, 1), "force_delay", force_delay, "be 0 or 1")
+        require_choice("inputs", inputs, SENSORY_INPUTS)
+        require_nonnegative("ec_filter", ec_filter)
         self._M0 = tuple(tuple(float(x) for x in row) for row in M0)
         self._mu1 = float(mu1)
         self._mu2 = float(mu2)
         self._period = float(period)
         self._force_delay = int(force_delay)
+        self._paper = inputs == "paper"
+        self.n_inputs = 2 if self._paper else len(UNCERTAINTY_INPUTS)
+        # Where the lagged V̇_d and the filtered EC are in the state (or None).
+        self._lagged = None if self._paper else 5
+        self._filtered = None if ec_filter == 0.0 else (5 if self._paper else 9)
+        self._ec_gain = min(1.0, self._period / ec_filter) if ec_filter else 1.0
+        size = 5 + (0 if self._paper else 4) + (0 if ec_filter == 0.0 else 2)
 
         self._e = self.DeclareVectorInputPort(name="e", size=2)
         self._e_dot = self.DeclareVectorInputPort(name="e_dot", size=2)
         self._V = self.DeclareVectorInputPort(name="V", size=2)
         self._tau_applied = self.DeclareVectorInputPort(name="tau_applied", size=2)
         self._tau_bar = self.DeclareVectorInputPort(name="tau_bar", size=2)
-        self._previous = self.DeclareDiscreteState(BasicVector(np.zeros(5)))
+        self._V_d = self._V_d_dot = None
+        if not self._paper:
+            self._V_d = self.DeclareVectorInputPort(name="V_d", size=2)
+            self._V_d_dot = self.DeclareVectorInputPort(name="V_d_dot", size=2)
+        self._previous = self.DeclareDiscreteState(BasicVector(np.zeros(size)))
+        state = self.discrete_state_ticket(self._previous)
+        if self._paper:
+            si_sources = {self._e, self._e_dot}
+        else:
+            si_sources = {self._V_d}
         self._si = self.DeclareVectorOutputPort(
             name="si",
-            size=4,
-            calc=_make_sensory_input(self._e, self._e_dot, self._mu1, self._mu2),
+            size=2 * self.n_inputs,
+            calc=_make_sensory_input(self),
             prerequisites_of_calc={
-                self.input_port_ticket(self._e.get_index()),
-                self.input_port_ticket(self._e_dot.get_index()),
+                state,
+                *(self.input_port_ticket(p.get_index()) for p in si_sources),
             },
         )
-        ec_prerequisites = {
-            self.input_port_ticket(self._V.get_index()),
-            self.discrete_state_ticket(self._previous),
-        }
+        ec_prerequisites = {self.input_port_ticket(self._V.get_index()), state}
         if self._force_delay == 0:
             ec_prerequisites |= {
                 self.input_port_ticket(self._tau_applied.get_index()),
                 self.input_port_ticket(self._tau_bar.get_index()),
             }
+        cue = _make_emotional_cue(self)
         self._ec = self.DeclareVectorOutputPort(
             name="ec",
             size=2,
-            calc=_make_emotional_cue(
-                self._V,
-                self._tau_applied,
-                self._tau_bar,
-                self._M0,
-                self._period,
-                self._force_delay,
+            calc=lambda context, output: output.SetFromVector(
+                cue(context, context.get_discrete_state_vector().get_value())
             ),
             prerequisites_of_calc=ec_prerequisites,
         )
         self.DeclarePeriodicDiscreteUpdateEvent(
             period_sec=self._period,
             offset_sec=0.0,
-            update=_make_store_sample(
-                self._V, self._tau_applied, self._tau_bar, self._force_delay
-            ),
+            update=_make_store_sample(self, cue),
         )
 
     def get_e_input_port(self):
@@ -427,6 +451,14 @@ class BelSignals(LeafSystem):
 
     def get_tau_bar_input_port(self):
         return self._tau_bar
+
+    def get_V_d_input_port(self):
+        """The ``V_d`` input (``inputs = "uncertainty"`` only, else None)."""
+        return self._V_d
+
+    def get_V_d_dot_input_port(self):
+        """The ``V_d_dot`` input (``inputs = "uncertainty"`` only, else None)."""
+        return self._V_d_dot
 
     def get_si_output_port(self):
         return self._si
@@ -543,18 +575,6 @@ class BelTsmcController(Diagram):
         tsmc_gains.validate()
         bel_config.validate()
         require_positive("control_period", control_period)
-        require(
-            bel_config.inputs == "paper"
-            and bel_config.dead_zone == 0.0
-            and bel_config.leakage == 0.0
-            and bel_config.ec_filter == 0.0,
-            "bel",
-            f"inputs={bel_config.inputs!r}, dead_zone={bel_config.dead_zone!r}, "
-            f"leakage={bel_config.leakage!r}, ec_filter={bel_config.ec_filter!r}",
-            "have the paper's inputs, no dead zone, leakage or EC filter for this "
-            "diagram (use KernelController(BelTsmcKernel(...)), as the !BelTsmc "
-            "entry does)",
-        )
         period = float(control_period)
         builder = DiagramBuilder()
         tsmc = builder.AddNamedSystem(
@@ -575,18 +595,22 @@ class BelTsmcController(Diagram):
                 bel_config.mu2,
                 period,
                 force_delay=bel_config.ec_force_delay,
+                inputs=bel_config.inputs,
+                ec_filter=bel_config.ec_filter,
             ),
         )
         learner = builder.AddNamedSystem(
             "learner",
             BrainEmotionalLearner(
                 2,
-                2,
+                signals.n_inputs,
                 gamma=bel_config.gamma,
                 upsilon=bel_config.upsilon,
                 period=period,
                 normalized_step=bel_config.normalized_step,
                 weight_bound=bel_config.weight_bound,
+                dead_zone=bel_config.dead_zone,
+                leakage=bel_config.leakage,
             ),
         )
         builder.Connect(tsmc.get_e_output_port(), signals.get_e_input_port())
@@ -598,8 +622,11 @@ class BelTsmcController(Diagram):
         builder.Connect(signals.get_ec_output_port(), learner.get_ec_input_port())
         builder.Connect(learner.get_mo_output_port(), tsmc.get_mo_input_port())
 
-        builder.ExportInput(tsmc.get_V_d_input_port(), "V_d")
-        builder.ExportInput(tsmc.get_V_d_dot_input_port(), "V_d_dot")
+        V_d = builder.ExportInput(tsmc.get_V_d_input_port(), "V_d")
+        V_d_dot = builder.ExportInput(tsmc.get_V_d_dot_input_port(), "V_d_dot")
+        if bel_config.inputs != "paper":
+            builder.ConnectInput(V_d, signals.get_V_d_input_port())
+            builder.ConnectInput(V_d_dot, signals.get_V_d_dot_input_port())
         V = builder.ExportInput(tsmc.get_V_input_port(), "V")
         builder.ConnectInput(V, signals.get_V_input_port())
         builder.ExportInput(tsmc.get_saturated_input_port(), "saturated")
@@ -609,8 +636,10 @@ class BelTsmcController(Diagram):
         builder.ExportOutput(learner.get_mo_output_port(), "mo")
         builder.ExportOutput(signals.get_ec_output_port(), "ec")
         builder.ExportOutput(signals.get_si_output_port(), "si")
-        builder.ExportOutput(learner.get_G_A_output_port(), "G_A")
-        builder.ExportOutput(learner.get_G_OC_output_port(), "G_OC")
+        weights = ("G_A", "G_OC") if signals.n_inputs == 2 else ()
+        if weights:  # the 2 x 7 weights of "uncertainty" stay the learner's
+            builder.ExportOutput(learner.get_G_A_output_port(), "G_A")
+            builder.ExportOutput(learner.get_G_OC_output_port(), "G_OC")
         builder.BuildInto(self)
 
         self._tsmc = tsmc
@@ -624,7 +653,7 @@ class BelTsmcController(Diagram):
         }
         self._outputs = {
             name: self.GetOutputPort(name)
-            for name in ("tau_bar", "s", "e", "e_dot", "mo", "ec", "si", "G_A", "G_OC")
+            for name in ("tau_bar", "s", "e", "e_dot", "mo", "ec", "si", *weights)
         }
 
     # -- parts ---------------------------------------------------------------
@@ -695,20 +724,33 @@ class BelTsmcController(Diagram):
         return self._outputs["G_OC"]
 
 
-def _make_sensory_input(e_port, e_dot_port, mu1, mu2):
-    """``si`` of :class:`BelSignals`: the kernel's SI (32), flattened channel-major."""
-    eval_e = e_port.Eval
-    eval_e_dot = e_dot_port.Eval
-    sensory_pair = _kernel.sensory_pair
+def _make_sensory_input(system: BelSignals):
+    """``si`` of :class:`BelSignals`: the kernel's SI, flattened channel-major."""
+    if system._paper:
+        eval_e = system._e.Eval
+        eval_e_dot = system._e_dot.Eval
+        mu1, mu2 = system._mu1, system._mu2
+        sensory_pair = _kernel.sensory_pair
 
-    def calc(context, output):
-        e = eval_e(context)
-        e_dot = eval_e_dot(context)
-        value = output.get_mutable_value()
-        value[0], value[1] = sensory_pair(e[0], e_dot[0], mu1, mu2)
-        value[2], value[3] = sensory_pair(e[1], e_dot[1], mu1, mu2)
+        def calc(context, output):
+            e = eval_e(context)
+            e_dot = eval_e_dot(context)
+            value = output.get_mutable_value()
+            value[0], value[1] = sensory_pair(e[0], e_dot[0], mu1, mu2)
+            value[2], value[3] = sensory_pair(e[1], e_dot[1], mu1, mu2)
 
-    return calc
+        return calc
+
+    eval_V_d = system._V_d.Eval
+    row = _kernel.uncertainty_row
+    k2 = system._lagged + 2  # V̇_d of two samples before
+
+    def calc_uncertainty(context, output):
+        x = context.get_discrete_state_vector().get_value()
+        value = row(tuple(eval_V_d(context).tolist()), (x[k2], x[k2 + 1]))
+        output.get_mutable_value()[:] = (*value, *value)
+
+    return calc_uncertainty
 
 
 def _make_applied_force(tau_applied_port, tau_bar_port):
@@ -725,33 +767,50 @@ def _make_applied_force(tau_applied_port, tau_bar_port):
     return applied_force
 
 
-def _make_emotional_cue(V_port, tau_applied_port, tau_bar_port, M0, period, delay):
-    """``ec`` of :class:`BelSignals`: the kernel's EC (33) of a differenced V."""
-    eval_V = V_port.Eval
-    applied_force = _make_applied_force(tau_applied_port, tau_bar_port)
+def _make_emotional_cue(system: BelSignals):
+    """EC of :class:`BelSignals` on a state ``x``: the kernel's EC (33) of a
+    differenced V, low-passed with ``ec_filter``."""
+    eval_V = system._V.Eval
+    applied_force = _make_applied_force(system._tau_applied, system._tau_bar)
     cue = _kernel.sampled_emotional_cue
-    inertia = _flat_inertia(M0)
+    inertia = _flat_inertia(system._M0)
+    period, delay = system._period, system._force_delay
+    q, gain = system._filtered, system._ec_gain
 
-    def calc(context, output):
-        previous = context.get_discrete_state_vector().get_value()
+    def ec(context, x):
         force_now = applied_force(context) if delay == 0 else _NO_FORCE
-        value = output.get_mutable_value()
-        value[0], value[1] = cue(
-            previous, eval_V(context), force_now, inertia, period, delay
-        )
+        previous = tuple(x[:5].tolist())
+        raw = cue(previous, eval_V(context), force_now, inertia, period, delay)
+        if q is None:
+            return raw
+        if previous[4] > 0.0:  # as the kernel: filtered from the first sample
+            return (
+                x[q] + gain * (raw[0] - x[q]),
+                x[q + 1] + gain * (raw[1] - x[q + 1]),
+            )
+        return (x[q], x[q + 1])
 
-    return calc
+    return ec
 
 
-def _make_store_sample(V_port, tau_applied_port, tau_bar_port, delay):
-    """The periodic update of :class:`BelSignals`: remember V (and the force)."""
-    eval_V = V_port.Eval
-    applied_force = _make_applied_force(tau_applied_port, tau_bar_port)
+def _make_store_sample(system: BelSignals, ec):
+    """The periodic update of :class:`BelSignals`: remember V (and the force),
+    V̇_d of the last two samples and the filtered EC."""
+    eval_V = system._V.Eval
+    applied_force = _make_applied_force(system._tau_applied, system._tau_bar)
     store = _kernel.stored_sample
+    delay = system._force_delay
+    lagged, q = system._lagged, system._filtered
+    eval_V_d_dot = None if lagged is None else system._V_d_dot.Eval
 
     def update(context, discrete_state):
-        previous = discrete_state.get_mutable_value()
+        x = discrete_state.get_mutable_value()
+        if q is not None:
+            x[q : q + 2] = ec(context, x)
+        if lagged is not None:
+            x[lagged + 2 : lagged + 4] = x[lagged : lagged + 2]
+            x[lagged : lagged + 2] = eval_V_d_dot(context)
         force_now = applied_force(context) if delay == 1 else _NO_FORCE
-        previous[:] = store(previous, eval_V(context), force_now, delay)
+        x[:5] = store(tuple(x[:5].tolist()), eval_V(context), force_now, delay)
 
     return update

@@ -280,3 +280,29 @@ def test_leakage_shrinks_every_weight_by_its_share_after_the_step():
     leaky = bel_update(si, [1.0], G_A, G_OC, 0.5, 0.25, leakage=0.01)
     for a, b in zip(plain, leaky, strict=True):
         assert b[0] == pytest.approx([x * 0.99 for x in a[0]], rel=1e-15)
+
+
+def test_the_learner_leaks_and_has_a_dead_zone():
+    """The hand-worked 2 x 2 step with σ-modification, then with a dead zone
+    that holds channel 1 (|MO - EC| = 2.5) and not channel 0 (5)."""
+    learner, context = make_learner(initial_G_A=G_A0, initial_G_OC=G_OC0, leakage=0.1)
+    learner.get_si_input_port().FixValue(context, np.ravel(SI))
+    learner.get_ec_input_port().FixValue(context, EC)
+    sample(learner, context)
+    # Each weight after the raw step loses a tenth of itself.
+    np.testing.assert_allclose(
+        learner.amygdala_weights(context), 0.9 * np.array(G_A1_HAND), atol=1e-15
+    )
+    np.testing.assert_allclose(
+        learner.orbitofrontal_weights(context), 0.9 * np.array(G_OC1_HAND), atol=1e-15
+    )
+    learner, context = make_learner(initial_G_A=G_A0, initial_G_OC=G_OC0, dead_zone=3.0)
+    learner.get_si_input_port().FixValue(context, np.ravel(SI))
+    learner.get_ec_input_port().FixValue(context, EC)
+    sample(learner, context)
+    np.testing.assert_allclose(
+        learner.amygdala_weights(context), [G_A1_HAND[0], G_A0[1]], atol=1e-15
+    )
+    np.testing.assert_allclose(
+        learner.orbitofrontal_weights(context), [G_OC1_HAND[0], G_OC0[1]], atol=1e-15
+    )

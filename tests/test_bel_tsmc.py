@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import re
 
 import numpy as np
@@ -12,6 +13,7 @@ from pydrake.systems.framework import BasicVector, DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
 
 from drake_wmr.systems.actuation import WheelTorqueMap, input_matrix
+from drake_wmr.systems.bel import BrainEmotionalLearner
 from drake_wmr.systems.bel_tsmc import (
     BelConfig,
     BelSignals,
@@ -493,13 +495,18 @@ def test_uncertainty_inputs_persist_at_zero_error():
     ]
 
 
-def test_the_paper_diagram_refuses_the_other_inputs():
-    with pytest.raises(ConfigError, match="bel must have the paper's inputs, no"):
-        BelTsmcController(
-            np.diag([10.5, 5.03]), bel_config=BelConfig(inputs="uncertainty")
-        )
+def test_the_diagram_takes_every_bel_config_and_refuses_bad_ones():
+    controller = BelTsmcController(
+        np.diag([10.5, 5.03]), bel_config=BelConfig(inputs="uncertainty")
+    )
+    assert controller.learner().n_inputs == 7
+    assert controller.get_si_output_port().size() == 14
+    # The 2 x 7 weights are the learner's (not exported as the 2 x 2 G_A).
+    assert not controller.HasOutputPort("G_A")
     with pytest.raises(ConfigError, match="inputs must be one of paper, uncertainty"):
         BelConfig(inputs="features")
+    with pytest.raises(ConfigError, match="leakage"):
+        BrainEmotionalLearner(2, 2, 0.1, 0.1, 1e-3, leakage=1.0)
 
 
 def test_the_ec_filter_low_passes_what_bel_learns_from():
@@ -521,3 +528,58 @@ def test_the_ec_filter_low_passes_what_bel_learns_from():
     a = 1e-3 / 0.01
     expected = (2.0 + a * (raw[0] - 2.0), -1.0 + a * (raw[1] + 1.0))
     assert logged[8:10] == pytest.approx(expected, rel=1e-12)
+
+
+@pytest.mark.parametrize(
+    "inputs, normalized, bound, extras, delay",
+    list(
+        itertools.product(
+            ("paper", "uncertainty"),
+            (False, True),
+            (None, 0.5),
+            ((0.0, 0.0, 0.0), (0.05, 1e-3, 0.02)),
+            (0, 1),
+        )
+    ),
+)
+def test_the_diagram_and_its_kernel_give_the_same_samples(
+    inputs, normalized, bound, extras, delay
+):
+    """Every BelConfig: the three-system diagram and its kernel() (the fused
+    loop's sample), driven by the same random inputs for 30 samples, give the
+    same doubles (MO, EC, τ̄ and the learner's weights)."""
+    dead_zone, leakage, ec_filter = extras
+    config = BelConfig(
+        inputs=inputs,
+        normalized_step=normalized,
+        weight_bound=bound,
+        dead_zone=dead_zone,
+        leakage=leakage,
+        ec_filter=ec_filter,
+        ec_force_delay=delay,
+    )
+    controller = BelTsmcController(np.diag([10.5, 5.03]), BelTsmcGains(), config)
+    kernel = controller.kernel()
+    context = controller.CreateDefaultContext()
+    learner = controller.learner()
+    n = learner.n_inputs
+    assert n == (2 if inputs == "paper" else 7)
+    rng = np.random.default_rng(3)
+    x = kernel.initial_state()
+    for _ in range(30):
+        V_d, V_d_dot, V, applied = (rng.uniform(-1, 1, 2) for _ in range(4))
+        controller.get_V_d_input_port().FixValue(context, V_d)
+        controller.get_V_d_dot_input_port().FixValue(context, V_d_dot)
+        controller.get_V_input_port().FixValue(context, V)
+        controller.get_tau_applied_input_port().FixValue(context, applied)
+        x, logged = kernel.step(
+            x, V_d.tolist(), V_d_dot.tolist(), V.tolist(), False, applied.tolist()
+        )
+        assert controller.get_mo_output_port().Eval(context).tolist() == logged[6:8]
+        assert controller.get_ec_output_port().Eval(context).tolist() == logged[8:10]
+        sample(controller, context)
+        assert controller.get_tau_bar_output_port().Eval(context).tolist() == x[0:2]
+        learner_context = learner.GetMyContextFromRoot(context)
+        G_A, G_OC = kernel.weights(x)
+        assert learner.amygdala_weights(learner_context).tolist() == G_A
+        assert learner.orbitofrontal_weights(learner_context).tolist() == G_OC

@@ -23,10 +23,16 @@ COMMON = [
     "V_d",
     "V_d_dot",
     "pose_error",
+    # the controller's (a KernelController: its state, then its logged values)
     "tau_bar",
-    "s",
     "e",
     "e_dot",
+    "s",
+    "logged",
+    "mo",
+    "ec",
+    "G_A",
+    "G_OC",
 ]
 
 
