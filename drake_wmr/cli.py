@@ -25,13 +25,11 @@ import os
 import signal
 import sys
 
-from pydrake.geometry import Meshcat, MeshcatParams
-
 from drake_wmr.bench import run_bench
 from drake_wmr.claims import CLAIM_TEXT
 from drake_wmr.report import summary_table
 from drake_wmr.scenario import BUILT_IN, PAPER_STUDY, dump_scenario, load_scenario
-from drake_wmr.simulation import controller_entry, simulate
+from drake_wmr.simulation import controller_entry
 from drake_wmr.status import STATUSES
 from drake_wmr.study import run_study, versions
 from drake_wmr.sweep import SweepInterrupted, run_sweep
@@ -39,6 +37,7 @@ from drake_wmr.sweep_bench import run_sweep_bench
 from drake_wmr.sweep_spec import BUILT_IN_SPECS
 from drake_wmr.sweep_store import FORMATS
 from drake_wmr.systems.validation import ConfigError
+from drake_wmr.watch import watch
 
 PLANT_CHOICES = {
     "contact": ["contact"],
@@ -171,7 +170,8 @@ def build_parser() -> argparse.ArgumentParser:
         "--meshcat",
         action="store_true",
         help="watch each run live in a browser (Drake's Meshcat on localhost; "
-        "the contact plant only; runs one at a time, writes no study)",
+        "prints its URL; the contact plant only; runs one at a time, writes no "
+        "study), then keep serving the last run's recording until Ctrl-C",
     )
     run.add_argument(
         "--realtime",
@@ -376,32 +376,9 @@ def _cmd_run(args) -> int:
 
 
 def _watch(scenario, plants, args) -> int:
-    """Run each controller live in Meshcat, one after the other."""
-    meshcat = Meshcat(MeshcatParams(host="localhost", port=0))
-    try:
-        print(f"Meshcat: open {meshcat.web_url()} in a browser", flush=True)
-        for plant in plants:
-            if plant != "contact":
-                print(
-                    f"{plant} plant: nothing to draw live (no geometry); use "
-                    "`drake-wmr run` and open its replay_*.html",
-                    flush=True,
-                )
-                continue
-            on_plant = scenario.with_plant(plant)
-            for name in on_plant.controllers:
-                meshcat.Delete()
-                result = simulate(
-                    on_plant,
-                    name,
-                    duration=args.duration,
-                    raise_on_failure=False,
-                    meshcat=meshcat,
-                    realtime_rate=1.0 if args.realtime else 0.0,
-                )
-                print(f"{result!r}: {result.reason}", flush=True)
-    finally:
-        del meshcat
+    """Run each controller live in Meshcat, then serve the last run's recording
+    until Ctrl-C."""
+    watch(scenario, plants, duration=args.duration, realtime=args.realtime)
     return 0
 
 

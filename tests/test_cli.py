@@ -130,12 +130,3 @@ def test_the_same_controller_twice_is_an_error(tmp_path, capsys):
     argv = ["run", "paper", "--controller", "TSMC,tsmc", "--out", str(tmp_path / "o")]
     assert main(argv) == 2
     assert "--controller must name each controller once" in capsys.readouterr().err
-
-
-def test_meshcat_shows_a_run_live_and_prints_its_url(tmp_path, capsys):
-    argv = ["run", "field", "--controller", "TSMC", "--meshcat", "--duration", "0.05"]
-    assert main([*argv, "--plant", "both"]) == 0
-    printed = capsys.readouterr().out
-    assert "Meshcat: open http://localhost:" in printed
-    assert "<SimulationResult field/contact/TSMC: not_converged" in printed
-    assert "ideal plant: nothing to draw live" in printed
