@@ -5,6 +5,7 @@ import os
 from drake_wmr.claims import CLAIM_TEXT
 from drake_wmr.results import atomic_write
 from drake_wmr.runs import RunSummary, fmt, max_of, mean_of
+from drake_wmr.scenario import describe_scenario
 
 
 def write_report(runs, verdicts, scenarios, out, wall, ablations=(), note=None) -> str:
@@ -18,8 +19,10 @@ def write_report(runs, verdicts, scenarios, out, wall, ablations=(), note=None) 
         verdicts: ``"<scenario>/<plant>"`` -> the
             :func:`~drake_wmr.claims.judge_claims` verdicts of that group;
             one entry for every group of ``runs``.
-        scenarios: the scenarios studied; only their ``name`` and
-            ``description`` are read.
+        scenarios: the :class:`~drake_wmr.scenario.Scenario` objects
+            studied; each group's section opens with
+            :func:`~drake_wmr.scenario.describe_scenario` of its scenario on
+            its plant.
         out: the study's output directory; the report is written there and
             figure links are made relative to it.
         wall: wall-clock time of the whole study [s].
@@ -47,13 +50,13 @@ def write_report(runs, verdicts, scenarios, out, wall, ablations=(), note=None) 
         + ".",
         "",
     ]
-    descriptions = {s.name: s.description for s in scenarios}
+    studied = {s.name: s for s in scenarios}
     groups = list(dict.fromkeys((r.scenario, r.plant) for r in runs))
     for scenario, plant in groups:
         group = [r for r in runs if r.scenario == scenario and r.plant == plant]
         lines += [f"## {scenario} scenario on the {plant} plant", ""]
-        if descriptions.get(scenario):
-            lines += [descriptions[scenario], ""]
+        if scenario in studied:
+            lines += [describe_scenario(studied[scenario].with_plant(plant)), ""]
         lines += [summary_table(group, markdown=True), ""]
         if any(r.metrics.get("finite_time") and r.status == "ok" for r in group):
             lines += [finite_time_table(group), ""]

@@ -19,8 +19,9 @@ Parts are chosen by type with YAML tags, as Drake's ``hardware_sim`` does::
 It loads with ``pydrake.common.yaml.yaml_load_typed`` (unknown keys and tags
 are rejected) and is validated again after loading, field by field, with
 errors that name the dotted path (``scenario.controllers.TSMC.alpha must be
-...``). :func:`apply_overrides` sets dotted paths (``--set initial.q=[1,1,0]``)
-and :func:`dump_scenario` prints the fully resolved tree.
+...``). :func:`apply_overrides` sets dotted paths (``--set initial.q=[1,1,0]``),
+:func:`dump_scenario` prints the fully resolved tree and
+:func:`describe_scenario` says what a scenario runs, from its resolved values.
 
 Two scenarios ship with the package (``drake_wmr/scenarios/*.yaml``):
 
@@ -173,7 +174,8 @@ class Scenario:
 
     # Short name, used in file paths (letters, digits, '_' and '-').
     name: str = "custom"
-    # One paragraph: what this scenario is and how it differs from the paper.
+    # What this scenario is for and why, in words; leave the numbers out: the
+    # report heads it with describe_scenario, which adds them from the values.
     description: str = ""
     # Seed of everything random in a run (sensor noise, sampled parameters).
     random_seed: int = 0
@@ -311,16 +313,40 @@ class Scenario:
             geometry.half_axle,
         )
 
-    def assumed_traction(self) -> float:
-        """μ̂ m̂ g r / 2: the traction of one wheel as the controllers estimate
-        it, from the nominal model (half its weight on each wheel, g = 9.81
-        m/s²) and ``torque_limit.friction`` (None: the contact plant's μ, 1.0
-        on the ideal plant) [N m]."""
+    def assumed_friction(self) -> float:
+        """μ̂, the floor's friction the controllers assume: ``torque_limit.friction``
+        (None: the contact plant's μ, 1.0 on the ideal plant) [-]."""
         mu = self.torque_limit.friction
         if mu is None:
             mu = getattr(self.plant, "friction", 1.0)
+        return mu
+
+    def assumed_traction(self) -> float:
+        """μ̂ m̂ g r / 2: the traction of one wheel as the controllers estimate
+        it, from the nominal model (half its weight on each wheel, g = 9.81
+        m/s²) and :meth:`assumed_friction` [N m]."""
         geometry = read_nominal_model(self.nominal.urdf).geometry
-        return mu * geometry.mass * 9.81 / 2.0 * geometry.wheel_radius
+        return (
+            self.assumed_friction() * geometry.mass * 9.81 / 2.0 * geometry.wheel_radius
+        )
+
+    def true_mass(self) -> float:
+        """The true robot's mass: its URDF's, plus (mass_scale − 1) m̄, the
+        payload that carries the model error (:class:`RobotModel`) [kg]."""
+        true = read_nominal_model(self.robot.urdf)
+        extra = (self.robot.mass_scale - 1.0) * float(true.M0[0, 0])
+        return true.geometry.mass + extra
+
+    def true_traction(self) -> float | None:
+        """μ m g r / 2: the traction of one wheel of the true robot on the
+        contact plant's floor, half its weight on each wheel, g = 9.81 m/s²
+        (what ``ContactRobot.traction_limit`` measures on the built plant);
+        None on a plant without contact [N m]."""
+        mu = getattr(self.plant, "friction", None)
+        if mu is None:
+            return None
+        r = read_nominal_model(self.robot.urdf).geometry.wheel_radius
+        return mu * self.true_mass() * 9.81 / 2.0 * r
 
     def wheel_torque_limit(self) -> float | None:
         """The per-wheel torque limit the controllers apply [N m]: the motor's,
@@ -443,8 +469,12 @@ def load_scenario(source: str, overrides=()) -> Scenario:
     Args:
         source: a built-in name or a YAML file path.
         overrides: ``"dotted.path=value"`` strings applied after loading
-            (see :func:`apply_overrides`).
+            (see :func:`apply_overrides`); those other than ``description``
+            are added to the description ("Set on top of field.yaml:
+            plant.friction=0.5."), since its words may assume the file's
+            values.
     """
+    overrides = list(overrides)
     path = scenario_path(source)
     try:
         with open(path, encoding="utf-8") as handle:
@@ -465,7 +495,168 @@ def load_scenario(source: str, overrides=()) -> Scenario:
         raise
     except (RuntimeError, KeyError, TypeError, ValueError, AssertionError) as error:
         raise ConfigError(f"scenario file {path}: {error}") from None
-    return apply_overrides(validated(scenario), overrides)
+    scenario = apply_overrides(validated(scenario), overrides)
+    changed = [
+        str(o).strip()
+        for o in overrides
+        if str(o).partition("=")[0].strip() != "description"
+    ]
+    if changed:
+        words = scenario.description.strip()
+        note = f"Set on top of {os.path.basename(path)}: {'; '.join(changed)}."
+        scenario.description = f"{words} {note}" if words else note
+    return scenario
+
+
+def describe_scenario(scenario: Scenario) -> str:
+    """What ``scenario`` runs, in one paragraph made from its resolved values.
+
+    Its ``description`` (the author's words: what the scenario is for, and
+    what ``--set`` changed) comes first; then the plant and the traction of
+    its floor, the model error, the torque limit, the kinematic law, the
+    reference and the initial state, the disturbance, what the controllers
+    read, the compared controllers (not the ablation, which runs on the
+    scenario's own plant only) and the run length, each read off
+    ``scenario``: on either plant and after any ``--set`` every number is the
+    one that runs. So a description says why and leaves the numbers to this
+    text.
+
+    Args:
+        scenario: the scenario, on the plant it runs on
+            (:meth:`Scenario.with_plant`).
+    """
+    sentences = [scenario.description.strip()] if scenario.description.strip() else []
+    sentences += [
+        _plant_text(scenario),
+        _robot_text(scenario.robot, scenario.nominal),
+        _limit_text(scenario),
+        _kinematic_text(scenario.kinematic_gains()),
+        f"Reference {_part(scenario.trajectory)} from q(0) = "
+        f"{_value(scenario.initial.q)}, V(0) = {_value(scenario.initial.V)}.",
+        "No disturbance."
+        if isinstance(scenario.disturbance, NoDisturbance)
+        else f"Disturbance {_part(scenario.disturbance)}.",
+        _sensor_text(scenario),
+        f"Controllers {', '.join(scenario.controllers)}, sampled every "
+        f"{scenario.control_period * 1e3:g} ms.",
+        f"{scenario.duration:g} s per run.",
+    ]
+    return " ".join(sentences)
+
+
+def _plant_text(scenario: Scenario) -> str:
+    traction = scenario.true_traction()
+    if traction is None:
+        return (
+            f"On the {scenario.plant_name} plant (the paper's eq. 8-9): rolling "
+            "without slip is enforced, so every torque reaches the floor (no "
+            "traction limit)."
+        )
+    return (
+        f"On the {scenario.plant_name} plant, wheel-floor μ = "
+        f"{scenario.plant.friction:g}: traction {traction:.3g} N m per wheel for "
+        f"the {scenario.true_mass():.4g} kg robot."
+    )
+
+
+def _robot_text(robot: RobotModel, nominal: NominalModelConfig) -> str:
+    errors = []
+    if robot.urdf != nominal.urdf:
+        errors.append(f"the robot of {robot.urdf}")
+    if robot.mass_scale != 1.0:
+        errors.append(f"mass × {robot.mass_scale:g}")
+    if robot.inertia_scale != 1.0:
+        errors.append(f"inertia × {robot.inertia_scale:g}")
+    if robot.com_offset != 0.0:
+        errors.append(f"centre of mass {robot.com_offset:g} m ahead of the axle")
+    b_v, b_w = robot.viscous_friction
+    if b_v or b_w:
+        errors.append(f"viscous drag {b_v:g} N s/m and {b_w:g} N m s/rad")
+    if any(g != 1.0 for g in robot.motor_gain):
+        errors.append(f"motor gains {_value(robot.motor_gain)}")
+    if not errors:
+        return "The true robot is the controllers' nominal model (no model error)."
+    return (
+        "The true robot against the controllers' nominal model: "
+        + ", ".join(errors)
+        + "."
+    )
+
+
+def _limit_text(scenario: Scenario) -> str:
+    limit = scenario.torque_limit
+    if limit.limit is None and limit.traction_margin is None:
+        return "No torque limit."
+    how = (
+        "scaled by one factor, keeping the direction of τ̄"
+        if limit.mode == "scale"
+        else "each wheel clipped on its own"
+    )
+    text = (
+        f"Motor limit {limit.limit:g} N m per wheel"
+        if limit.limit is not None
+        else "No motor limit"
+    )
+    text += f" ({how})"
+    if limit.traction_margin is not None:
+        text += (
+            f", each wheel kept under {limit.traction_margin:g} of the traction "
+            f"the controllers assume (μ̂ = {scenario.assumed_friction():g}: "
+            f"{scenario.assumed_traction():.3g} N m): at most "
+            f"{scenario.wheel_torque_limit():.3g} N m"
+        )
+    return text + "."
+
+
+def _kinematic_text(gains: KinematicGains) -> str:
+    text = (
+        f"Kinematic law (16): k1 = {gains.k1:g}, k2 = {gains.k2:g}, k3 = {gains.k3:g}"
+    )
+    if gains.bounded:
+        text += (
+            f", bounded to |v_d| ≤ {gains.max_speed:g} m/s and |w_d| ≤ "
+            f"{gains.max_turn_rate:g} rad/s"
+        )
+        a, alpha = gains.max_acceleration, gains.max_angular_acceleration
+        if a is not None and alpha is not None:
+            text += f", accelerations ≤ {a:.3g} m/s² and {alpha:.3g} rad/s²"
+    return text + "."
+
+
+def _sensor_text(scenario: Scenario) -> str:
+    reads = []
+    noise = scenario.sensor_noise
+    if noise.active():
+        reads.append(
+            f"Gaussian noise of σ = {_value(noise.q)} on q and {_value(noise.V)} on V"
+        )
+    if scenario.encoders.active():
+        reads.append(
+            f"V from {scenario.encoders.counts_per_revolution}-count wheel encoders"
+        )
+    if scenario.sensor_delay:
+        delay = scenario.sensor_delay * scenario.control_period * 1e3
+        reads.append(f"a {scenario.sensor_delay}-sample ({delay:g} ms) delay")
+    if not reads:
+        return "The controllers read the true q and V."
+    return "The controllers read q and V with " + ", ".join(reads) + "."
+
+
+def _part(part) -> str:
+    """A tagged part as YAML writes it: ``!CircleTrajectory {v: 2, w: 1, ...}``."""
+    fields = ", ".join(
+        f"{f.name}: {_value(getattr(part, f.name))}" for f in dataclasses.fields(part)
+    )
+    return f"!{type(part).__name__} {{{fields}}}"
+
+
+def _value(value) -> str:
+    """A number (3 significant digits) or a list of them, as in YAML."""
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_value(v) for v in value) + "]"
+    if isinstance(value, float):
+        return f"{value:.3g}"
+    return str(value)
 
 
 def dump_scenario(scenario: Scenario) -> str:
@@ -609,6 +800,7 @@ __all__ = [
     "apply_overrides",
     "default_controllers",
     "default_simulator_config",
+    "describe_scenario",
     "dump_scenario",
     "load_scenario",
     "scenario_path",

@@ -1,8 +1,12 @@
 """The report's tables and the story of a failed run."""
 
+import dataclasses
+
+from robot_facts import M_BAR, G, M, r
 from run_summaries import run
 
-from drake_wmr.report import estimate_table, failure_story
+from drake_wmr.report import estimate_table, failure_story, write_report
+from drake_wmr.scenario import load_scenario
 
 
 def test_failure_story_names_traction_numbers():
@@ -33,3 +37,26 @@ def test_estimate_table_compares_each_estimate_with_tsmc():
     assert rows[-1] == "| BEL-TSMC | ok | 1.00 | 0.000125 | 1.00 |"
     # Without a TSMC run there is nothing to compare with.
     assert estimate_table([learner, paper]) == ""
+
+
+def test_each_section_opens_with_what_runs_on_its_plant(tmp_path):
+    scenario = load_scenario("field", ["plant.friction=0.5"])
+    runs = [
+        dataclasses.replace(run("tsmc", 2.0, 5.0), scenario="field", plant=plant)
+        for plant in ("contact", "ideal")
+    ]
+    verdicts = {"field/contact": {}, "field/ideal": {}}
+    path = write_report(runs, verdicts, [scenario], str(tmp_path), wall=1.0)
+    with open(path, encoding="utf-8") as handle:
+        text = handle.read()
+    _, contact, ideal = text.split("\n## ")
+    assert contact.startswith("field scenario on the contact plant")
+    assert ideal.startswith("field scenario on the ideal plant")
+    # μ m g r / 2 of the true robot (10 kg + 10 % of m̄ = 10.5 kg), μ = 0.5.
+    traction = f"traction {0.5 * (M + 0.1 * M_BAR) * G * r / 2:.3g} N m"
+    assert traction == "traction 1.36 N m"
+    assert traction in contact and "μ = 0.5" in contact
+    assert "plant.friction=0.5" in contact and "plant.friction=0.5" in ideal
+    assert "On the ideal plant" in ideal and "no traction limit" in ideal
+    for contact_only in (traction, "wheel-floor", "μ = "):
+        assert contact_only not in ideal

@@ -4,17 +4,22 @@ errors name the path."""
 import dataclasses
 import math
 import pickle
+import re
 
 import pytest
 from pydrake.common.yaml import yaml_load_typed
+from pydrake.systems.framework import DiagramBuilder
+from robot_facts import I_BAR, M_BAR, G, M, R, r
 
 from drake_wmr.controllers.bel_tsmc import BelTsmc
 from drake_wmr.controllers.smc import Smc
 from drake_wmr.controllers.tsmc import Tsmc
-from drake_wmr.robot import ContactPlant, IdealPlant
+from drake_wmr.robot import ContactPlant, IdealPlant, add_robot
 from drake_wmr.scenario import (
+    BUILT_IN,
     Scenario,
     apply_overrides,
+    describe_scenario,
     dump_scenario,
     load_scenario,
     validated,
@@ -242,3 +247,98 @@ def test_yaml_tags_are_the_entry_types():
         retain_map_defaults=False,
     )
     assert [type(e) for e in loaded.controllers.values()] == [Smc, Tsmc, BelTsmc]
+
+
+# ------------------------------------------------------------ descriptions
+
+
+def test_after_set_the_description_says_the_friction_that_runs():
+    field = describe_scenario(load_scenario("field"))
+    lowered = load_scenario("field", ["plant.friction=0.5"])
+    text = describe_scenario(lowered)
+    # Traction μ m g r / 2 of the true robot (its 10 % extra m̄ is a payload:
+    # 11.05 kg); the controllers assume the nominal robot on the same floor
+    # and keep each wheel under 0.7 of that; the bounded law's accelerations
+    # are half of what that torque gives (F = 2 τ / r, M = 2 R τ / r).
+    true_mass = M + 0.1 * M_BAR
+    traction = 0.5 * true_mass * G * r / 2
+    assumed = 0.5 * M * G * r / 2
+    cap = 0.7 * assumed
+    a, alpha = 0.5 * (2 * cap / r) / M_BAR, 0.5 * (2 * R * cap / r) / I_BAR
+    assert f"{traction:.3g}" == "1.36" and f"{cap:.3g}" == "0.858"
+    for words in (
+        f"μ = 0.5: traction {traction:.3g} N m per wheel",
+        f"for the {true_mass:.4g} kg robot",
+        f"(μ̂ = 0.5: {assumed:.3g} N m): at most {cap:.3g} N m",
+        f"accelerations ≤ {a:.3g} m/s² and {alpha:.3g} rad/s²",
+        "Set on top of field.yaml: plant.friction=0.5.",
+    ):
+        assert words in text
+    # What μ = 1 gave was there before and is gone.
+    stale = [
+        f"traction {1.0 * true_mass * G * r / 2:.3g} N m",  # 2.71
+        f"at most {0.7 * M * G * r / 2:.3g} N m",  # 1.72
+        "μ = 1",
+    ]
+    assert all(words in field for words in stale)
+    assert not [words for words in [*stale, "mu = 1"] if words in text]
+
+
+def test_the_ideal_plant_gets_its_own_text():
+    text = describe_scenario(load_scenario("field").with_plant("ideal"))
+    assert "On the ideal plant" in text and "no traction limit" in text
+    assert "contact" not in text and "wheel-floor" not in text
+    # The controllers assume μ̂ = 1 on the ideal plant (no floor to ask).
+    assert f"(μ̂ = 1: {1.0 * M * G * r / 2:.3g} N m)" in text
+
+
+def test_true_traction_is_what_the_contact_robot_measures():
+    scenario = load_scenario("learning", ["plant.friction=0.8"])
+    expected = 0.8 * (M + 0.2 * M_BAR) * G * r / 2
+    assert scenario.true_traction() == pytest.approx(expected, rel=1e-12)
+    robot = add_robot(DiagramBuilder(), scenario.plant, scenario.robot, name="a")
+    assert robot.traction_limit() == pytest.approx(expected, rel=1e-12)
+    assert scenario.with_plant("ideal").true_traction() is None
+
+
+def test_the_description_says_each_part_that_runs():
+    scenario = load_scenario(
+        "field",
+        [
+            "duration=2.5",
+            "sensor_delay=3",
+            "encoders.counts_per_revolution=2048",
+            "disturbance=!StepDisturbance {magnitude: [1.5, 0.25], start_time: 1}",
+            "torque_limit.mode=clip",
+            "robot.com_offset=0",
+            "controllers={TSMC: !Tsmc {}}",
+        ],
+    )
+    text = describe_scenario(scenario)
+    for words in (
+        "2.5 s per run.",
+        "a 3-sample (3 ms) delay",
+        "V from 2048-count wheel encoders",
+        "Disturbance !StepDisturbance {magnitude: [1.5, 0.25], start_time: 1}.",
+        "each wheel clipped on its own",
+        "Controllers TSMC, sampled every 1 ms.",
+        "from q(0) = [0.25, 0.25, 0.72], V(0) = [0.5, 0.5]",
+    ):
+        assert words in text
+    for gone in ("centre of mass", "BEL-TSMC", "tsmc_smoothed", "Sinusoid", "10 s"):
+        assert gone not in text
+    assert describe_scenario(Scenario()).count("No torque limit.") == 1
+
+
+def test_setting_the_description_replaces_it_without_a_note():
+    scenario = load_scenario("field", ["description=mine", "duration=2"])
+    assert scenario.description == "mine Set on top of field.yaml: duration=2."
+    assert load_scenario("field", ["description=mine"]).description == "mine"
+
+
+def test_the_words_of_the_built_in_scenarios_leave_the_numbers_out():
+    # Every number is describe_scenario's, from the values ("section 5" is
+    # the paper's, not a value; digits in a symbol such as rho0 are no number).
+    for name in BUILT_IN:
+        words = load_scenario(name).description.replace("section 5", "")
+        assert not re.search(r"(?<![A-Za-z_])\d", words), (name, words)

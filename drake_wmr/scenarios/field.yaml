@@ -33,12 +33,13 @@
 # plant. The ablation runs on the contact plant.
 name: field
 description: >-
-  The comparison made feasible on the 10 kg contact robot (mu = 1): 2 N m
-  motor limit (traction 2.71 N m) with direction-keeping saturation, kept
-  under 0.7 of the traction (1.72 N m), the bounded kinematic law, switching
-  gains / 10, a quarter of the paper's initial offset, anti-windup, the
-  singular term capped at 10 m/s^2, BEL with a normalized, bounded step.
-  Same circle, model error, disturbance and run length as the paper scenario.
+  The paper's comparison made feasible within the traction of a real robot's
+  wheels (each change and why: see the file): a motor limit with
+  direction-keeping saturation, kept under a share of the traction, the
+  bounded kinematic law, switching gains a tenth of the paper's, a quarter
+  of its initial offset, anti-windup, the singular term capped, BEL with a
+  normalized, bounded step. The paper scenario's circle, model error,
+  disturbance and run length.
 robot:
   mass_scale: 1.1
   inertia_scale: 1.1

@@ -17,10 +17,10 @@
 # Everything else is field's.
 name: field_sensed
 description: >-
-  field with what real sensors give the controllers: pose noise of 1 mm and
-  2 mrad, velocity from 4096-count wheel encoders differenced at 1 kHz
-  (modelled as Gaussian noise of 0.016 m/s and 0.063 rad/s) and a 2-sample
-  (2 ms) measurement delay.
+  field with what real sensors give the controllers: pose noise, the
+  velocity noise of wheel encoders differenced at the control rate
+  (modelled as Gaussian noise) and a measurement delay (the values and why:
+  see the file).
 sensor_noise:
   q: [0.001, 0.001, 0.002]
   V: [0.016, 0.063]

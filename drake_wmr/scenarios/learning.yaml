@@ -25,9 +25,11 @@
 #   baselines a researcher would pick instead.
 name: learning
 description: >-
-  field with 20 % mass and inertia error and a step disturbance (2 N, 0.5 N m)
-  at 5 s, 15 s: the paper's BEL, a BEL whose inputs persist (rho0 / 3, sign
-  switching), a disturbance observer and two other sliding-mode baselines.
+  field with an uncertainty that persists, for BEL to learn: a larger mass
+  and inertia error and a step disturbance instead of the sinusoid, over a
+  longer run; the paper's BEL, a BEL whose inputs persist (a third of rho0,
+  sign switching), a disturbance observer and two other sliding-mode
+  baselines.
 robot:
   mass_scale: 1.2
   inertia_scale: 1.2

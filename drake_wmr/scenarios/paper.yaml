@@ -26,10 +26,9 @@
 # smaller gain rho0; it runs on the scenario's own plant.
 name: paper
 description: >-
-  The paper's section 5 exactly: circle V_r = [2, 1], start q(0) = [1, 1, pi/6],
-  V(0) = [0.5, 0.5], the paper's gains, no torque limit, 10 s. Model error:
-  +10 % mass and inertia, centre of mass 2 cm ahead of the axle, viscous drag;
-  disturbance 2 N / 0.5 N m at 0.5 Hz.
+  The paper's section 5 exactly: its circle, initial state and gains, no
+  torque limit; the model error, disturbance and run length it leaves open
+  are chosen here (see the file).
 robot:
   mass_scale: 1.1
   inertia_scale: 1.1
