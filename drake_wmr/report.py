@@ -1,14 +1,22 @@
-"""The study's report: metrics tables, the finite-time table, the ablation, verdicts."""
+"""The study's report: the claims and statuses first, then per group the metrics
+tables, the finite-time table, the ablation and the estimates."""
 
 import os
 
-from drake_wmr.claims import CLAIM_TEXT
+from drake_wmr.claims import CLAIM_RULE, CLAIM_TEXT
 from drake_wmr.results import atomic_write
 from drake_wmr.runs import RunSummary, fmt, max_of, mean_of
 
 
 def write_report(runs, verdicts, scenarios, out, wall, ablations=(), note=None) -> str:
-    """Write ``out/report.md``: metrics tables, verdicts, figures, failures.
+    """Write ``out/report.md``: the answer first, then the evidence per group.
+
+    The report opens with :func:`claims_table` (each claim of the paper on
+    each (scenario, plant) group, with the number behind it) and
+    :func:`status_table` (every run's status and its reason), then one
+    section per scenario (its description) with one per plant: metrics,
+    finite-time check, ablation and estimates, figures and replay. Each
+    claim, status and description is told once.
 
     Args:
         runs: the :class:`~drake_wmr.runs.RunSummary` of every non-ablation
@@ -47,57 +55,159 @@ def write_report(runs, verdicts, scenarios, out, wall, ablations=(), note=None) 
         + ".",
         "",
     ]
-    descriptions = {s.name: s.description for s in scenarios}
     groups = list(dict.fromkeys((r.scenario, r.plant) for r in runs))
-    for scenario, plant in groups:
-        group = [r for r in runs if r.scenario == scenario and r.plant == plant]
-        lines += [f"## {scenario} scenario on the {plant} plant", ""]
+    lines += ["## Claims of the paper", ""]
+    claims = claims_table(groups, verdicts)
+    if claims:
+        lines += [claims, ""]
+    else:
+        lines += [
+            "None applies: each is about controllers of the paper (SMC, TSMC, "
+            "BEL-TSMC, found by entry type) that did not run here.",
+            "",
+        ]
+    lines += ["## Status of each run", "", status_table(runs), ""]
+    if any(r.status == "failed" for r in runs):
+        lines += ["The plots of a failed run show only its valid part, marked.", ""]
+    descriptions = {s.name: s.description for s in scenarios}
+    explained = False  # the finite-time table's reading, told once
+    for scenario in dict.fromkeys(name for name, _ in groups):
+        lines += [f"## {scenario} scenario", ""]
         if descriptions.get(scenario):
             lines += [descriptions[scenario], ""]
-        lines += [summary_table(group, markdown=True), ""]
-        if any(r.metrics.get("finite_time") and r.status == "ok" for r in group):
-            lines += [finite_time_table(group), ""]
-        mine = [a for a in ablations if a.scenario == scenario and a.plant == plant]
-        if mine:
-            lines += [ablation_table(group, mine), ""]
-        estimates = estimate_table(group + mine)
-        if estimates:
-            lines += [estimates, ""]
-        lines += ["Claims of the paper:", ""]
-        for claim, verdict in verdicts[f"{scenario}/{plant}"].items():
-            lines.append(
-                f"- **{CLAIM_TEXT[claim]}**: {verdict['mark']}. {verdict['why']}."
-            )
-        lines.append("")
-        lines += ["Status of each run:", ""]
-        for run in group:
-            lines.append(f"- {status_story(run)}")
-        lines.append("")
-        figures = group[0].files.get("figures", {})
-        for name, path in figures.items():
-            rel = os.path.relpath(path, out)
-            lines.append(f"![{name}]({rel})")
-        if group[0].files.get("replay_all"):
-            rel = os.path.relpath(group[0].files["replay_all"], out)
-            lines += ["", f"Replay of the robots overlaid: [{rel}]({rel})"]
-        lines.append("")
+        for plant in (p for name, p in groups if name == scenario):
+            group = [r for r in runs if (r.scenario, r.plant) == (scenario, plant)]
+            lines += [f"### {scenario} on the {plant} plant", ""]
+            lines += [summary_table(group, markdown=True), ""]
+            if any(r.metrics.get("finite_time") and r.status == "ok" for r in group):
+                lines += [finite_time_table(group, explain=not explained), ""]
+                explained = True
+            mine = [a for a in ablations if (a.scenario, a.plant) == (scenario, plant)]
+            if mine:
+                lines += [ablation_table(group, mine), ""]
+            estimates = estimate_table(group + mine)
+            if estimates:
+                lines += [estimates, ""]
+            figures = group[0].files.get("figures", {})
+            for name, path in figures.items():
+                rel = os.path.relpath(path, out)
+                lines.append(f"![{name}]({rel})")
+            if group[0].files.get("replay_all"):
+                rel = os.path.relpath(group[0].files["replay_all"], out)
+                lines += ["", f"Replay of the robots overlaid: [{rel}]({rel})"]
+            lines.append("")
     path = os.path.join(out, "report.md")
     atomic_write(path, lambda h: h.write("\n".join(lines) + "\n"), binary=False)
     return path
 
 
-def finite_time_table(runs: list[RunSummary]) -> str:
+def claims_table(groups: list[tuple[str, str]], verdicts: dict) -> str:
+    """The paper's claims (rows) on each (scenario, plant) group (columns).
+
+    A cell is the verdict's mark and its ``number``; "–" where the claim is
+    left out because a controller it is about did not run in that group.
+    Under the table: how each claim is judged. "" when no group has a claim.
+
+    Args:
+        groups: the (scenario, plant) groups, in column order.
+        verdicts: ``"<scenario>/<plant>"`` -> that group's
+            :func:`~drake_wmr.claims.judge_claims` verdicts.
+    """
+    mine = [verdicts.get(f"{scenario}/{plant}", {}) for scenario, plant in groups]
+    claims = [c for c in CLAIM_TEXT if any(c in v for v in mine)]
+    if not claims:
+        return ""
+    header = ["claim", *(f"{scenario}, {plant}" for scenario, plant in groups)]
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    for claim in claims:
+        cells = [CLAIM_TEXT[claim]]
+        for group in mine:
+            verdict = group.get(claim)
+            cells.append("–" if verdict is None else _verdict_cell(verdict))
+        lines.append("| " + " | ".join(_escape(c) for c in cells) + " |")
+    lines += [
+        "",
+        "A claim is judged only on runs that tracked; the status table below says "
+        "why the others did not.",
+    ]
+    if any(claim not in group for claim in claims for group in mine):
+        lines[-1] += " –: a controller the claim is about did not run there."
+    lines += [""]
+    lines += [f"- {CLAIM_TEXT[c]}: {CLAIM_RULE[c]}." for c in claims]
+    return "\n".join(lines)
+
+
+def status_table(runs: list[RunSummary]) -> str:
+    """Every run's status and its reason, one row per run (Markdown).
+
+    Args:
+        runs: the runs, in row order.
+    """
+    lines = [
+        "| scenario | plant | controller | status | reason |",
+        "|---|---|---|---|---|",
+    ]
+    for run in runs:
+        cells = [run.scenario, run.plant, run.controller, run.status, _reason(run)]
+        lines.append("| " + " | ".join(_escape(c) for c in cells) + " |")
+    return "\n".join(lines)
+
+
+def _verdict_cell(verdict: dict) -> str:
+    mark = verdict["mark"]
+    if verdict["held"] is False:
+        mark = f"**{mark}**"
+    return f"{mark}: {verdict['number']}" if verdict.get("number") else mark
+
+
+def _reason(run: RunSummary) -> str:
+    """The status's reason; for a failure, with the traction numbers."""
+    reason = run.reason.removeprefix("tracked: ")
+    traction = _traction(run) if run.status == "failed" else ""
+    return f"{reason}; it {traction}" if traction else reason
+
+
+def _traction(run: RunSummary) -> str:
+    """What a run demanded against the wheels' traction, and when they slipped."""
+    m = run.metrics
+    traction = m.get("traction_limit_Nm")
+    demand = m.get("peak_torque_demand_Nm")
+    if traction is None or demand is None:
+        return ""
+    text = (
+        f"demanded up to {demand:.3g} N m per wheel against a traction limit "
+        f"of {traction:.3g} N m"
+    )
+    onset = m.get("slip_onset_s")
+    if onset is not None:
+        text += (
+            f"; the wheels lost traction at t = {onset:.3f} s (slip up to "
+            f"{max_of(m.get('peak_slip_m_s')):.3g} m/s)"
+        )
+    return text
+
+
+def _escape(text: str) -> str:
+    """Text for a Markdown table cell (its "|" would end the cell)."""
+    return str(text).replace("|", "\\|")
+
+
+def finite_time_table(runs: list[RunSummary], *, explain: bool = True) -> str:
     """Eq. (34) per channel: time from reaching |s| ≤ band to |e| ≤ tol.
 
     Args:
         runs: the runs of one group; only successful runs with a
             ``finite_time`` metric (the terminal controllers) get rows.
+        explain: open with how to read it (False: a title line only, for a
+            report that told it before).
     """
     lines = [
         "Finite-time check, eq. (34): once the sliding variable is in its band "
         "(t_reach), |e| should reach zero within t_s = β/(l(β−α)) "
         "|e(t_reach)|^(1−α/β); the last column is the time eq. (34) gives to the "
-        "tolerance the measurement stops at.",
+        "tolerance the measurement stops at."
+        if explain
+        else "Finite-time check, eq. (34):",
         "",
         "| controller | channel | t_reach [s] | e(t_reach) | measured [s] "
         "| eq. (34) t_s [s] | eq. (34) to tolerance [s] |",
@@ -207,25 +317,12 @@ def failure_story(run: RunSummary) -> str:
             and slip are told when its metrics hold ``traction_limit_Nm``
             and ``peak_torque_demand_Nm``.
     """
-    m = run.metrics
     text = (
         f"{run.controller} **failed** at t = {run.failure_time:.3f} s: {run.failure}."
     )
-    traction = m.get("traction_limit_Nm")
-    demand = m.get("peak_torque_demand_Nm")
-    if traction is not None and demand is not None:
-        text += (
-            f" It demanded up to {demand:.3g} N m per wheel against a traction limit "
-            f"of {traction:.3g} N m"
-        )
-        onset = m.get("slip_onset_s")
-        peak_slip = max_of(m.get("peak_slip_m_s"))
-        if onset is not None:
-            text += (
-                f"; the wheels lost traction at t = {onset:.3f} s (slip up to "
-                f"{peak_slip:.3g} m/s)"
-            )
-        text += "."
+    traction = _traction(run)
+    if traction:
+        text += f" It {traction}."
     return text + " Its plots show only the valid part, marked."
 
 
@@ -269,8 +366,9 @@ def summary_table(runs: list[RunSummary], *, markdown: bool = False) -> str:
     """The metrics that matter, one row per run (Markdown or plain text).
 
     The plain text table fits 100 columns: one block per (scenario, plant),
-    headers over units, no HF share. A metric that does not apply (slip on
-    the ideal plant, which has none) shows "–".
+    headers over units, no HF share. The Markdown table has scenario and
+    plant columns only when the runs are of more than one group. A metric
+    that does not apply (slip on the ideal plant, which has none) shows "–".
 
     Args:
         runs: the runs to list, in row order.
@@ -290,18 +388,14 @@ def summary_table(runs: list[RunSummary], *, markdown: bool = False) -> str:
         return row
 
     if markdown:
-        header = ["scenario", "plant", "controller", "status"] + [
-            f"{name} {unit}" for name, unit, _, _ in columns
-        ]
+        # Under a group's heading its scenario and plant go without saying.
+        where = len({(r.scenario, r.plant) for r in runs}) > 1
+        header = [*(["scenario", "plant"] if where else []), "controller", "status"]
+        header += [f"{name} {unit}" for name, unit, _, _ in columns]
         out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
         for run in runs:
-            row = [
-                run.scenario,
-                run.plant,
-                run.controller,
-                _status_cell(run),
-                *cells(run),
-            ]
+            row = [run.scenario, run.plant] if where else []
+            row += [run.controller, _status_cell(run), *cells(run)]
             out.append("| " + " | ".join(row) + " |")
         return "\n".join(out)
     names = ["controller", "status"] + [c[0] for c in columns]
@@ -326,11 +420,13 @@ def summary_table(runs: list[RunSummary], *, markdown: bool = False) -> str:
 
 
 __all__ = [
-    "estimate_table",
     "ablation_table",
+    "claims_table",
+    "estimate_table",
     "failure_story",
     "finite_time_table",
     "status_story",
+    "status_table",
     "summary_table",
     "write_report",
 ]

@@ -1,8 +1,19 @@
-"""The report's tables and the story of a failed run."""
+"""The report: the claims and status tables first, the tables of each group,
+the story of a failed run."""
+
+import re
+from types import SimpleNamespace
 
 from run_summaries import run
 
-from drake_wmr.report import estimate_table, failure_story
+from drake_wmr.claims import (
+    APPROXIMATES,
+    CLAIM_RULE,
+    CLAIM_TEXT,
+    SIMILAR,
+    judge_claims,
+)
+from drake_wmr.report import claims_table, estimate_table, failure_story, write_report
 
 
 def test_failure_story_names_traction_numbers():
@@ -33,3 +44,122 @@ def test_estimate_table_compares_each_estimate_with_tsmc():
     assert rows[-1] == "| BEL-TSMC | ok | 1.00 | 0.000125 | 1.00 |"
     # Without a TSMC run there is nothing to compare with.
     assert estimate_table([learner, paper]) == ""
+
+
+def _two_groups():
+    """paper/ideal: the three controllers tracked; field/contact: no SMC, TSMC
+    failed, BEL-TSMC tracked."""
+    numbers = {"smc": (2.4, 1200.0), "tsmc": (1.06, 967.0), "bel_tsmc": (0.95, 0.39)}
+    paper = [run(role, *numbers[role], approx=(0.2, 1.6)) for role in numbers]
+    failed = run("tsmc", None, 40.0, status="failed", failure_time=0.005)
+    failed.metrics.update(traction_limit_Nm=2.71, peak_torque_demand_Nm=174.0)
+    field = [failed, run("bel_tsmc", 1.44, 0.12, approx=(1.0, 1.0))]
+    for summary in paper:
+        summary.scenario, summary.plant = "paper", "ideal"
+    for summary in field:
+        summary.scenario, summary.plant = "field", "contact"
+    return paper, field, numbers
+
+
+def _table(report: str, heading: str) -> list[list[str]]:
+    """The cells of the first Markdown table after ``heading``."""
+    lines = report.split(heading, 1)[1].splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith("|"))
+    rows = []
+    for line in lines[start:]:
+        if not line.startswith("|"):
+            break
+        cells = re.split(r"(?<!\\)\|", line.strip()[1:-1])
+        rows.append([c.strip().replace("\\|", "|") for c in cells])
+    return rows[:1] + rows[2:]  # without the rule
+
+
+def _write(tmp_path, runs):
+    scenarios = [
+        SimpleNamespace(name=n, description=f"{n} text") for n in ("paper", "field")
+    ]
+    verdicts = {}
+    for summary in runs:
+        group = f"{summary.scenario}/{summary.plant}"
+        verdicts[group] = judge_claims(
+            [r for r in runs if f"{r.scenario}/{r.plant}" == group]
+        )
+    path = write_report(runs, verdicts, scenarios, str(tmp_path), 1.0)
+    with open(path) as handle:
+        return handle.read()
+
+
+def test_the_report_opens_with_the_claims_on_each_group(tmp_path):
+    paper, field, n = _two_groups()
+    report = _write(tmp_path, paper + field)
+    # The claims table comes first, then the status table, then the groups.
+    order = ["## Claims of the paper", "## Status of each run", "## paper scenario"]
+    assert [report.index(h) for h in order] == sorted(report.index(h) for h in order)
+    rows = _table(report, "## Claims of the paper")
+    assert rows[0] == ["claim", "paper, ideal", "field, contact"]
+    cells = {row[0]: row[1:] for row in rows[1:]}
+    # Every claim applies to paper/ideal; field/contact has no SMC, so the
+    # claims about SMC are left out there ("–").
+    assert list(cells) == list(CLAIM_TEXT.values())
+    smc, tsmc, bel = n["smc"], n["tsmc"], n["bel_tsmc"]
+    chatter = cells[CLAIM_TEXT["chattering_order"]]
+    assert chatter == [
+        f"held: TV {bel[1]:.3g} < {tsmc[1]:.3g} < {smc[1]:.3g} N m/s",
+        "–",
+    ]
+    assert bel[1] < tsmc[1] < smc[1]
+    faster = cells[CLAIM_TEXT["faster_than_smc"]]
+    assert faster == [
+        f"held: settle {tsmc[0]:.2f} s, {bel[0]:.2f} s vs {smc[0]:.2f} s",
+        "–",
+    ]
+    similar = abs(bel[0] - tsmc[0]) / tsmc[0]
+    assert similar <= SIMILAR
+    assert cells[CLAIM_TEXT["bel_as_fast_as_tsmc"]] == [
+        f"held: settle {bel[0]:.2f} s vs {tsmc[0]:.2f} s ({-similar:+.0%})",
+        "not judged: TSMC failed",
+    ]
+    # ON_TIME: the w channels have the least room (limit 0.096 s × 1.25 + 5 ms
+    # = 0.125 s, 0.095 s measured); TSMC's, the first of the tie, is shown.
+    assert cells[CLAIM_TEXT["finite_time"]] == [
+        "held: TSMC w: 0.095 s vs 0.096 s predicted",
+        "not judged: TSMC failed",
+    ]
+    # RMS(EC − MO) / RMS(EC): 0.2 / 1.6 learns, 1.0 / 1.0 does not.
+    assert 0.2 / 1.6 < APPROXIMATES <= 1.0 / 1.0
+    assert cells[CLAIM_TEXT["bel_learns_f"]] == [
+        f"held: RMS(EC − MO) / RMS(EC) = {0.2 / 1.6:.2f}",
+        f"**did NOT hold**: RMS(EC − MO) / RMS(EC) = {1.0:.2f}",
+    ]
+    assert "–: a controller the claim is about did not run there." in report
+    # The status table: one row per run, the failure with its traction numbers.
+    rows = _table(report, "## Status of each run")
+    assert rows[0] == ["scenario", "plant", "controller", "status", "reason"]
+    assert [row[:4] for row in rows[1:]] == [
+        [r.scenario, r.plant, r.controller, r.status] for r in paper + field
+    ]
+    assert rows[1][4] == "within the 1 cm band from t = 2.4 s to the end"
+    assert rows[4][4] == (
+        "the robot tipped over; it demanded up to 174 N m per wheel against a "
+        "traction limit of 2.71 N m"
+    )
+    # Each claim's text is told in the table and in its rule, nowhere else.
+    for claim, text in CLAIM_TEXT.items():
+        assert report.count(text) == 2, claim
+        assert CLAIM_RULE[claim] in report
+    # Each scenario's description once, each group under its scenario.
+    assert (
+        report.count("paper text") == 1 and "### field on the contact plant" in report
+    )
+
+
+def test_a_report_without_the_papers_controllers_lists_no_claims(tmp_path):
+    only = run("tsmc", 1.06, 967.0)
+    only.scenario = "paper"
+    report = _write(tmp_path, [only])
+    claims = report.split("## Claims of the paper", 1)[1].split("## Status", 1)[0]
+    assert claims.strip().startswith("None applies")
+    assert "not judged" not in report
+    for text in CLAIM_TEXT.values():
+        assert text not in report
+    assert claims_table([("paper", "ideal")], {"paper/ideal": {}}) == ""

@@ -99,13 +99,23 @@ def test_report_lists_statuses_verdicts_and_tables(short_study):
     study, _, _ = short_study
     with open(study.report) as handle:
         report = handle.read()
-    assert "## paper scenario on the ideal plant" in report
-    assert "BEL-TSMC chatters less than TSMC" in report
+    assert "## paper scenario\n" in report and "### paper on the ideal plant" in report
+    # SMC did not converge: the claims about it are not judged, and say so.
+    assert (
+        "| BEL-TSMC chatters less than TSMC, both less than SMC "
+        "| not judged: SMC did not converge |"
+    ) in report
+    assert "| BEL-TSMC converges about as fast as TSMC | held: settle 0.95 s" in report
     assert "![fig04_xy_path](paper/ideal/figures/fig04_xy_path.png)" in report
     assert "| bel_off | BEL-TSMC with BEL switched off" in report
     assert "Finite-time check, eq. (34)" in report
-    assert "- SMC **did not converge**: never came within the 1 cm band" in report
-    assert "- TSMC tracked: within the 1 cm band from t = 1.06 s" in report
+    assert (
+        "| paper | ideal | SMC | not_converged | never came within the 1 cm band"
+        in (report)
+    )
+    assert (
+        "| paper | ideal | TSMC | ok | within the 1 cm band from t = 1.06 s" in report
+    )
 
 
 def test_provenance_and_the_scenario_that_reproduces_each_group(short_study):
