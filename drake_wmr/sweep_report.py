@@ -1,12 +1,18 @@
 """What a sweep found: success maps, Monte Carlo rates, robustness margins, report.md.
 
-- **Grid parts**: a success map per pair of axes, one panel per controller,
-  the other axes held at their nominal values; each cell is coloured by its
-  status and shows the settling time (s) of a run that tracked. A cell of
-  several runs (a part with grid and Monte Carlo) is ``ok`` only if all are,
-  ``failed`` if any failed, and shows the median settling time of its ``ok``
-  runs.
-- **Robustness margins** per controller and axis with a ``harder``
+Margins, shares and maps are over the axes the runs actually varied
+(:func:`varied_axes`): a sweep cut short by ``limit`` or stopped early may
+hold an axis at one value, and the report says so instead of giving it a
+margin.
+
+- **Grid parts**: a success map per pair of varied axes, one panel per
+  controller, the other axes held at their nominal values; each cell is
+  coloured by its status (:data:`STATUS_COLORS`, named in the legend by
+  :data:`STATUS_LABELS`; grey where no run was made) and shows the settling
+  time (s) of a run that tracked. A cell of several runs (a part with grid
+  and Monte Carlo) is ``ok`` only if all are, ``failed`` if any failed, and
+  shows the median settling time of its ``ok`` runs.
+- **Robustness margins** per controller and varied axis with a ``harder``
   direction: walking from the nominal value in that direction, the last
   value at which the controller still tracks at every value passed,
   *one at a time* (the other axes at nominal) and in the *worst case* (at
@@ -26,7 +32,7 @@ import shutil
 import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
-from matplotlib.patches import Rectangle
+from matplotlib.patches import Patch, Rectangle
 
 from drake_wmr.controllers import controller_styles
 from drake_wmr.plots import save_figure
@@ -43,6 +49,15 @@ STATUS_COLORS = {
     "failed": "#D55E00",
     None: "#DDDDDD",
 }
+#: What each colour of a map means, as its legend and the report say it.
+STATUS_LABELS = {
+    "ok": "ok: tracked (the cell shows its settling time [s])",
+    "not_converged": "nc: not converged",
+    "failed": "F: failed",
+    None: "not run (the sweep has no run there yet)",
+}
+#: The colours' names, for the report's text.
+_COLOR_NAMES = {"ok": "green", "not_converged": "orange", "failed": "red", None: "grey"}
 #: The Monte Carlo distributions shown: (column or wheel pair, label).
 DISTRIBUTIONS = (
     ("settling_time_s", "settling time [s]"),
@@ -91,6 +106,16 @@ def write_sweep_report(
             continue
         lines += [f"## Part `{name}`", ""]
         if part.grid:
+            varied = varied_axes(rows, part.grid)
+            names = {a.label for a in varied}
+            fixed = [a for a in part.grid if a.label not in names]
+            if fixed:
+                lines += [
+                    "Not varied in these runs, so no margin or map over them: "
+                    + "; ".join(_held_text(rows, a) for a in fixed)
+                    + ".",
+                    "",
+                ]
             found = margins(rows, part.grid)
             if len(found):
                 lines += [
@@ -113,9 +138,17 @@ def write_sweep_report(
                     _markdown(_share_table(rows, part.grid)),
                     "",
                 ]
-            if len(part.grid) >= 2:
-                lines += ["### Success maps", ""]
-                for a, b in itertools.combinations(range(len(part.grid)), 2):
+                if (success_shares(rows, part.grid)["runs"] == 0).any():
+                    lines += [
+                        "A value with no run yet ('–' above) ends the walk: a "
+                        "margin that stops there is as far as the runs went, "
+                        "not where the controller stops tracking.",
+                        "",
+                    ]
+            pairs = [i for i, a in enumerate(part.grid) if a.label in names]
+            if len(pairs) >= 2:
+                lines += ["### Success maps", "", _legend_text(), ""]
+                for a, b in itertools.combinations(pairs, 2):
                     path = os.path.join(
                         figures,
                         f"{name}_map_{part.grid[a].label}_{part.grid[b].label}.png",
@@ -210,7 +243,8 @@ def margins(table: pd.DataFrame, axes: list, *, share: float = 0.5) -> pd.DataFr
 
     Walking from the axis' nominal value in its harder direction, the last
     value reached while every value passed meets a condition (None when the
-    nominal value does not):
+    nominal value does not). Only axes the table varies (:func:`varied_axes`)
+    get a margin; an axis it holds at one value is held there for the others.
 
     - ``one_at_a_time``: every run tracks (``ok``) with the other axes at
       their nominal values;
@@ -226,16 +260,17 @@ def margins(table: pd.DataFrame, axes: list, *, share: float = 0.5) -> pd.DataFr
         share: the ``majority`` threshold, in (0, 1].
     """
     require(is_finite_number(share) and 0 < share <= 1, "share", share, "be in (0, 1]")
+    varied = {axis.label for axis in varied_axes(table, axes)}
     rows = []
     for controller, group in table.groupby("controller", sort=False):
         for index, axis in enumerate(axes):
-            if not axis.harder:
+            if not axis.harder or axis.label not in varied:
                 continue
             others = [a for i, a in enumerate(axes) if i != index]
             at_nominal = group
             for other in others:
                 at_nominal = at_nominal[
-                    at_nominal[other.label] == other.nominal_coordinate()
+                    at_nominal[other.label] == _held_coordinate(table, other)
                 ]
             rows.append(
                 {
@@ -257,16 +292,18 @@ def success_shares(table: pd.DataFrame, axes: list) -> pd.DataFrame:
 
     Args:
         table: rows of one grid part.
-        axes: the part's axes (those with a ``harder`` direction are shown).
+        axes: the part's axes (those with a ``harder`` direction that the
+            table varies are shown).
 
     Returns:
         ``controller``, ``axis``, ``value`` (its coordinate, from nominal
         toward harder), ``runs``, ``ok`` and ``share`` (ok / runs).
     """
+    varied = {axis.label for axis in varied_axes(table, axes)}
     rows = []
     for controller, group in table.groupby("controller", sort=False):
         for axis in axes:
-            if not axis.harder:
+            if not axis.harder or axis.label not in varied:
                 continue
             for value in _harder_path(axis):
                 here = group[group[axis.label] == value]
@@ -298,6 +335,51 @@ MARGIN_COLUMNS = (
 )
 
 
+def varied_axes(table: pd.DataFrame, axes: list) -> list:
+    """The axes along which the rows take more than one value, in order.
+
+    A sweep run with ``limit``, or stopped early, may hold an axis at one
+    value: a margin or a map over it would say nothing.
+
+    Args:
+        table: rows of one grid part.
+        axes: the part's :class:`~drake_wmr.sweep_spec.GridAxis` list.
+    """
+    return [
+        axis
+        for axis in axes
+        if axis.label in table and table[axis.label].nunique(dropna=False) > 1
+    ]
+
+
+def _held_coordinate(table: pd.DataFrame, axis):
+    """Where the other axes' margins and maps hold ``axis``: its nominal
+    coordinate, or the one value the table has."""
+    if axis.label in table and table[axis.label].nunique(dropna=False) == 1:
+        return table[axis.label].iloc[0]
+    return axis.nominal_coordinate()
+
+
+def _held_text(table: pd.DataFrame, axis) -> str:
+    """``"offset = 0.25 (1 of the spec's 4 values)"``."""
+    text = f"{axis.label} = {_tick(_held_coordinate(table, axis))}"
+    if len(axis.values) > 1:
+        text += f" (1 of the spec's {len(axis.values)} values)"
+    return text
+
+
+def _legend_text() -> str:
+    """The maps' colours, as a sentence."""
+    return (
+        "Colours: "
+        + "; ".join(
+            f"{_COLOR_NAMES[status]} = {label}"
+            for status, label in STATUS_LABELS.items()
+        )
+        + "."
+    )
+
+
 def _harder_path(axis) -> list:
     """The axis' coordinates from its nominal value toward harder."""
     coordinates = sorted(set(axis.axis_coordinates()))
@@ -321,7 +403,9 @@ def _walk(rows: pd.DataFrame, axis, share: float):
 def success_map(table: pd.DataFrame, axes: list, a: int, b: int) -> Figure:
     """Status and settling time over axes ``a`` (rows) and ``b`` (columns).
 
-    One panel per controller; the other axes at their nominal values.
+    One panel per controller; the other axes at their nominal values (or at
+    the one value the table has); a legend names every colour shown
+    (:data:`STATUS_LABELS`).
 
     Args:
         table: rows of one grid part.
@@ -333,17 +417,19 @@ def success_map(table: pd.DataFrame, axes: list, a: int, b: int) -> Figure:
     held = table
     for i, other in enumerate(axes):
         if i not in (a, b):
-            held = held[held[other.label] == other.nominal_coordinate()]
+            held = held[held[other.label] == _held_coordinate(table, other)]
     controllers = list(dict.fromkeys(table["controller"]))
     ys, xs = _ordered(rows_axis), _ordered(cols_axis)
     figure = Figure(figsize=(3.2 * len(controllers) + 0.6, 0.5 * len(ys) + 2.2))
     panels = figure.subplots(1, len(controllers), squeeze=False)[0]
+    shown = set()
     for panel, controller in zip(panels, controllers, strict=True):
         mine = held[held["controller"] == controller]
         for i, y in enumerate(ys):
             for j, x in enumerate(xs):
                 cell = mine[(mine[rows_axis.label] == y) & (mine[cols_axis.label] == x)]
                 status, settle = _cell(cell)
+                shown.add(status)
                 panel.add_patch(
                     _rectangle(j, i, STATUS_COLORS[status]),
                 )
@@ -357,13 +443,20 @@ def success_map(table: pd.DataFrame, axes: list, a: int, b: int) -> Figure:
         panel.set_ylabel(rows_axis.label)
         panel.set_title(controller)
     held_text = ", ".join(
-        f"{o.label} = {_tick(o.nominal_coordinate())}"
+        f"{o.label} = {_tick(_held_coordinate(table, o))}"
         for i, o in enumerate(axes)
         if i not in (a, b)
     )
-    title = "ok: settling time [s]; nc: not converged; F: failed"
-    figure.suptitle(title + (f"\n(at {held_text})" if held_text else ""), fontsize=9)
-    figure.tight_layout()
+    if held_text:
+        figure.suptitle(f"at {held_text}", fontsize=9)
+    # A legend entry for every colour the panels show.
+    handles = [
+        Patch(facecolor=STATUS_COLORS[status], edgecolor="grey", label=label)
+        for status, label in STATUS_LABELS.items()
+        if status in shown
+    ]
+    figure.legend(handles=handles, loc="lower center", ncol=len(handles), fontsize=8)
+    figure.tight_layout(rect=(0, 0.1, 1, 1))
     return figure
 
 
@@ -496,6 +589,7 @@ def _text(value) -> str:
 __all__ = [
     "DISTRIBUTIONS",
     "STATUS_COLORS",
+    "STATUS_LABELS",
     "distribution_figure",
     "MARGIN_COLUMNS",
     "margins",
@@ -503,6 +597,7 @@ __all__ = [
     "success_shares",
     "success_map",
     "success_rates",
+    "varied_axes",
     "wilson_interval",
     "write_sweep_report",
 ]
