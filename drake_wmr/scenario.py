@@ -42,6 +42,7 @@ from dataclasses import field
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 from pydrake.systems.analysis import SimulatorConfig
 
+from drake_wmr.catalog import BUILT_IN, PAPER_STUDY
 from drake_wmr.controllers import ControllerEntry, controller_types
 from drake_wmr.robot import (
     ContactPlant,
@@ -68,9 +69,6 @@ from drake_wmr.systems.validation import (
 from drake_wmr.yaml_strict import check_types, check_unique_keys, check_value_types
 
 SCENARIO_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "scenarios")
-BUILT_IN = ("paper", "field", "learning", "field_sensed")
-#: The paper's study: what `drake-wmr paper` runs by default.
-PAPER_STUDY = ("paper", "field")
 
 #: Every controller entry type, chosen in YAML by its tag (``!Smc``, ``!Tsmc``, ...).
 CONTROLLER_TYPES = controller_types()

@@ -22,12 +22,10 @@ import ctypes
 import dataclasses
 import datetime
 import gc
-import importlib.metadata
 import json
 import logging
 import math
 import os
-import platform
 import shutil
 import signal
 import tempfile
@@ -42,6 +40,7 @@ import numpy as np
 from pydrake.geometry import Meshcat, MeshcatParams
 from tqdm import tqdm
 
+from drake_wmr.catalog import versions
 from drake_wmr.claims import judge_claims
 from drake_wmr.controllers import controller_metadata
 from drake_wmr.plots import plot_overview, plot_study
@@ -449,18 +448,6 @@ def _write_provenance(out, loaded, plants, command) -> None:
         lambda handle: json.dump(record, handle, indent=2),
         binary=False,
     )
-
-
-def versions() -> dict:
-    """The versions of drake-wmr, Drake, numpy and Python that run here."""
-    found = {}
-    for name in ("drake-wmr", "drake", "numpy"):
-        try:
-            found[name] = importlib.metadata.version(name)
-        except importlib.metadata.PackageNotFoundError:
-            found[name] = None
-    found["python"] = platform.python_version()
-    return found
 
 
 def _move_into_place(work: str, final: str) -> None:

@@ -50,6 +50,7 @@ from pydrake.common import RandomGenerator, schema
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 from yaml.nodes import MappingNode, ScalarNode, SequenceNode
 
+from drake_wmr.catalog import BUILT_IN_SPECS
 from drake_wmr.scenario import (
     BUILT_IN,
     Scenario,
@@ -71,7 +72,6 @@ from drake_wmr.systems.validation import (
 from drake_wmr.yaml_strict import check_types, check_unique_keys
 
 SPEC_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "sweeps")
-BUILT_IN_SPECS = ("robustness",)
 
 #: Drake's schema distributions a Monte Carlo parameter may be (by YAML tag).
 Distribution = typing.Union[  # noqa: UP007 (pydrake's YAML reads typing.Union)

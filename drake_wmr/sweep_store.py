@@ -15,10 +15,9 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
+from drake_wmr.catalog import FORMATS
 from drake_wmr.results import atomic_write
 from drake_wmr.systems.validation import fail, require_choice
-
-FORMATS = ("parquet", "csv")
 
 
 class ResultStore:

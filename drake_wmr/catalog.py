@@ -1,0 +1,36 @@
+"""What ships with drake-wmr, by name, and what it runs on: cheap to import.
+
+The names of the built-in scenarios and sweep specs, the paper's study and the
+formats a sweep stores are defined here, and only here, and re-exported by
+:mod:`drake_wmr.scenario`, :mod:`drake_wmr.sweep_spec` and
+:mod:`drake_wmr.sweep_store`. This module imports neither Drake nor numpy, so
+the ``drake-wmr`` command lists them in its help, and prints its version,
+without loading the library.
+"""
+
+import importlib.metadata
+import platform
+
+#: The built-in scenarios, ``drake_wmr/scenarios/<name>.yaml``.
+BUILT_IN = ("paper", "field", "learning", "field_sensed")
+#: The paper's study: what `drake-wmr paper` runs by default.
+PAPER_STUDY = ("paper", "field")
+#: The built-in sweep specs, ``drake_wmr/sweeps/<name>.yaml``.
+BUILT_IN_SPECS = ("robustness",)
+#: The file formats of a sweep's results store.
+FORMATS = ("parquet", "csv")
+
+
+def versions() -> dict:
+    """The versions of drake-wmr, Drake, numpy and Python that run here."""
+    found = {}
+    for name in ("drake-wmr", "drake", "numpy"):
+        try:
+            found[name] = importlib.metadata.version(name)
+        except importlib.metadata.PackageNotFoundError:
+            found[name] = None
+    found["python"] = platform.python_version()
+    return found
+
+
+__all__ = ["BUILT_IN", "BUILT_IN_SPECS", "FORMATS", "PAPER_STUDY", "versions"]
