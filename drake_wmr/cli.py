@@ -1,7 +1,6 @@
 """The ``drake-wmr`` command.
 
-    drake-wmr paper [--plant contact|ideal|both]
-                    [--scenario study|paper|field|learning|field_sensed|all]
+    drake-wmr paper [--plant contact|ideal|both] [--scenario study|all|NAME]
                     [--out DIR] [--duration S] [--no-replay] [--no-ablation]
                     [--jobs N]
     drake-wmr run SCENARIO.yaml [--controller NAME ...] [--plant ...]
@@ -16,6 +15,11 @@ dotted path into the scenario and a YAML value, e.g.
 ``--set initial.q=[1,1,0.5236]`` or ``--set plant.friction=0.5``.
 
 Errors are one clear line on stderr and a non-zero exit code.
+
+Each subcommand imports what it uses when it runs: parsing the arguments,
+``--help``, ``--version`` and argument errors load neither Drake nor numpy,
+and ``show`` loads the scenarios but not dask, pandas or matplotlib
+(``tests/test_cli_imports.py`` checks the modules each command loads).
 """
 
 import argparse
@@ -25,20 +29,7 @@ import os
 import signal
 import sys
 
-from pydrake.geometry import Meshcat, MeshcatParams
-
-from drake_wmr.bench import run_bench
-from drake_wmr.claims import CLAIM_TEXT
-from drake_wmr.report import summary_table
-from drake_wmr.scenario import BUILT_IN, PAPER_STUDY, dump_scenario, load_scenario
-from drake_wmr.simulation import controller_entry, simulate
-from drake_wmr.status import STATUSES
-from drake_wmr.study import run_study, versions
-from drake_wmr.sweep import SweepInterrupted, run_sweep
-from drake_wmr.sweep_bench import run_sweep_bench
-from drake_wmr.sweep_spec import BUILT_IN_SPECS
-from drake_wmr.sweep_store import FORMATS
-from drake_wmr.systems.validation import ConfigError
+from drake_wmr.catalog import BUILT_IN, BUILT_IN_SPECS, FORMATS, PAPER_STUDY, versions
 
 PLANT_CHOICES = {
     "contact": ["contact"],
@@ -80,7 +71,8 @@ def main(argv=None) -> int:
     }
     try:
         return args.handler(args)
-    except (ConfigError, ValueError, FileNotFoundError) as error:
+    # A ConfigError is a ValueError (naming it would import the systems).
+    except (ValueError, FileNotFoundError) as error:
         if debug:
             raise
         print(f"drake-wmr: error: {error}", file=sys.stderr)
@@ -110,7 +102,10 @@ def _interrupt(signum, frame):
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``drake-wmr`` (defaults shown in each ``--help``)."""
-    formatter = argparse.ArgumentDefaultsHelpFormatter
+    formatter = _HelpFormatter
+    scenario_help = (
+        f"path of a scenario YAML file, or a built-in one: {_names(BUILT_IN, 'or')}"
+    )
     parser = argparse.ArgumentParser(
         prog="drake-wmr",
         description="BEL-TSMC, TSMC and SMC tracking of a two-wheeled mobile robot "
@@ -118,7 +113,9 @@ def build_parser() -> argparse.ArgumentParser:
         formatter_class=formatter,
     )
     parser.add_argument(
-        "--version", action="version", version=f"%(prog)s {_versions_line()}"
+        "--version",
+        action=_Version,
+        help="print the versions of drake-wmr, Drake, numpy and Python, and exit",
     )
     parser.add_argument(
         "--debug", action="store_true", help="show tracebacks of errors"
@@ -127,18 +124,27 @@ def build_parser() -> argparse.ArgumentParser:
 
     paper = commands.add_parser(
         "paper",
-        help="run the paper's study (SMC, TSMC, BEL-TSMC) on the built-in scenarios",
-        description="Run the three controllers on the built-in scenarios and write "
-        "results, metrics, figures, replays and report.md. Default: every "
-        "scenario on both plants.",
+        help=f"run the paper's study: the scenarios {_names(PAPER_STUDY)} on both "
+        "plants",
+        description=f"Run each scenario's controllers (SMC, TSMC and BEL-TSMC in "
+        f"the paper's study) and write results, metrics, figures, replays and "
+        f"report.md. Default: the paper's study, the built-in scenarios "
+        f"{_names(PAPER_STUDY)} (of {_names(BUILT_IN)}), on both plants, each "
+        "with its ablation entries on its own plant.",
         formatter_class=formatter,
     )
-    paper.add_argument("--plant", choices=list(PLANT_CHOICES), default="both")
+    paper.add_argument(
+        "--plant",
+        choices=list(PLANT_CHOICES),
+        default="both",
+        help="plant(s) to run on",
+    )
     paper.add_argument(
         "--scenario",
         choices=list(SCENARIO_CHOICES),
         default="study",
-        help="the paper's study (paper and field), one built-in scenario, or all",
+        help=f"'study': the paper's study ({_names(PAPER_STUDY)}); one built-in "
+        f"scenario ({_names(BUILT_IN, 'or')}); or 'all' of them",
     )
     _common_options(paper, default_out="drake_wmr_study", ablation=True)
     paper.set_defaults(handler=_cmd_paper)
@@ -151,14 +157,14 @@ def build_parser() -> argparse.ArgumentParser:
         "after the options.",
         formatter_class=formatter,
     )
-    run.add_argument("scenario", help="path of a scenario YAML file, or paper / field")
+    run.add_argument("scenario", help=scenario_help)
     run.add_argument(
         "--controller",
         action="append",
         default=None,
         metavar="NAME[,NAME]",
         help="a controller entry of the scenario to run, by name (repeatable, or "
-        "comma-separated; names match ignoring case; default: all of its "
+        "comma-separated; names match ignoring case) (default: all of its "
         "`controllers`)",
     )
     run.add_argument(
@@ -188,9 +194,11 @@ def build_parser() -> argparse.ArgumentParser:
         "`drake-wmr run` reads back (after any --set).",
         formatter_class=formatter,
     )
-    show.add_argument("scenario", help="path of a scenario YAML file, or paper / field")
+    show.add_argument("scenario", help=scenario_help)
     show.add_argument(
-        "--plant", choices=["contact", "ideal"], help="show it on this plant"
+        "--plant",
+        choices=["contact", "ideal"],
+        help="show it on this plant (default: the scenario's own)",
     )
     _set_option(show)
     show.set_defaults(handler=_cmd_show)
@@ -199,13 +207,15 @@ def build_parser() -> argparse.ArgumentParser:
         "sweep",
         help="run a parameter sweep or Monte Carlo study on dask",
         description="Run every run of a sweep spec (a YAML file, or the built-in "
-        f"{', '.join(BUILT_IN_SPECS)}) on a dask cluster and write one row per "
+        f"{_names(BUILT_IN_SPECS, 'or')}) on a dask cluster and write one row per "
         "run to DIR/runs.parquet, with report.md and figures. Runs already "
         "stored in DIR are skipped, so a sweep that was stopped resumes.",
         formatter_class=formatter,
     )
     sweep.add_argument(
-        "spec", help=f"path of a sweep YAML file, or {', '.join(BUILT_IN_SPECS)}"
+        "spec",
+        help="path of a sweep YAML file, or a built-in spec: "
+        f"{_names(BUILT_IN_SPECS, 'or')}",
     )
     sweep.add_argument(
         "--out",
@@ -223,9 +233,13 @@ def build_parser() -> argparse.ArgumentParser:
         help="worker processes of the LocalCluster (default: the number of CPUs)",
     )
     sweep.add_argument(
-        "--limit", type=_positive_int, help="run only the first N runs of the spec"
+        "--limit",
+        type=_positive_int,
+        help="run only the first N runs of the spec (default: every run)",
     )
-    sweep.add_argument("--format", choices=FORMATS, default="parquet")
+    sweep.add_argument(
+        "--format", choices=FORMATS, default=FORMATS[0], help="format of the table"
+    )
     sweep.add_argument(
         "--no-report", action="store_true", help="skip report.md and the figures"
     )
@@ -244,8 +258,7 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument(
         "--scenario",
         default="field",
-        help="a built-in scenario (paper, field, learning, field_sensed) or a "
-        "scenario YAML file",
+        help=f"a built-in scenario ({_names(BUILT_IN, 'or')}) or a scenario YAML file",
     )
     bench.add_argument(
         "--duration", type=_positive_float, default=5.0, help="simulated seconds"
@@ -323,6 +336,42 @@ def _versions_line() -> str:
     )
 
 
+class _HelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
+    """Each option's default once: its value, unless the help says it in words.
+
+    An option that is off or unset by default (a flag, ``--set``, an optional
+    value) shows no ``(default: False)`` or ``(default: None)``; a
+    ``--x/--no-x`` pair shows which one is the default.
+    """
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        pair = isinstance(action, argparse.BooleanOptionalAction)
+        if "(default" in text or (action.default in (None, False, []) and not pair):
+            return text
+        return super()._get_help_string(action)
+
+
+class _Version(argparse.Action):
+    """``--version``: print the versions (looked up only when asked) and exit."""
+
+    def __init__(self, option_strings, dest, help=None):
+        super().__init__(
+            option_strings, dest=dest, nargs=0, default=argparse.SUPPRESS, help=help
+        )
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        print(f"{parser.prog} {_versions_line()}")
+        parser.exit()
+
+
+def _names(names, conjunction="and") -> str:
+    """``a, b and c`` (or another conjunction)."""
+    if len(names) < 2:
+        return ", ".join(names)
+    return f"{', '.join(names[:-1])} {conjunction} {names[-1]}"
+
+
 def _positive_float(text: str) -> float:
     try:
         value = float(text)
@@ -348,6 +397,8 @@ def _positive_int(text: str) -> int:
 
 
 def _cmd_paper(args) -> int:
+    from drake_wmr.scenario import load_scenario
+
     scenarios = [
         load_scenario(name, args.set) for name in SCENARIO_CHOICES[args.scenario]
     ]
@@ -355,6 +406,10 @@ def _cmd_paper(args) -> int:
 
 
 def _cmd_run(args) -> int:
+    from drake_wmr.scenario import load_scenario
+    from drake_wmr.simulation import controller_entry
+    from drake_wmr.systems.validation import ConfigError
+
     scenario = load_scenario(args.scenario, args.set)
     if args.controller:
         wanted = [n.strip() for item in args.controller for n in item.split(",")]
@@ -377,6 +432,10 @@ def _cmd_run(args) -> int:
 
 def _watch(scenario, plants, args) -> int:
     """Run each controller live in Meshcat, one after the other."""
+    from pydrake.geometry import Meshcat, MeshcatParams
+
+    from drake_wmr.simulation import simulate
+
     meshcat = Meshcat(MeshcatParams(host="localhost", port=0))
     try:
         print(f"Meshcat: open {meshcat.web_url()} in a browser", flush=True)
@@ -406,6 +465,8 @@ def _watch(scenario, plants, args) -> int:
 
 
 def _cmd_show(args) -> int:
+    from drake_wmr.scenario import dump_scenario, load_scenario
+
     scenario = load_scenario(args.scenario, args.set)
     if args.plant:
         scenario = scenario.with_plant(args.plant)
@@ -414,6 +475,11 @@ def _cmd_show(args) -> int:
 
 
 def _study(scenarios, plants, args) -> int:
+    from drake_wmr.claims import CLAIM_TEXT
+    from drake_wmr.report import summary_table
+    from drake_wmr.status import STATUSES
+    from drake_wmr.study import run_study
+
     if args.jobs < 1:
         raise ValueError(f"--jobs must be at least 1, got --jobs={args.jobs}")
     study = run_study(
@@ -459,6 +525,8 @@ def _study(scenarios, plants, args) -> int:
 
 
 def _cmd_sweep(args) -> int:
+    from drake_wmr.sweep import SweepInterrupted, run_sweep
+
     out = args.out
     if out is None:
         name = os.path.splitext(os.path.basename(args.spec))[0]
@@ -484,8 +552,12 @@ def _cmd_sweep(args) -> int:
 
 def _cmd_bench(args) -> int:
     if args.sweep:
+        from drake_wmr.sweep_bench import run_sweep_bench
+
         run_sweep_bench(duration=args.duration, runs=args.runs, out=print)
     else:
+        from drake_wmr.bench import run_bench
+
         run_bench(
             duration=args.duration,
             scenario=args.scenario,

@@ -100,7 +100,7 @@ def test_version_names_the_versions(capsys):
 def test_help_shows_the_defaults(capsys):
     with pytest.raises(SystemExit):
         main(["paper", "--help"])
-    text = capsys.readouterr().out
+    text = " ".join(capsys.readouterr().out.split())
     assert "(default: drake_wmr_study)" in text
     assert f"(default: {os.cpu_count() or 1})" in text or "number of CPUs" in text
 

@@ -79,6 +79,22 @@ def test_systems_import_nothing_of_the_application_layer(module):
 LAZY_IMPORTS = {
     ("drake_wmr.results", "pandas"): "to_dataframe only: a process that only "
     "simulates does without pandas' 39 MB (the per-run memory target)",
+} | {
+    ("drake_wmr.cli", imported): "each subcommand imports what it uses, so "
+    "--help, --version, argument errors and show start fast (test_cli_imports.py)"
+    for imported in (
+        "pydrake.geometry",
+        "drake_wmr.bench",
+        "drake_wmr.claims",
+        "drake_wmr.report",
+        "drake_wmr.scenario",
+        "drake_wmr.simulation",
+        "drake_wmr.status",
+        "drake_wmr.study",
+        "drake_wmr.sweep",
+        "drake_wmr.sweep_bench",
+        "drake_wmr.systems.validation",
+    )
 }
 
 
