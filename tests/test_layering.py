@@ -83,7 +83,6 @@ LAZY_IMPORTS = {
     ("drake_wmr.cli", imported): "each subcommand imports what it uses, so "
     "--help, --version, argument errors and show start fast (test_cli_imports.py)"
     for imported in (
-        "pydrake.geometry",
         "drake_wmr.bench",
         "drake_wmr.claims",
         "drake_wmr.report",
@@ -94,6 +93,7 @@ LAZY_IMPORTS = {
         "drake_wmr.sweep",
         "drake_wmr.sweep_bench",
         "drake_wmr.systems.validation",
+        "drake_wmr.watch",
     )
 }
 
