@@ -204,6 +204,9 @@ def add_fused_loop(
                 robot.plant.get_applied_generalized_force_input_port(),
             )
     signals = {signal: ports[signal] for signal, _ in LOGGED}
+    # The robot's outputs are the loop's signals, on either plant.
+    for signal in robot.output_ports():
+        setattr(robot, signal, signals[signal])
     return FusedLoop(robot, step, hold, scenario, signals, entry_name, entry)
 
 

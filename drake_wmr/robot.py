@@ -185,10 +185,19 @@ def _read_nominal(urdf: str):
 class Robot:
     """A robot added to a builder by :func:`add_robot`: the same ports on either plant.
 
+    A handle on the robot's ports in the user's builder (as Drake's
+    ``AddMultibodyPlant`` returns the plant and scene graph it adds), not a
+    sub-diagram: the contact robot's MultibodyPlant and SceneGraph stay at the
+    top of the diagram, where several robots can share them and visualizers
+    attach. The same attributes on both plants and in both loops: the fused
+    loop's robot (``add_fused_loop(...).robot``) has as ``q``, ``V``, ... the
+    fused loop's signal ports. :meth:`eval` reads one in a root context.
+
     Attributes:
         name: the robot's name (its systems are named after it).
         plant_name: "contact" or "ideal".
-        wheel_torque: input port, [τ_R, τ_L] [N m].
+        wheel_torque: input port, [τ_R, τ_L] [N m] (None for the ideal robot
+            of a fused loop, which steps the plant inside its callback).
         q, V, wheel_slip: output ports ([x, y, θ]; [v, w]; slip per wheel).
         chassis_height, chassis_tilt: output ports (axle height [m], tilt
             from vertical [rad]).
@@ -256,6 +265,23 @@ class Robot:
             V0: velocity [v, w] [m/s, rad/s].
         """
         raise NotImplementedError
+
+    def eval(self, signal: str, root_context) -> np.ndarray:
+        """The value of one of the robot's outputs in a context of the whole
+        diagram, the same call on either plant and in either loop.
+
+        Args:
+            signal: ``"q"``, ``"V"``, ``"wheel_slip"``, ``"chassis_height"``
+                or ``"chassis_tilt"``.
+            root_context: the context of the diagram that holds the robot.
+        """
+        ports = self.output_ports()
+        if signal not in ports:
+            fail("signal", signal, f"be one of {', '.join(ports)}")
+        port = ports[signal]
+        if port is None:
+            fail("signal", signal, "be an output this robot has (added without)")
+        return port.Eval(port.get_system().GetMyContextFromRoot(root_context))
 
     def traction_limit(self) -> float | None:
         """Wheel-floor traction per wheel, μ m g r / 2 [N m]; None without contact."""
@@ -562,8 +588,9 @@ def ideal_plant_parameters(model: RobotModel) -> IdealPlantParameters:
 def ideal_robot_description(
     model: RobotModel, nominal: NominalModel, name: str = "wmr"
 ) -> "IdealRobot":
-    """An :class:`IdealRobot` with no system (its ports None): the ideal robot
-    the fused loop steps inside its own callback, described for a result.
+    """An :class:`IdealRobot` with no system (its ports None until the fused
+    loop sets its outputs to its signals): the ideal robot the fused loop
+    steps inside its own callback.
 
     Args:
         model: the true robot.

@@ -36,19 +36,56 @@ def _python_blocks(path):
     return blocks
 
 
-@pytest.mark.parametrize("index", range(len(_python_blocks(README))))
-def test_readme_python_blocks_run_as_written(index, capsys):
-    code = _python_blocks(README)[index]
+#: A block that names a plant runs on each: ``ContactPlant()  # or
+#: IdealPlant()`` and ``!ContactPlant {}  # or !IdealPlant {}``.
+PLANTS = {
+    "contact": {},
+    "ideal": {"ContactPlant()": "IdealPlant()", "!ContactPlant {}": "!IdealPlant {}"},
+}
+
+
+def _on_plant(code, plant):
+    """``code`` with its plant replaced by ``plant``'s on each line whose
+    comment offers it (``... ContactPlant())  # or IdealPlant()``)."""
+    lines = []
+    for line in code.splitlines(keepends=True):
+        for old, new in PLANTS[plant].items():
+            if f"  # or {new}" in line:
+                line = line.replace(old, new, 1).replace(f"  # or {new}", "")
+        lines.append(line)
+    return "".join(lines)
+
+
+def _cases():
+    cases = []
+    for index, code in enumerate(_python_blocks(README)):
+        names_a_plant = any(f"  # or {new}" in code for new in PLANTS["ideal"].values())
+        for plant in PLANTS if names_a_plant else ["contact"]:
+            cases.append((index, plant))
+    return cases
+
+
+@pytest.mark.parametrize("index, plant", _cases())
+def test_readme_python_blocks_run_as_written(index, plant, capsys):
+    written = _python_blocks(README)[index]
+    code = _on_plant(written, plant)
+    assert (code != written) == (plant == "ideal")  # the plant was swapped
     exec(compile(code, f"README.md block {index}", "exec"), {"__name__": "readme"})
 
 
-def test_readme_diagram_tracks_the_circle(capsys):
+def test_readme_blocks_name_both_plants():
+    """The diagram and the fused-loop blocks each run on both plants."""
+    assert [plant for _, plant in _cases()].count("ideal") >= 2
+
+
+@pytest.mark.parametrize("plant", PLANTS)
+def test_readme_diagram_tracks_the_circle(plant, capsys):
     # The "own diagram" block simulates 2 s of BEL-TSMC on the contact robot
     # from a quarter of the paper's offset: by then it is on the reference
     # circle. Check the printed pose is within 5 cm of that circle.
     blocks = [b for b in _python_blocks(README) if "Simulator(" in b]
     assert blocks, "the README has no block that simulates"
-    exec(compile(blocks[0], "README.md", "exec"), {"__name__": "readme"})
+    exec(compile(_on_plant(blocks[0], plant), "README.md", "exec"), {})
     printed = capsys.readouterr().out
     x = float(printed.split("x = ")[1].split(" m")[0])
     y = float(printed.split("y = ")[1].split(" m")[0])

@@ -15,11 +15,12 @@ from drake_wmr.controllers.tsmc import Tsmc
 from drake_wmr.fast_loop import add_fused_loop, build_fused_diagram
 from drake_wmr.results import SIGNALS
 from drake_wmr.scenario import BUILT_IN, apply_overrides, load_scenario
-from drake_wmr.simulation import check_times, simulate
+from drake_wmr.simulation import add_tracking_loop, check_times, simulate
 from drake_wmr.systems import kernels
 from drake_wmr.systems.fused_loop import LOGGED
 from drake_wmr.systems.ideal_plant import IdealDynamics, rk3_step
 from drake_wmr.systems.sliding_mode import TerminalSlidingModeController
+from drake_wmr.systems.validation import ConfigError
 
 CASES = [
     (scenario, plant, controller)
@@ -328,6 +329,41 @@ def test_two_fused_loops_in_one_diagram_run_as_they_run_alone():
         port = loops[name].signals["q"]
         q = port.Eval(port.get_system().GetMyContextFromRoot(context))
         assert np.array_equal(q, alone.signals["q"][-1]), name
+
+
+@pytest.mark.parametrize("plant", ["contact", "ideal"])
+def test_both_loops_give_the_same_robot_on_either_plant(plant):
+    """add_fused_loop and add_tracking_loop return robots with the same
+    outputs, which read the same state after the same run (bit-equal on the
+    contact plant, to round-off on the ideal one); simulate() agrees."""
+    sc = load_scenario("field").with_plant(plant)
+    values = {}
+    for add in (add_fused_loop, add_tracking_loop):
+        builder = DiagramBuilder()
+        loop = add(builder, sc, "TSMC", name="wmr")
+        assert set(loop.robot.output_ports()) == {
+            "q", "V", "wheel_slip", "chassis_height", "chassis_tilt"
+        }  # fmt: skip
+        assert all(port is not None for port in loop.robot.output_ports().values())
+        diagram = builder.Build()
+        context = diagram.CreateDefaultContext()
+        loop.set_initial_state(context)
+        Simulator(diagram, context).AdvanceTo(0.2)
+        values[add.__name__] = {
+            s: loop.robot.eval(s, context) for s in loop.robot.output_ports()
+        }
+    alone = simulate(sc, "TSMC", duration=0.2)
+    for signal, fused in values["add_fused_loop"].items():
+        modular = values["add_tracking_loop"][signal]
+        last = np.atleast_1d(alone.signals[signal][-1])
+        if plant == "contact":
+            assert np.array_equal(fused, modular), signal
+            assert np.array_equal(fused, last), signal
+        else:
+            np.testing.assert_allclose(fused, modular, rtol=1e-9, atol=1e-12)
+            np.testing.assert_allclose(fused, last, rtol=1e-9, atol=1e-12)
+    with pytest.raises(ConfigError, match="signal must be one of q, V"):
+        loop.robot.eval("tau_bar", context)
 
 
 def test_check_times_sit_on_the_sample_grid():
