@@ -74,6 +74,9 @@ SIGNAL_COLUMNS: dict[str, tuple[str, ...]] = {
     "chassis_tilt": ("chassis_tilt",),
 }
 
+# How the temporary files of atomic_write end (".<name>.<random>.tmp").
+_TEMPORARY_SUFFIX = ".tmp"
+
 # Rows per block written to the CSV: a few MB of text at most, never the
 # whole table at once.
 _CSV_ROWS_PER_BLOCK = 4096
@@ -259,7 +262,7 @@ def atomic_write(path: str, writer, *, binary: bool) -> str:
     directory = os.path.dirname(os.path.abspath(path))
     os.makedirs(directory, exist_ok=True)
     fd, tmp = tempfile.mkstemp(
-        dir=directory, prefix=f".{os.path.basename(path)}.", suffix=".tmp"
+        dir=directory, prefix=f".{os.path.basename(path)}.", suffix=_TEMPORARY_SUFFIX
     )
     try:
         with os.fdopen(fd, "wb" if binary else "w") as handle:
@@ -279,6 +282,27 @@ def atomic_write(path: str, writer, *, binary: bool) -> str:
             raise KeyboardInterrupt from error
         raise
     return path
+
+
+def remove_temporary_files(directory: str) -> list[str]:
+    """Remove what writes into ``directory`` (and below) left unfinished.
+
+    :func:`atomic_write` removes its temporary file itself unless its
+    process was killed outright (SIGKILL): those are left, and this removes
+    them. Returns the paths removed.
+
+    Args:
+        directory: a directory only :func:`atomic_write` writes into (a
+            study's working directory), which no process writes into now.
+    """
+    removed = []
+    for folder, _, names in os.walk(directory):
+        for name in names:
+            if name.startswith(".") and name.endswith(_TEMPORARY_SUFFIX):
+                path = os.path.join(folder, name)
+                os.unlink(path)
+                removed.append(path)
+    return removed
 
 
 def _interrupted(error: BaseException) -> bool:
@@ -368,4 +392,5 @@ __all__ = [
     "atomic_write",
     "empty_signals",
     "make_synthetic_result",
+    "remove_temporary_files",
 ]

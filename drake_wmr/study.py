@@ -33,8 +33,9 @@ import signal
 import tempfile
 import threading
 import time
+from collections import deque
 from collections.abc import Callable
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 
@@ -47,7 +48,12 @@ from drake_wmr.controllers import controller_metadata
 from drake_wmr.plots import plot_overview, plot_study
 from drake_wmr.replay import write_replay
 from drake_wmr.report import write_report
-from drake_wmr.results import SimulationResult, atomic_write, empty_signals
+from drake_wmr.results import (
+    SimulationResult,
+    atomic_write,
+    empty_signals,
+    remove_temporary_files,
+)
 from drake_wmr.runs import RunSummary, run_metrics
 from drake_wmr.scenario import Scenario, dump_scenario, load_scenario, validated
 from drake_wmr.simulation import controller_entry, simulate
@@ -71,6 +77,17 @@ class StudyResult:
     interrupted: bool = False
     # How many runs the study had (finished or not).
     tasks: int = 0
+
+
+class ResultWriteError(RuntimeError):
+    """A run's result file could not be written: ``path`` and ``reason``."""
+
+    def __init__(self, path: str, reason: str):
+        super().__init__(path, reason)  # args survive the trip from a worker
+        self.path, self.reason = path, reason
+
+    def __str__(self) -> str:
+        return f"could not write {self.path}: {self.reason}"
 
 
 def run_study(
@@ -247,35 +264,50 @@ def _run_study(loaded, plants, out, replay, ablation, jobs, progress, bar):
             else None
         )
         interrupted = False
+        # A group's figures need its compared runs only, not its ablation.
+        remaining = [{i for i in indices if not tasks[i][2]} for indices in members]
+        renders = deque()  # (group, job) ready to draw, taken before runs
+        started = set()
+
+        def queue_ready_renders():
+            for g, left in enumerate(remaining):
+                if not left and g not in started:
+                    started.add(g)
+                    job = _render_job(groups[g], members[g], tasks, done, out, replay)
+                    renders.append((g, job))
+
         try:
-            renders = {}
-            remaining = [set(indices) for indices in members]
-            for index, result in _completed(pool, tasks, meter if bar else None):
-                # Save it and measure it now, before any figure is drawn:
-                # the two never need their working memory at the same time.
-                # (A run counts as done once it is saved.)
-                summaries[index] = _summary_of(tasks[index], result, out)
-                done[index] = result
-                counts[result.status] += 1
+            queue_ready_renders()
+            events = _scheduled(pool, jobs, tasks, out, renders, meter if bar else None)
+            for kind, key, value in events:
+                meter.update(1)
+                if kind == "render":
+                    outputs[key] = value
+                    continue
+                # The worker wrote the run's files and measured it: a run
+                # counts as done once its files are there.
+                done[key], summaries[key] = value
+                counts[value[0].status] += 1
                 meter.set_postfix(counts, refresh=False)
-                meter.update(1)
-                say(_progress_line(result, tasks[index][2], len(done), len(tasks)))
-                for g, left in enumerate(remaining):
-                    left.discard(index)
-                    if not left and g not in renders:
-                        renders[g] = _start_render(
-                            pool, groups[g], members[g], tasks, done, out, replay
-                        )
-            meter.set_description("figures and replays")
-            for g, render in renders.items():
-                outputs[g] = _rendered(render)
-                meter.update(1)
+                say(_progress_line(value[0], tasks[key][2], len(done), len(tasks)))
+                if len(done) == len(tasks):
+                    meter.set_description("figures and replays")
+                for left in remaining:
+                    left.discard(key)
+                queue_ready_renders()
         except KeyboardInterrupt:
             # Ctrl-C or SIGTERM: stop at once, keep what is finished.
             interrupted = True
         finally:
             if pool is not None:
                 _stop_pool(pool)
+            # What a killed worker left: its temporary files, and the files
+            # of a run it wrote but could not report.
+            remove_temporary_files(out)
+            for index in set(range(len(tasks))) - set(done):
+                for path in _result_paths(tasks[index], out).values():
+                    if os.path.exists(path):
+                        os.unlink(path)
 
     runs, verdicts, ablations = [], {}, []
     for g, ((scenario, plant), indices) in enumerate(zip(groups, members, strict=True)):
@@ -362,28 +394,106 @@ def _stop_pool(pool) -> None:
         process.join(timeout=5)
 
 
-def _summary_of(task, result: SimulationResult, out: str) -> RunSummary:
-    """Save ``result`` where its group's files go; return its RunSummary."""
+def _scheduled(pool, jobs, tasks, out, renders, meter):
+    """Run the tasks, and the renders the caller queues, as workers come free.
+
+    Yields ``("run", index, (result, summary))`` as each run finishes (its
+    files written by whoever ran it) and ``("render", group, files)`` as each
+    render does. ``renders`` is a deque of ``(group, job)`` the caller appends
+    to between yields; a queued render goes before any run not yet started,
+    so a group's figures are drawn while the other runs simulate instead of
+    after all of them. Without a pool, everything runs here in order.
+
+    Raises:
+        ResultWriteError: a run's file could not be written (its path named).
+    """
+    pending = deque(range(len(tasks)))
+    if pool is None:
+        while pending or renders:
+            if renders:
+                g, job = renders.popleft()
+                yield "render", g, _render_group(job)
+            else:
+                index = pending.popleft()
+                task = tasks[index]
+                yield "run", index, _run_and_write(task, out, _time_meter(meter, task))
+        return
+    # At most one job per worker is handed to the pool: a render queued
+    # later must not wait behind runs already submitted.
+    running = {}
+    while pending or renders or running:
+        while len(running) < jobs and (pending or renders):
+            if renders:
+                g, job = renders.popleft()
+                try:
+                    running[pool.submit(_render_group, job)] = ("render", g, job)
+                except BrokenProcessPool:  # a worker died: draw here instead
+                    yield "render", g, _render_group(job)
+            else:
+                index = pending.popleft()
+                try:
+                    future = pool.submit(_run_and_write, tasks[index], out)
+                except BrokenProcessPool as error:
+                    yield "run", index, _failed_and_written(tasks[index], error, out)
+                else:
+                    running[future] = ("run", index, None)
+        if not running:
+            continue
+        finished, _ = wait(running, return_when=FIRST_COMPLETED)
+        for future in finished:
+            kind, key, job = running.pop(future)
+            try:
+                value = future.result()
+            except ResultWriteError:
+                raise
+            except Exception as error:  # noqa: BLE001 (e.g. its worker died)
+                if kind == "run":
+                    value = _failed_and_written(tasks[key], error, out)
+                elif isinstance(error, BrokenProcessPool):  # draw here instead
+                    value = _render_group(job)
+                else:
+                    raise
+            yield kind, key, value
+
+
+def _run_and_write(task, out: str, on_time=None):
+    """Simulate one task, write its files and measure it (in a worker).
+
+    Returns the result and its :class:`RunSummary`. A run that raises becomes
+    a failed result; a file that cannot be written raises
+    :class:`ResultWriteError` naming it.
+    """
+    result = _run_task(task, on_time)
+    return result, _written(task, result, out)
+
+
+def _failed_and_written(task, error, out: str):
+    """(result, summary) of a run whose worker died with ``error``."""
+    result = _failed_result(task, error)
+    return result, _written(task, result, out)
+
+
+def _written(task, result: SimulationResult, out: str) -> RunSummary:
+    """Write ``result`` where its group's files go; return its RunSummary."""
+    scenario, name, variant = task
+    files = {}
+    for kind, path in _result_paths(task, out).items():
+        save = result.save if kind == "npz" else result.save_csv
+        try:
+            files[kind] = save(path)
+        except (OSError, ValueError) as error:
+            raise ResultWriteError(path, f"{type(error).__name__}: {error}") from error
+    entry = scenario.all_controllers()[name]
+    return _summarize(result, files, entry, variant, scenario)
+
+
+def _result_paths(task, out: str) -> dict[str, str]:
+    """The .npz and .csv files of one task's result under ``out``."""
     scenario, name, variant = task
     folder = os.path.join(out, scenario.name, scenario.plant_name)
-    where = os.path.join(folder, "ablation") if variant else folder
-    entry = scenario.all_controllers()[result.controller]
-    return _summarize(result, where, entry, variant, scenario)
-
-
-def _completed(pool, tasks, meter):
-    """(index, result) of each task as it finishes (in order without a pool)."""
-    if pool is None:
-        for index, task in enumerate(tasks):
-            yield index, _run_task(task, _time_meter(meter, task))
-        return
-    futures = {pool.submit(_run_task, task): i for i, task in enumerate(tasks)}
-    for future in as_completed(futures):
-        index = futures[future]
-        try:
-            yield index, future.result()
-        except Exception as error:  # noqa: BLE001 (e.g. its worker died)
-            yield index, _failed_result(tasks[index], error)
+    if variant:
+        folder = os.path.join(folder, "ablation")
+    return {ext: os.path.join(folder, f"{name}.{ext}") for ext in ("npz", "csv")}
 
 
 def _time_meter(meter, task):
@@ -400,31 +510,14 @@ def _time_meter(meter, task):
     return show
 
 
-def _start_render(pool, group, indices, tasks, done, out, replay):
-    """Submit (or, without a pool, do) the figures and replays of one group."""
+def _render_job(group, indices, tasks, done, out, replay):
+    """What :func:`_render_group` needs to draw one group's figures and replays."""
     scenario, plant = group
     # A run that raised before its first sample has nothing to draw.
     results = [done[i] for i in indices if not tasks[i][2] and len(done[i].t)]
     folder = os.path.join(out, scenario.name, plant)
     title = f"{scenario.name} scenario, {plant} plant"
-    job = (results, folder, title, replay)
-    if pool is None:
-        return _render_group(job)
-    try:
-        return pool.submit(_render_group, job), job
-    except BrokenProcessPool:  # a worker died: draw here instead
-        return _render_group(job)
-
-
-def _rendered(render) -> dict:
-    """The files of a render (:func:`_start_render`); drawn here if its worker died."""
-    if isinstance(render, dict):
-        return render
-    future, job = render
-    try:
-        return future.result()
-    except BrokenProcessPool:
-        return _render_group(job)
+    return results, folder, title, replay
 
 
 def _write_provenance(out, loaded, plants, command) -> None:
@@ -493,6 +586,19 @@ def _in_group(task, scenario: Scenario, plant: str) -> bool:
 
 def _render_group(task) -> dict:
     """Figures (and replays) of one (scenario, plant) group; returns the paths."""
+    # Each saved figure is followed by a full garbage collection
+    # (drake_wmr.plots.save_figure), which walks every object of the process,
+    # Drake's and matplotlib's included: 0.07 s each here, 12 % of a group's
+    # drawing. Frozen, what exists before drawing is not walked again.
+    gc.collect()
+    gc.freeze()
+    try:
+        return _draw_group(task)
+    finally:
+        gc.unfreeze()
+
+
+def _draw_group(task) -> dict:
     group, folder, title, replay = task
     if not group:  # every run of the group raised before its first sample
         return {"figures": {}}
@@ -546,12 +652,8 @@ def _run_record(run: RunSummary) -> dict:
     }
 
 
-def _summarize(result: SimulationResult, folder: str, entry, variant: bool, scenario):
-    """Save one result, compute its metrics, return its RunSummary."""
-    files = {
-        "npz": result.save(os.path.join(folder, f"{result.controller}.npz")),
-        "csv": result.save_csv(os.path.join(folder, f"{result.controller}.csv")),
-    }
+def _summarize(result: SimulationResult, files: dict, entry, variant: bool, scenario):
+    """Compute one result's metrics; return its RunSummary (``files``: its paths)."""
     metrics = run_metrics(result, entry, scenario.tracking)
     return RunSummary(
         scenario=result.scenario,
@@ -639,4 +741,10 @@ def _jsonable(value):
     return value
 
 
-__all__ = ["StudyResult", "prepare_output", "run_study", "versions"]
+__all__ = [
+    "ResultWriteError",
+    "StudyResult",
+    "prepare_output",
+    "run_study",
+    "versions",
+]

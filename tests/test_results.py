@@ -1,6 +1,8 @@
 """Results save and load; files are written atomically."""
 
+import multiprocessing
 import os
+import signal
 
 import numpy as np
 import pandas as pd
@@ -12,6 +14,7 @@ from drake_wmr.results import (
     SimulationResult,
     atomic_write,
     make_synthetic_result,
+    remove_temporary_files,
 )
 from drake_wmr.scenario import load_scenario
 from drake_wmr.simulation import simulate
@@ -186,3 +189,38 @@ def test_an_interrupted_write_is_an_interrupt_and_leaves_nothing(tmp_path):
     with pytest.raises(KeyboardInterrupt):
         atomic_write(str(tmp_path / "run.npz"), writer, binary=True)
     assert os.listdir(tmp_path) == []
+
+
+def _write_and_die(path):
+    def writer(handle):
+        handle.write(b"half")
+        handle.flush()
+        os.kill(os.getpid(), signal.SIGKILL)
+
+    atomic_write(path, writer, binary=True)
+
+
+@pytest.mark.skipif(
+    "fork" not in multiprocessing.get_all_start_methods(), reason="forks"
+)
+def test_what_a_killed_write_leaves_is_removed_and_nothing_else(tmp_path):
+    (tmp_path / "group").mkdir()
+    for path in ("run.npz", ".hidden", "group/notes.tmp", "group/.notes.tmp.txt"):
+        (tmp_path / path).write_text("kept")
+    writer = multiprocessing.get_context("fork").Process(
+        target=_write_and_die, args=(str(tmp_path / "group" / "run.csv"),)
+    )
+    writer.start()
+    writer.join()
+    assert writer.exitcode == -signal.SIGKILL
+    # SIGKILL left atomic_write no chance to clean up:
+    left = [p for p in (tmp_path / "group").iterdir() if p.name.startswith(".run.csv.")]
+    assert len(left) == 1 and left[0].read_bytes() == b"half"
+    assert remove_temporary_files(str(tmp_path)) == [str(left[0])]
+    assert sorted(str(p.relative_to(tmp_path)) for p in tmp_path.rglob("*")) == [
+        ".hidden",
+        "group",
+        "group/.notes.tmp.txt",
+        "group/notes.tmp",
+        "run.npz",
+    ]

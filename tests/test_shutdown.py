@@ -5,11 +5,13 @@ the first run is reported (a condition, not a delay), sends the signal and
 checks by PID that no worker survives. Timeouts here are hang guards only.
 """
 
+import json
 import os
 import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pytest
 
@@ -85,6 +87,19 @@ def test_interrupt_stops_fast_keeps_what_finished(tmp_path, signum):
     assert (out / "metrics.json").is_file() and (out / "report.md").is_file(), said
     assert "Interrupted:" in (out / "report.md").read_text(), said
     assert leftovers(tmp_path) == [], said
+    # Workers write their runs' files: a worker killed while writing leaves
+    # no temporary file, and one killed before it reported leaves no file.
+    written = {p.relative_to(out) for p in out.rglob("*") if p.is_file()}
+    assert [p for p in written if p.name.endswith(".tmp")] == [], said
+    payload = json.loads((out / "metrics.json").read_text())
+    finished = {
+        Path(r["scenario"], r["plant"], r["controller"]) for r in payload["runs"]
+    } | {
+        Path(r["scenario"], r["plant"], "ablation", r["controller"])
+        for r in payload["ablations"]
+    }
+    results = {p.with_suffix("") for p in written if p.suffix in (".npz", ".csv")}
+    assert results - {Path("metrics")} == finished, said
 
 
 def test_sigkill_takes_the_workers_and_the_next_study_cleans_up(tmp_path):

@@ -1,13 +1,18 @@
 """The study runner: files written, statuses, metrics, provenance, the output policy."""
 
+import errno
 import json
 import os
+import signal
+import sys
 
+import numpy as np
 import pandas as pd
 import pytest
 
 import drake_wmr.study as study_module
 from drake_wmr.report import summary_table
+from drake_wmr.results import SIGNALS, SimulationResult
 from drake_wmr.scenario import dump_scenario, load_scenario
 from drake_wmr.study import prepare_output, run_study, versions
 from drake_wmr.systems.validation import ConfigError
@@ -185,3 +190,175 @@ def test_a_study_that_raises_leaves_nothing_behind(tmp_path, monkeypatch):
             progress=None,
         )
     assert os.listdir(tmp_path) == []
+
+
+# Fields that measure how long a run took, not what it computed.
+TIMING = {"wall_time_s", "real_time_factor"}
+
+
+def _without_timing(value):
+    if isinstance(value, dict):
+        return {k: _without_timing(v) for k, v in value.items() if k not in TIMING}
+    if isinstance(value, list):
+        return [_without_timing(v) for v in value]
+    return value
+
+
+def _files(root):
+    return sorted(
+        os.path.relpath(os.path.join(folder, name), root)
+        for folder, _, names in os.walk(root)
+        for name in names
+    )
+
+
+def test_parallel_writing_gives_the_files_of_serial_writing(short_study, tmp_path):
+    # short_study wrote every file in this process, one after the other; with
+    # two workers each worker writes the files of the runs it simulated.
+    _, serial, _ = short_study
+    parallel = str(tmp_path / "out")
+    run_study(
+        ["paper"],
+        ["ideal"],
+        parallel,
+        duration=1.5,
+        replay=False,
+        jobs=2,
+        progress=None,
+        command=["drake-wmr", "paper", "--duration", "1.5"],
+    )
+    assert _files(parallel) == _files(serial)
+    # Dates, command timing and wall times are in these, the rest compared.
+    undated = {"provenance.json", "report.md", "metrics.csv"}
+    for name in (n for n in _files(serial) if n not in undated):
+        one, two = os.path.join(serial, name), os.path.join(parallel, name)
+        if name.endswith(".npz"):
+            with np.load(one) as a, np.load(two) as b:
+                assert a.files == b.files, name
+                for key in a.files:
+                    if key == "header":
+                        first = json.loads(str(a[key]))
+                        second = json.loads(str(b[key]))
+                        assert _without_timing(first) == _without_timing(second)
+                    else:
+                        assert np.array_equal(a[key], b[key]), f"{name}: {key}"
+        elif name == "metrics.json":
+            with open(one) as a, open(two) as b:
+                first, second = json.load(a), json.load(b)
+            assert _without_timing(first) == _without_timing(second)
+        else:  # the CSVs, figures and scenario files: the same bytes
+            with open(one, "rb") as a, open(two, "rb") as b:
+                assert a.read() == b.read(), name
+    first, second = (
+        pd.read_csv(os.path.join(d, "metrics.csv")).drop(columns=sorted(TIMING))
+        for d in (serial, parallel)
+    )
+    pd.testing.assert_frame_equal(first, second)
+
+
+def test_figures_are_drawn_once_the_compared_runs_are_done(short_study):
+    # The figures show the compared runs only: they do not wait for the
+    # ablation runs (with one process: drawn between the two).
+    _, out, _ = short_study
+    folder = os.path.join(out, "paper", "ideal")
+    figures = [
+        os.path.getmtime(os.path.join(folder, "figures", n))
+        for n in os.listdir(os.path.join(folder, "figures"))
+    ]
+    compared = [
+        os.path.getmtime(os.path.join(folder, f"{controller}.{ext}"))
+        for controller in ("SMC", "TSMC", "BEL-TSMC")
+        for ext in ("npz", "csv")
+    ]
+    ablation = [
+        os.path.getmtime(os.path.join(folder, "ablation", n))
+        for n in os.listdir(os.path.join(folder, "ablation"))
+    ]
+    assert max(compared) < min(figures) and max(figures) < min(ablation)
+
+
+@pytest.mark.parametrize("jobs", [1, 2])
+def test_a_failed_write_names_its_file_and_leaves_nothing(tmp_path, monkeypatch, jobs):
+    study_pid = os.getpid()
+
+    def disk_full(handle, *args, **kwargs):
+        handle.write("0.001,1.5,2.5\n")  # half a file, then the disk is full
+        raise OSError(errno.ENOSPC, f"No space left on device (pid {os.getpid()})")
+
+    # Processes that simulate are forked from this one, so they write with it.
+    monkeypatch.setattr(np, "savetxt", disk_full)
+    scenario = load_scenario("paper", ["controllers={TSMC: !Tsmc {}, SMC: !Smc {}}"])
+    out = tmp_path / "out"
+    with pytest.raises(study_module.ResultWriteError) as raised:
+        run_study(
+            [scenario],
+            ["ideal"],
+            str(out),
+            duration=0.05,
+            replay=False,
+            ablation=False,
+            jobs=jobs,
+            progress=None,
+        )
+    error = raised.value
+    folder, name = os.path.split(error.path)
+    assert name in ("TSMC.csv", "SMC.csv") and folder.endswith(
+        os.path.join("paper", "ideal")
+    )
+    assert str(error).startswith(f"could not write {error.path}: OSError: ")
+    assert "No space left on device" in str(error)
+    writer = int(error.reason.rsplit("pid ", 1)[1].rstrip(")"))
+    assert (writer == study_pid) == (jobs == 1)  # two jobs: a worker wrote it
+    assert os.listdir(tmp_path) == []
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
+def test_a_worker_killed_while_writing_leaves_no_partial_file(tmp_path, monkeypatch):
+    study_pid = os.getpid()
+    savetxt = np.savetxt
+
+    def killed_while_writing(handle, *args, **kwargs):
+        path = os.readlink(f"/proc/self/fd/{handle.fileno()}")
+        if os.getpid() != study_pid and ".TSMC.csv." in os.path.basename(path):
+            handle.write("0.001,1.5,2.5\n")
+            handle.flush()
+            os.kill(os.getpid(), signal.SIGKILL)
+        savetxt(handle, *args, **kwargs)
+
+    monkeypatch.setattr(np, "savetxt", killed_while_writing)
+    out = tmp_path / "out"
+    study = run_study(
+        ["paper"],
+        ["ideal"],
+        str(out),
+        duration=0.05,
+        replay=False,
+        jobs=2,
+        progress=None,
+    )
+    tsmc = next(r for r in study.runs if r.controller == "TSMC")
+    assert tsmc.status == "failed" and "BrokenProcessPool" in tsmc.reason
+    everything = _files(str(out))
+    assert [n for n in everything if n.endswith(".tmp")] == []
+    # Every run listed has its two files, complete; no file of another run.
+    with open(out / "metrics.json") as handle:
+        payload = json.load(handle)
+    listed = set()
+    for record, folder in [(r, "") for r in payload["runs"]] + [
+        (r, "ablation") for r in payload["ablations"]
+    ]:
+        for ext in ("npz", "csv"):
+            listed.add(
+                os.path.join("paper", "ideal", folder, f"{record['controller']}.{ext}")
+            )
+    assert {n for n in everything if n.endswith((".npz", ".csv"))} - {
+        "metrics.csv"
+    } == listed
+    for name in listed:
+        path = os.path.join(out, name)
+        if name.endswith(".npz"):
+            SimulationResult.load(path)
+        else:
+            rows = pd.read_csv(path)
+            assert len(rows.columns) == 1 + sum(w for w, _, _ in SIGNALS.values())
+    assert pd.read_csv(out / "paper" / "ideal" / "TSMC.csv").empty
