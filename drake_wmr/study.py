@@ -16,6 +16,11 @@ This module runs the study; :mod:`drake_wmr.claims` judges the claims and
 The controllers compared are the scenario's named ``controllers`` entries;
 its ``ablation`` entries run on the scenario's own plant and are tabled
 apart.
+
+With ``jobs > 1`` the parent only schedules: the worker that simulates a run
+writes its ``.npz`` and ``.csv`` and computes its metrics, and a group's
+figures and replays are drawn by a worker as soon as its compared runs are
+done, ahead of the runs still queued.
 """
 
 import ctypes
