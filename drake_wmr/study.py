@@ -591,6 +591,8 @@ def _in_group(task, scenario: Scenario, plant: str) -> bool:
 
 def _render_group(task) -> dict:
     """Figures (and replays) of one (scenario, plant) group; returns the paths."""
+    if not task[0]:  # every run of the group raised before its first sample
+        return {"figures": {}}
     # Each saved figure is followed by a full garbage collection
     # (drake_wmr.plots.save_figure), which walks every object of the process,
     # Drake's and matplotlib's included: 0.07 s each here, 12 % of a group's
@@ -605,8 +607,6 @@ def _render_group(task) -> dict:
 
 def _draw_group(task) -> dict:
     group, folder, title, replay = task
-    if not group:  # every run of the group raised before its first sample
-        return {"figures": {}}
     figures = plot_study(group, os.path.join(folder, "figures"), title_prefix=title)
     figures["overview"] = plot_overview(
         group, os.path.join(folder, "figures", "overview.png")
