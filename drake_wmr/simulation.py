@@ -238,7 +238,9 @@ class FailureMonitor:
     the last check, vectorised, and dates the failure to the first bad
     sample; without, it evaluates the ports at the check. At every step it
     checks the wall time. ``failure`` then holds ``(time, signal, message)``.
-    Set it with ``simulator.set_monitor(monitor)``.
+    Set it with ``simulator.set_monitor(monitor)``, or check the limits
+    yourself between advances (:meth:`poll`, what :func:`simulate` does) and
+    set only the cheap :meth:`watch_wall_time` as the monitor.
 
     Args:
         system: the diagram being simulated (named in the termination status).
@@ -291,6 +293,9 @@ class FailureMonitor:
         self.progress = progress
         self._next = 0
         self._wall_start = time.perf_counter()
+        # No wall-time check is due before this perf_counter() (the limit at
+        # the simulated time last seen; simulated time only grows).
+        self._wall_deadline = self._wall_start + limits.wall_time_grace
 
     def __call__(self, root_context) -> EventStatus:
         """Check the limits if a check is due at this time; Drake calls this."""
@@ -306,6 +311,34 @@ class FailureMonitor:
         if self.failure is None:
             return EventStatus.Succeeded()
         return EventStatus.ReachedTermination(self.system, self.failure[2])
+
+    def watch_wall_time(self, root_context) -> EventStatus:
+        """A ``Simulator`` monitor that stops the run past its wall-time limit.
+
+        Checked at every step, whatever simulated time it reaches (a run
+        whose steps barely advance it, e.g. ``control_period=1e-7``, is
+        stopped within a step of its limit): one clock read and a compare
+        until the limit at the simulated time last seen has passed (1.3 µs
+        a step here with Drake's call into Python, against 20-300 µs a
+        sample of the loops).
+
+        Args:
+            root_context: the simulated diagram's context.
+        """
+        if time.perf_counter() < self._wall_deadline:
+            return _DID_NOTHING
+        now = root_context.get_time()
+        failure = self.wall_time_failure(now)
+        if failure is None:
+            limits = self.limits
+            self._wall_deadline = (
+                self._wall_start
+                + limits.wall_time_grace
+                + limits.max_wall_time_rate * now
+            )
+            return _DID_NOTHING
+        self.failure = failure
+        return EventStatus.ReachedTermination(self.system, failure[2])
 
     def poll(self, root_context):
         """Check now (wall time, then the signals); None or the failure.
@@ -503,8 +536,9 @@ def simulate(
             why interpreted; see :mod:`drake_wmr.systems.kernels`).
 
     A :class:`FailureMonitor` checks the limits every
-    ``scenario.failure.check_period``; the result holds the samples up to the
-    first failing check (and never a non-finite sample).
+    ``scenario.failure.check_period``, and the wall time at every step; the
+    result holds the samples up to the first failing check (and never a
+    non-finite sample).
     """
     scenario = validated(scenario)
     if duration is None:
@@ -536,16 +570,25 @@ def simulate(
         half_axle=loop.robot.geometry.half_axle,
         torque_clip=loop.robot.torque_clip(),
     )
+    # The wall time at every step, until the first check interval shows the
+    # checks between advances come often enough (see _UNWATCHED_STEPS).
+    simulator.set_monitor(monitor.watch_wall_time)
+    discrete = context.num_continuous_states() == 0
     wall_start = time.perf_counter()
     failure = None
     try:
-        for end in check_times(
-            duration, scenario.failure.check_period, h=scenario.control_period
+        for index, end in enumerate(
+            check_times(
+                duration, scenario.failure.check_period, h=scenario.control_period
+            )
         ):
             simulator.AdvanceTo(end)
             failure = monitor.poll(context)
             if failure is not None:
                 break
+            if index == 0 and discrete:
+                if simulator.get_num_steps_taken() <= _UNWATCHED_STEPS:
+                    simulator.clear_monitor()
     except RuntimeError as error:  # Drake refuses to go on (e.g. a NaN)
         # The samples logged before Drake stopped may already show why.
         failure = monitor.check(context)
@@ -573,6 +616,16 @@ def simulate(
 
 
 STRUCTURES = ("fused", "modular")
+
+#: What the wall-time monitor returns at almost every step (made once).
+_DID_NOTHING = EventStatus.DidNothing()
+
+#: A diagram without continuous state takes the same steps in every check
+#: interval (those of its periodic events); when the first interval took at
+#: most this many, the wall-time checks between advances come within a
+#: second or so (10^4 steps of the contact plant's 110 µs) and the per-step
+#: monitor (1.3 µs a step, 5 % of the fused ideal loop's) is cleared.
+_UNWATCHED_STEPS = 10_000
 
 #: Why the interpreted kernels ran, each said once per process.
 _SAID: set[str] = set()
