@@ -27,6 +27,7 @@ import sys
 
 from drake_wmr.bench import run_bench
 from drake_wmr.claims import CLAIM_TEXT
+from drake_wmr.limits import process_count
 from drake_wmr.report import summary_table
 from drake_wmr.scenario import BUILT_IN, PAPER_STUDY, dump_scenario, load_scenario
 from drake_wmr.simulation import controller_entry
@@ -220,7 +221,8 @@ def build_parser() -> argparse.ArgumentParser:
     sweep.add_argument(
         "--workers",
         type=_positive_int,
-        help="worker processes of the LocalCluster (default: the number of CPUs)",
+        help="worker processes of the LocalCluster, at most one per run to do "
+        "and 4 per CPU (default: the number of CPUs)",
     )
     sweep.add_argument(
         "--limit", type=_positive_int, help="run only the first N runs of the spec"
@@ -311,7 +313,8 @@ def _common_options(parser, *, default_out, ablation):
         "--jobs",
         type=int,
         default=os.cpu_count() or 1,
-        help="simulations in parallel processes (default: the number of CPUs)",
+        help="simulations in parallel processes, at most one per run and 4 per "
+        "CPU (default: the number of CPUs)",
     )
 
 
@@ -391,8 +394,11 @@ def _cmd_show(args) -> int:
 
 
 def _study(scenarios, plants, args) -> int:
-    if args.jobs < 1:
-        raise ValueError(f"--jobs must be at least 1, got --jobs={args.jobs}")
+    runs = sum(
+        len(plants) * len(s.controllers) + args.ablation * len(s.ablation)
+        for s in scenarios
+    )
+    jobs = process_count("--jobs", args.jobs, runs)
     study = run_study(
         scenarios,
         plants,
@@ -400,7 +406,7 @@ def _study(scenarios, plants, args) -> int:
         duration=args.duration,
         replay=not args.no_replay,
         ablation=args.ablation,
-        jobs=args.jobs,
+        jobs=jobs,
         progress=lambda line: print(line, flush=True),
         bar=True,
         overwrite=args.overwrite,

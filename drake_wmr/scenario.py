@@ -44,6 +44,7 @@ from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 from pydrake.systems.analysis import SimulatorConfig
 
 from drake_wmr.controllers import ControllerEntry, controller_types
+from drake_wmr.limits import check_log_size, check_samples, read_input
 from drake_wmr.robot import (
     ContactPlant,
     NominalModelConfig,
@@ -107,7 +108,8 @@ class FailureLimits:
 
     Every ``check_period`` the samples logged since the last check are
     checked together (every logged sample, so a failure is dated to the
-    sample where it happened), and so is the wall time; non-finite values in
+    sample where it happened); the wall time is checked at every step,
+    however little simulated time a step advances; non-finite values in
     any logged signal always fail the run. A run stops at the first check
     after its failure (at most ``check_period`` later); its result ends at
     the failing sample.
@@ -401,8 +403,11 @@ def require_word(name: str, value, extra: str = "_-") -> None:
 def check_run_length(name: str, duration, scenario: "Scenario") -> None:
     """Raise a ConfigError unless ``duration`` is a run length ``scenario`` can have.
 
-    Finite and positive, and at least one control period and one logging
-    period long (a shorter run is a single sample, not a run).
+    Finite and positive, at least one control period and one logging
+    period long (a shorter run is a single sample, not a run), and within
+    the ceilings of :mod:`drake_wmr.limits`: at most
+    :data:`~drake_wmr.limits.MAX_RUN_SAMPLES` control samples and contact
+    plant steps, a log within :data:`~drake_wmr.limits.LOG_BUDGET_BYTES`.
 
     Args:
         name: the field's name for the message (``duration``, ``--duration``).
@@ -418,6 +423,11 @@ def check_run_length(name: str, duration, scenario: "Scenario") -> None:
             duration,
             f"be at least the {period} ({value:g} s)",
         )
+    check_log_size(duration, scenario.log_period, scenario.control_period)
+    check_samples("control_period", scenario.control_period, duration, "samples")
+    time_step = getattr(getattr(scenario.plant, "multibody", None), "time_step", 0)
+    if time_step:  # a discrete contact plant
+        check_samples("plant.multibody.time_step", time_step, duration, "steps")
 
 
 def validated(scenario: Scenario) -> Scenario:
@@ -476,11 +486,7 @@ def load_scenario(source: str, overrides=()) -> Scenario:
     """
     overrides = list(overrides)
     path = scenario_path(source)
-    try:
-        with open(path, encoding="utf-8") as handle:
-            text = handle.read()
-    except (OSError, UnicodeDecodeError) as error:
-        fail("scenario", source, f"be a readable text file ({error})")
+    text = read_input(path, "scenario", source)
     # pydrake's loader keeps the last of duplicate keys without a word.
     check_unique_keys(text, path)
     check_types(text, path, Scenario)

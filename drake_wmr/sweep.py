@@ -40,6 +40,7 @@ from distributed import Client, LocalCluster, wait
 from distributed.client import FutureCancelledError
 from tqdm import tqdm
 
+from drake_wmr.limits import process_count, read_input
 from drake_wmr.results import SimulationResult, atomic_write
 from drake_wmr.runs import run_metrics
 from drake_wmr.scenario import Scenario
@@ -113,7 +114,9 @@ def run_sweep(
         scheduler: address of a running dask scheduler
             (``tcp://host:8786``); None starts a LocalCluster.
         workers: worker processes of the LocalCluster (default: the number
-            of CPUs); not allowed with ``scheduler``.
+            of CPUs), at most one per run to do and
+            :func:`~drake_wmr.limits.max_processes`; not allowed with
+            ``scheduler``.
         limit: run only the first ``limit`` runs of the spec (a quick look);
             the runs after them are not even made.
         store_format: ``"parquet"`` or ``"csv"``.
@@ -144,8 +147,7 @@ def run_sweep(
     source_text = None
     if not isinstance(spec, SweepSpec):
         spec, path = load_sweep_spec(spec)
-        with open(path, encoding="utf-8") as handle:
-            source_text = handle.read()
+        source_text = read_input(path, "sweep")
     validated_spec(spec)
     if limit is not None:
         require(
@@ -158,6 +160,7 @@ def run_sweep(
             workers,
             "be at least 1",
         )
+        process_count("--workers", workers, 1)  # refused above the maximum
         require(
             scheduler is None,
             "--workers",
@@ -183,6 +186,10 @@ def run_sweep(
     start = time.perf_counter()
     timing = {"cluster_start_s": 0.0, "runs_s": 0.0, "runs": len(todo)}
     if todo:
+        if scheduler is None:  # no more workers than runs to do
+            workers = process_count(
+                "--workers", workers or os.cpu_count() or 1, len(todo)
+            )
         client = _client(scheduler, workers)
         timing["cluster_start_s"] = time.perf_counter() - start
         say(f"dask: {_describe(client)}")

@@ -50,6 +50,7 @@ from pydrake.common import RandomGenerator, schema
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 from yaml.nodes import MappingNode, ScalarNode, SequenceNode
 
+from drake_wmr.limits import read_input
 from drake_wmr.scenario import (
     BUILT_IN,
     Scenario,
@@ -314,11 +315,7 @@ def load_sweep_spec(source: str) -> tuple[SweepSpec, str]:
         source: a built-in name or the path of a YAML file.
     """
     path = spec_path(source)
-    try:
-        with open(path, encoding="utf-8") as handle:
-            text = handle.read()
-    except (OSError, UnicodeDecodeError) as error:
-        fail("sweep", source, f"be a readable text file ({error})")
+    text = read_input(path, "sweep", source)
     check_unique_keys(text, path)
     text = _values_as_text(text, path)
     check_types(text, path, SweepSpec, name="sweep")
@@ -611,6 +608,7 @@ def _values_as_text(text: str, source: str) -> str:
         raise ConfigError(f"{source}: not valid YAML: {error}") from None
     if not isinstance(root, MappingNode):
         raise ConfigError(f"{source} must hold a mapping of sweep keys")
+    done = set()  # a list shared through an alias is turned once
     for key, parts in root.value:
         if key.value != "parts" or not isinstance(parts, MappingNode):
             continue
@@ -620,7 +618,8 @@ def _values_as_text(text: str, source: str) -> str:
                     continue
                 for axis in axes.value:
                     for values in _entries(axis, "values"):
-                        if isinstance(values, SequenceNode):
+                        if isinstance(values, SequenceNode) and id(values) not in done:
+                            done.add(id(values))
                             values.value = [_as_text_node(v) for v in values.value]
     return yaml.serialize(root)
 

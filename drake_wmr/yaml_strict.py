@@ -19,6 +19,7 @@ from typing import Any
 import yaml
 from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
+from drake_wmr.limits import MAX_YAML_NODES
 from drake_wmr.systems.validation import ConfigError
 
 _MERGE_TAG = "tag:yaml.org,2002:merge"
@@ -42,8 +43,8 @@ def check_unique_keys(text: str, source: str) -> None:
     loader = _UniqueKeyLoader(text)
     try:
         loader.get_single_data()
-    except _DuplicateKey as duplicate:
-        raise ConfigError(f"{source} {duplicate}") from None
+    except (_DuplicateKey, _TooManyNodes) as problem:
+        raise ConfigError(f"{source} {problem}") from None
     except yaml.YAMLError as error:
         raise ConfigError(f"{source}: not valid YAML: {_describe(error)}") from None
     finally:
@@ -61,6 +62,7 @@ class _UniqueKeyLoader(yaml.SafeLoader):
         # A mapping node does not know where it sits; map every node to its
         # dotted path once, before anything is constructed.
         self._paths = _node_paths(node)
+        check_expanded_size(node, self._paths)
         return super().construct_document(node)
 
     def construct_mapping(self, node: MappingNode, deep: bool = False) -> Any:
@@ -78,6 +80,72 @@ class _UniqueKeyLoader(yaml.SafeLoader):
                 )
             first_lines[key_node.value] = line
         return super().construct_mapping(node, deep=deep)
+
+
+class _TooManyNodes(Exception):
+    """Aliases expand a document past MAX_YAML_NODES; the message lacks the source."""
+
+
+def check_expanded_size(root: Node, paths: dict[int, str] | None = None) -> None:
+    """Raise if ``root`` holds more than :data:`~drake_wmr.limits.MAX_YAML_NODES`
+    nodes with its aliases expanded (an alias bomb: ``&a [*b, *b, ...]``).
+
+    Counted once per distinct node (aliases share their anchor's node), so
+    the count costs the size of the text, not of the expansion.
+
+    Args:
+        root: the composed document.
+        paths: ``id(node)`` -> dotted path (:func:`_node_paths`), to name where
+            the expansion explodes; computed when not given.
+    """
+    sizes: dict[int, int] = {}
+    open_nodes: set[int] = set()  # on the path from the root (a cycle's guard)
+    pending = [(root, False)]
+    while pending:  # post-order, without recursion
+        node, children_done = pending.pop()
+        if id(node) in sizes:
+            continue
+        children = _children(node)
+        if not children_done:
+            if id(node) in open_nodes:  # everything above it is below it
+                where = (_node_paths(root) if paths is None else paths).get(id(node))
+                raise _TooManyNodes(
+                    f"line {node.start_mark.line + 1}: {where or 'the document'} "
+                    "must not hold itself through an alias (*name): it would "
+                    "expand without end"
+                )
+            open_nodes.add(id(node))
+            pending.append((node, True))
+            pending.extend(
+                (child, False) for child in children if id(child) not in sizes
+            )
+            continue
+        sizes[id(node)] = 1 + sum(sizes[id(child)] for child in children)
+    total = sizes[id(root)]
+    if total <= MAX_YAML_NODES:
+        return
+    # Name the smallest part that is too big alone: where the aliases explode.
+    node = root
+    while True:
+        bigger = [c for c in _children(node) if sizes[id(c)] > MAX_YAML_NODES]
+        if not bigger:
+            break
+        node = bigger[0]
+    paths = _node_paths(root) if paths is None else paths
+    where = paths.get(id(node)) or "the document"
+    raise _TooManyNodes(
+        f"line {node.start_mark.line + 1}: {where} must hold at most "
+        f"{MAX_YAML_NODES:,} values with its aliases (*name) expanded, got "
+        f"{sizes[id(node)]:.3g}; write the values out instead of nesting aliases"
+    )
+
+
+def _children(node: Node) -> list[Node]:
+    if isinstance(node, MappingNode):
+        return [item for pair in node.value for item in pair]
+    if isinstance(node, SequenceNode):
+        return list(node.value)
+    return []
 
 
 def _construct_tagged(loader: _UniqueKeyLoader, suffix: str, node: Node) -> Any:
@@ -248,4 +316,9 @@ def check_value_types(text: str, source: str, schema, path: str) -> None:
         raise ConfigError(
             f"{source} {path}: not valid YAML: {_describe(error)}"
         ) from None
+    try:  # paths below the wrapper's "value" named from ``path``
+        paths = {k: path + v[5:] for k, v in _node_paths(node).items()}
+        check_expanded_size(node, paths)
+    except _TooManyNodes as problem:
+        raise ConfigError(f"{source} {path}: {problem}") from None
     _check_node(node.value[0][1], schema, path, source)
