@@ -27,8 +27,10 @@ MAX_YAML_NODES = 100_000
 MAX_RUN_SAMPLES = 10**8
 
 #: Most memory the signal log of one run may take [bytes]: rows
-#: (duration / log_period + 1) x :data:`LOG_COLUMNS` x 8 bytes.
-LOG_BUDGET_BYTES = 256 * 2**20
+#: (duration / log_period + 1) x :data:`LOG_COLUMNS` x 8 bytes; 613 s at
+#: the default 1 ms log period fit. Peak memory is more than the log: 720 001
+#: samples (3600 s of the ideal plant at 5 ms) peaked at 631 MB here.
+LOG_BUDGET_BYTES = 192 * 2**20
 
 #: Columns of a run's log at most: the time and every column of
 #: :data:`drake_wmr.results.SIGNALS` (a test holds the two equal).

@@ -112,7 +112,7 @@ def test_runs_whose_log_would_not_fit_are_refused_before_running(
     line = _refused(argv, capsys, out)
     rows = duration / log_period + 1
     gib = rows * LOG_COLUMNS * 8 / 2**30
-    assert "log_period must keep the log of a run within 256.0 MiB" in line
+    assert "log_period must keep the log of a run within 192.0 MiB" in line
     assert f"this run would log {gib:.1f} GiB" in line
     assert f"got log_period={log_period!r}" in line
     # The two ways out it names fit, and one control period (1 ms) or 1 %
@@ -136,7 +136,8 @@ def check_fits(duration, log_period):
 
 
 def test_a_log_within_the_budget_runs(tmp_path):
-    # 600 s at 1 ms is 600 001 x 41 x 8 bytes = 188 MiB: allowed.
+    # 600 s at 1 ms is 600 001 x 41 x 8 bytes = 188 MiB: allowed (the
+    # README's 600 s example).
     assert (600 / 1e-3 + 1) * LOG_COLUMNS * 8 < LOG_BUDGET_BYTES
     assert load_scenario("field", ["duration=600"]).duration == 600
 
