@@ -39,15 +39,64 @@ def check_unique_keys(text: str, source: str) -> None:
             twice in controllers.TSMC (first at line 10)"`` or, if ``text`` is
             not YAML, ``"<source>: not valid YAML: <problem> at line N"``.
     """
-    loader = _UniqueKeyLoader(text)
+    check_depth(text, source)
+    loader = None
     try:
+        loader = _UniqueKeyLoader(text)  # refuses a NUL or control character
         loader.get_single_data()
     except _DuplicateKey as duplicate:
         raise ConfigError(f"{source} {duplicate}") from None
     except yaml.YAMLError as error:
         raise ConfigError(f"{source}: not valid YAML: {_describe(error)}") from None
+    except RecursionError:
+        raise ConfigError(
+            f"{source}: not valid YAML: values nest too deep to read"
+        ) from None
     finally:
-        loader.dispose()
+        if loader is not None:
+            loader.dispose()
+
+
+#: How deep mappings and lists may nest in a file (a scenario nests about 5).
+MAX_DEPTH = 50
+
+
+def check_depth(text: str, source: str) -> None:
+    """Raise ConfigError if mappings and lists in ``text`` nest deeper than
+    :data:`MAX_DEPTH`.
+
+    PyYAML builds nodes recursively and Python's stack ends near 1000 levels
+    (a ``RecursionError`` with no line); its scanner, used here, is not
+    recursive, so the depth is found before anything is built.
+
+    Args:
+        text: the YAML document.
+        source: how the message names the document.
+    """
+    depth = 0
+    try:
+        for token in yaml.scan(text, Loader=yaml.SafeLoader):
+            if isinstance(token, _OPENS):
+                depth += 1
+                if depth > MAX_DEPTH:
+                    line = token.start_mark.line + 1
+                    raise ConfigError(
+                        f"{source} line {line}: values nest more than {MAX_DEPTH} "
+                        "deep (mappings and lists in one another)"
+                    )
+            elif isinstance(token, _CLOSES):
+                depth -= 1
+    except yaml.YAMLError as error:
+        raise ConfigError(f"{source}: not valid YAML: {_describe(error)}") from None
+
+
+_OPENS = (
+    yaml.BlockMappingStartToken,
+    yaml.BlockSequenceStartToken,
+    yaml.FlowMappingStartToken,
+    yaml.FlowSequenceStartToken,
+)
+_CLOSES = (yaml.BlockEndToken, yaml.FlowMappingEndToken, yaml.FlowSequenceEndToken)
 
 
 class _DuplicateKey(Exception):
@@ -117,8 +166,14 @@ def _node_paths(root: Node) -> dict[int, str]:
 
 
 def _describe(error: yaml.YAMLError) -> str:
-    """One line from a PyYAML error: its problem and the line it was found on."""
-    problem = getattr(error, "problem", None) or str(error)
+    """One line from a PyYAML error: its problem and the line it was found on
+    (never the text around it, which may be a file that is not YAML)."""
+    if isinstance(error, yaml.reader.ReaderError):
+        return (
+            f"character #x{error.character:04x} at byte {error.position} is not "
+            "allowed in YAML (special characters such as NUL are not)"
+        )
+    problem = getattr(error, "problem", None) or type(error).__name__
     mark = getattr(error, "problem_mark", None)
     text = " ".join(problem.split())
     return f"{text} at line {mark.line + 1}" if mark is not None else text
@@ -141,6 +196,7 @@ def check_types(text: str, source: str, schema: type, name: str = "scenario") ->
         schema: the dataclass the document describes (e.g. ``Scenario``).
         name: the root's name in the dotted paths.
     """
+    check_depth(text, source)
     try:
         root = yaml.compose(text, Loader=yaml.SafeLoader)
     except yaml.YAMLError as error:
@@ -149,6 +205,11 @@ def check_types(text: str, source: str, schema: type, name: str = "scenario") ->
         raise ConfigError(
             f"{source} must hold a mapping of {name} keys, got an empty document"
         )
+    if not isinstance(root, MappingNode):
+        # Not a scenario at all (e.g. some other text file): say what it is,
+        # not what it holds.
+        kind = "a list" if isinstance(root, SequenceNode) else "a single value"
+        raise ConfigError(f"{source} must hold a mapping of {name} keys, got {kind}")
     _check_node(root, schema, name, source)
 
 
@@ -161,13 +222,14 @@ def _fields(cls) -> dict:
 
 
 def _check_node(node: Node, schema, path: str, source: str) -> None:
+    # A file names its line; a --set value is one line anyway.
+    where = source if source == "--set" else f"{source} line {node.start_mark.line + 1}"
+
     def wrong(rule: str) -> None:
         value = node.value if isinstance(node, ScalarNode) else f"<{node.id}>"
+        if len(value) > _MAX_SHOWN or "\n" in value:
+            value = f"<a text of {len(value)} characters>"
         field = path.rsplit(".", 1)[-1]
-        # A file names its line; a --set value is one line anyway.
-        where = (
-            source if source == "--set" else f"{source} line {node.start_mark.line + 1}"
-        )
         raise ConfigError(f"{where}: {path} must {rule}, got {field}={value}")
 
     origin, args = typing.get_origin(schema), typing.get_args(schema)
@@ -177,9 +239,14 @@ def _check_node(node: Node, schema, path: str, source: str) -> None:
             return
         tag = node.tag[1:] if node.tag.startswith("!") and len(node.tag) > 1 else None
         if tag is not None:
-            chosen = [a for a in options if getattr(a, "__name__", "") == tag]
+            chosen = [a for a in options if _tag_name(a) == tag]
             if not chosen:
-                return  # an unknown tag: the loader names it
+                tags = ", ".join(f"!{_tag_name(a)}" for a in options if _tag_name(a))
+                field = path.rsplit(".", 1)[-1]
+                raise ConfigError(
+                    f"{where}: {path} must be tagged one of {tags}, got {field}="
+                    f"!{tag if len(tag) <= _MAX_SHOWN else tag[:_MAX_SHOWN] + '...'}"
+                )
             _check_node(node, chosen[0], path, source)
         elif len(options) == 1 or _fields(options[0]):
             _check_node(node, options[0], path, source)
@@ -204,6 +271,8 @@ def _check_node(node: Node, schema, path: str, source: str) -> None:
             key = key_node.value if isinstance(key_node, ScalarNode) else None
             if key in fields:
                 _check_node(value_node, fields[key], f"{path}.{key}", source)
+            elif key_node.tag != _MERGE_TAG:
+                _unknown_key(key, key_node, path, fields, source)
         return
     if schema in (float, int, bool, str):
         if not isinstance(node, ScalarNode):
@@ -219,6 +288,35 @@ def _check_node(node: Node, schema, path: str, source: str) -> None:
             wrong("be a whole number")
         if schema is bool and kind != "bool":
             wrong("be true or false")
+
+
+#: The longest value or key an error shows as written; a longer one (or one of
+#: several lines) is described by its length, so no file is echoed whole.
+_MAX_SHOWN = 60
+
+
+def _unknown_key(key, key_node: Node, path: str, fields: dict, source: str) -> None:
+    """Raise ConfigError for a key ``path`` has no field for; the key is shown
+    only when it looks like a field name (a file that is not a scenario has
+    keys that are its contents)."""
+    where = (
+        source if source == "--set" else f"{source} line {key_node.start_mark.line + 1}"
+    )
+    looks_like_a_name = (
+        isinstance(key, str)
+        and 0 < len(key) <= _MAX_SHOWN
+        and all(c.isalnum() or c in "_-+." for c in key)
+    )
+    what = f"no field {key!r}" if looks_like_a_name else "a key that is not a field"
+    raise ConfigError(
+        f"{where}: {path} has {what} (its fields: {', '.join(sorted(fields))})"
+    )
+
+
+def _tag_name(cls) -> str:
+    """The YAML tag of ``cls`` without its "!": its name, as pydrake writes it
+    (a template instance such as ``UniformVector𝓣None𝓤`` is ``UniformVector``)."""
+    return getattr(cls, "__name__", "").split("𝓣")[0]
 
 
 def _is_number(text: str) -> bool:

@@ -37,7 +37,29 @@ def fail(field: str, value: Any, rule: str, *, where: str = "") -> None:
             appended in parentheses; empty for the whole value.
     """
     suffix = f" ({where})" if where else ""
-    raise ConfigError(f"{field} must {rule}, got {field}={value!r}{suffix}")
+    raise ConfigError(f"{field} must {rule}, got {field}={shown(value)}{suffix}")
+
+
+#: The longest ``repr`` an error message shows of a value; a longer one is
+#: cut (a 5000-character name, a whole file read as one value).
+MAX_SHOWN = 160
+
+
+def shown(value: Any) -> str:
+    """``repr(value)`` for an error message, cut to :data:`MAX_SHOWN` characters.
+
+    A longer text shows its first characters and its length, e.g.
+    ``'aaaa...' (5000 characters)``; so a message stays one readable line
+    and never prints a whole file that was read as a value.
+
+    Args:
+        value: the value to show.
+    """
+    text = repr(value)
+    if len(text) <= MAX_SHOWN:
+        return text
+    size = len(value) if isinstance(value, str) else len(text)
+    return f"{text[:60]}... ({size} characters)"
 
 
 def require(condition: bool, field: str, value: Any, rule: str) -> None:
