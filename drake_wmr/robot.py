@@ -55,8 +55,8 @@ from drake_wmr.wmr_plant import (
     WmrPlant,
     add_wmr_plant,
     apply_true_model,
+    check_urdf,
     nominal_model,
-    require_urdf,
     rest_height,
     robot_geometry,
     set_initial_state,
@@ -78,8 +78,37 @@ class RobotModel(ModelMismatch):
     urdf: str = DEFAULT_URDF
 
     def validate(self):
-        require_urdf("urdf", self.urdf)
+        check_urdf("urdf", self.urdf)
         super().validate()
+        for name, (low, high) in MODEL_ERROR_RANGES.items():
+            value = getattr(self, name)
+            values = value if isinstance(value, list) else [value]
+            for index, item in enumerate(values):
+                if not low <= item <= high:
+                    fail(
+                        name,
+                        value,
+                        f"lie in [{low:g}, {high:g}] ({MODEL_ERROR_WHY[name]})",
+                        where=f"entry {index}" if isinstance(value, list) else "",
+                    )
+
+
+#: The model error a real robot of this class can have, [low, high] per field:
+#: beyond it no state at t = 0 stays finite for long (a 1e-300 inertia turns a
+#: torque into an infinite acceleration), and no real robot is there.
+MODEL_ERROR_RANGES = {
+    "mass_scale": (0.1, 10.0),
+    "inertia_scale": (0.1, 10.0),
+    "viscous_friction": (0.0, 1000.0),
+    "motor_gain": (0.0, 10.0),
+}
+MODEL_ERROR_WHY = {
+    "mass_scale": "a payload or a model error of a real robot: a tenth to ten "
+    "times the nominal m̄",
+    "inertia_scale": "a tenth to ten times the nominal Ī",
+    "viscous_friction": "drag of a real robot, b_v in N s/m and b_w in N m s/rad",
+    "motor_gain": "a motor or gearbox off its nominal value, at most ten times",
+}
 
 
 @dataclass
@@ -93,7 +122,7 @@ class NominalModelConfig:
         self.validate()
 
     def validate(self):
-        require_urdf("urdf", self.urdf)
+        check_urdf("urdf", self.urdf)
 
 
 @dataclass
@@ -158,7 +187,7 @@ def read_nominal_model(urdf: str = DEFAULT_URDF) -> NominalModel:
     Args:
         urdf: a ``package://drake_wmr/...`` URL or a file path.
     """
-    require_urdf("urdf", urdf)
+    check_urdf("urdf", urdf)
     try:
         M0, B, geometry = _read_nominal(urdf)
     except ConfigError:
@@ -608,6 +637,7 @@ __all__ = [
     "Plant",
     "Robot",
     "RobotModel",
+    "MODEL_ERROR_RANGES",
     "add_robot",
     "ideal_plant_parameters",
     "ideal_robot_description",

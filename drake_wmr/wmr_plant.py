@@ -14,8 +14,10 @@ context; :func:`set_initial_state` places the robot with its wheels rolling.
 """
 
 import copyreg
+import functools
 import math
 import os
+import xml.parsers.expat
 from dataclasses import dataclass, field
 from typing import ClassVar, NamedTuple
 
@@ -61,6 +63,10 @@ CONTACT_MODELS = ("point", "hydroelastic", "hydroelastic_with_fallback")
 
 _PACKAGE_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "urdf")
 
+#: The wheel-floor friction coefficients a floor can have: ice is about
+#: 0.02-0.05, rubber on concrete about 1, sticky racing rubber about 2 [-].
+FRICTION_RANGE = (0.01, 10.0)
+
 
 def _config_from_fields(cls, fields: dict):
     return cls(**fields)
@@ -94,6 +100,166 @@ def require_urdf(name: str, urdf) -> None:
     require(
         os.path.isfile(path), name, urdf, f"name an existing file (resolved to {path})"
     )
+
+
+def require_friction(name: str, value) -> None:
+    """Raise a ConfigError unless ``value`` is a floor's friction coefficient,
+    within :data:`FRICTION_RANGE`.
+
+    Args:
+        name: the field's name, for the message.
+        value: the value checked.
+    """
+    require_positive(name, value)
+    low, high = FRICTION_RANGE
+    require(
+        low <= value <= high,
+        name,
+        value,
+        f"lie in [{low:g}, {high:g}], the friction of a real floor (ice is "
+        "about 0.02, rubber on concrete 1)",
+    )
+
+
+def check_urdf(name: str, urdf: str) -> None:
+    """Raise a ConfigError unless ``urdf`` describes a physical robot Drake reads
+    as written, with its meshes inside its own package.
+
+    Drake replaces a link's mass that is not positive, or an inertia that
+    cannot be physical, by 1 kg and a WARNING, and simulates that other
+    robot; and it reads a mesh from any path. So the file is read here first:
+
+    - a ``.urdf`` file that is XML;
+    - every ``<inertial>`` has a finite mass > 0 and a rotational inertia
+      that passes Drake's ``RotationalInertia.CouldBePhysicallyValid`` (real
+      moments that satisfy the triangle inequality); ``base_link`` and the
+      wheels have one;
+    - every ``<mesh filename>`` lies inside the URDF's package: the
+      directory of ``package://drake_wmr/`` for such URLs, else the nearest
+      directory above the URDF holding a ``package.xml`` (or the URDF's own
+      directory), after following ``..`` and symbolic links.
+
+    Checked once per file version (path, size, modification time).
+
+    Args:
+        name: the field's name, for the message (``urdf``).
+        urdf: a ``package://drake_wmr/...`` URL or a file path.
+    """
+    require_urdf(name, urdf)
+    path = resolve_model_path(urdf)
+    status = os.stat(path)
+    problem = _urdf_problem(path, status.st_size, status.st_mtime_ns)
+    if problem is not None:
+        rule, where = problem
+        fail(name, urdf, rule, where=where)
+
+
+@functools.lru_cache(maxsize=32)
+def _urdf_problem(path: str, size: int, mtime_ns: int):
+    """(rule, where) of the first problem of the URDF at ``path``, or None."""
+    if not path.endswith(".urdf"):
+        return "be a URDF Drake can parse (a file ending in .urdf)", ""
+    inertials, meshes, problem = _read_urdf(path)
+    if problem is not None:
+        return f"be a URDF Drake can parse (not XML: {problem})", ""
+    for link in (BASE_LINK, *WHEEL_LINKS):
+        if link in inertials.get("#links", ()) and link not in inertials:
+            return f"give link {link!r} an <inertial> with a positive mass", ""
+    for link, (line, mass, moments) in inertials.items():
+        if link == "#links":
+            continue
+        where = f"link {link!r}, line {line}"
+        if mass is None or not (math.isfinite(mass) and mass > 0):
+            return "give every <inertial> a finite mass > 0 [kg]", where
+        moments = (0.0,) * 6 if moments is None else moments
+        if not all(math.isfinite(m) for m in moments):
+            return "give every <inertial> an <inertia> of finite numbers", where
+        if not RotationalInertia(*moments).CouldBePhysicallyValid():
+            return (
+                "give every <inertial> a physically valid rotational inertia "
+                "(moments >= 0, each at most the sum of the other two)",
+                f"{where}: ixx, iyy, izz, ixy, ixz, iyz = "
+                + ", ".join(f"{m:g}" for m in moments),
+            )
+    own = _package_root(path)
+    for line, filename in meshes:
+        where = f"mesh {filename!r}, line {line}"
+        if filename.startswith("package://drake_wmr/"):
+            root, target = _PACKAGE_DIR, resolve_model_path(filename)
+        elif filename.startswith("package://"):
+            rule = "name meshes by package://drake_wmr/ or by a path in its package"
+            return rule, where
+        else:
+            root = own
+            target = filename.removeprefix("file://")
+            target = os.path.join(os.path.dirname(path), target)
+        root, target = os.path.realpath(root), os.path.realpath(target)
+        if os.path.commonpath([root, target]) != root:
+            return f"keep its meshes inside its package directory {root}", where
+    return None
+
+
+def _read_urdf(path: str):
+    """({link: (line, mass, moments)} plus "#links": every link name,
+    [(line, mesh filename)], an XML problem or None) of the URDF at ``path``.
+
+    Read with expat without namespace processing, as Drake reads it (a
+    ``drake:`` prefix needs no declaration).
+    """
+    inertials: dict = {"#links": set()}
+    meshes: list = []
+    stack: list[str] = []
+    link = [None]
+
+    def number(attributes, key, default="nan"):
+        try:
+            return float(attributes.get(key, default))
+        except ValueError:
+            return math.nan
+
+    def start(tag, attributes):
+        stack.append(tag)
+        line = parser.CurrentLineNumber
+        if tag == "link" and len(stack) == 2:
+            link[0] = attributes.get("name", "?")
+            inertials["#links"].add(link[0])
+        elif tag == "inertial" and stack[-2:] == ["link", "inertial"]:
+            inertials[link[0]] = (line, None, None)
+        elif tag == "mass" and stack[-3:] == ["link", "inertial", "mass"]:
+            line0, _, moments = inertials[link[0]]
+            inertials[link[0]] = (line0, number(attributes, "value"), moments)
+        elif tag == "inertia" and stack[-3:] == ["link", "inertial", "inertia"]:
+            line0, mass, _ = inertials[link[0]]
+            keys = ("ixx", "iyy", "izz", "ixy", "ixz", "iyz")
+            moments = tuple(number(attributes, k, "0") for k in keys)
+            inertials[link[0]] = (line0, mass, moments)
+        elif tag == "mesh":
+            meshes.append((line, attributes.get("filename", "")))
+
+    parser = xml.parsers.expat.ParserCreate()
+    parser.StartElementHandler = start
+    parser.EndElementHandler = lambda tag: stack.pop()
+    try:
+        with open(path, "rb") as handle:
+            parser.ParseFile(handle)
+    except xml.parsers.expat.ExpatError as error:
+        return inertials, meshes, str(error)
+    except OSError as error:
+        return inertials, meshes, error.strerror or type(error).__name__
+    return inertials, meshes, None
+
+
+def _package_root(path: str) -> str:
+    """The nearest directory above ``path`` holding a package.xml, or its own."""
+    here = os.path.dirname(os.path.realpath(path))
+    directory = here
+    while True:
+        if os.path.isfile(os.path.join(directory, "package.xml")):
+            return directory
+        parent = os.path.dirname(directory)
+        if parent == directory:
+            return here
+        directory = parent
 
 
 def default_multibody_config() -> MultibodyPlantConfig:
@@ -140,7 +306,7 @@ class ContactPlant:
         self.validate()
 
     def validate(self):
-        require_positive("friction", self.friction)
+        require_friction("friction", self.friction)
         m = self.multibody
         require(
             isinstance(m, MultibodyPlantConfig),
@@ -242,7 +408,7 @@ def add_wmr_plant(
     """
     config = config or ContactPlant()
     config.validate()
-    require_urdf("urdf", urdf)
+    check_urdf("urdf", urdf)
     if (plant is None) != (scene_graph is None):
         fail("plant", plant, "be given together with scene_graph")
     if plant is None:
@@ -543,45 +709,116 @@ def apply_true_model(wmr: WmrPlant, plant_context, model, geometry) -> None:
         return
     plant, model_instance = wmr.plant, wmr.model_instance
     base = plant.GetBodyByName(BASE_LINK, model_instance)
+    M_new = true_chassis_inertia(_chassis_facts(wmr, geometry), model)
+    base.SetSpatialInertiaInBodyFrame(plant_context, M_new)
+
+
+class ChassisFacts(NamedTuple):
+    """What :func:`true_chassis_inertia` needs of the robot as described.
+
+    ``inertia`` the chassis' spatial inertia about its body origin, ``total``
+    the robot's mass [kg], ``m_bar`` and ``I_bar`` its nominal M̄0 diagonal
+    [kg, kg m²].
+    """
+
+    inertia: SpatialInertia
+    total: float
+    m_bar: float
+    I_bar: float
+
+
+def _chassis_facts(wmr: WmrPlant, geometry) -> ChassisFacts:
+    plant, model_instance = wmr.plant, wmr.model_instance
+    base = plant.GetBodyByName(BASE_LINK, model_instance)
     M0, _ = nominal_model(wmr, plant.CreateDefaultContext(), geometry)
-    m_bar, I_bar = float(M0[0, 0]), float(M0[1, 1])
     total = sum(
         plant.get_body(b).default_mass() for b in plant.GetBodyIndices(model_instance)
     )
-    M_BBo_B = base.default_spatial_inertia()
+    return ChassisFacts(
+        base.default_spatial_inertia(), float(total), float(M0[0, 0]), float(M0[1, 1])
+    )
+
+
+@functools.lru_cache(maxsize=8)
+def _urdf_chassis_facts(urdf: str) -> ChassisFacts:
+    wmr = add_wmr_plant(DiagramBuilder(), urdf=urdf)
+    return _chassis_facts(wmr, robot_geometry(wmr))
+
+
+def check_true_model(model) -> None:
+    """Raise a ConfigError unless ``model``'s model error leaves its URDF's
+    chassis a positive mass and a physically valid inertia (what
+    :func:`apply_true_model` will give it), so a scenario is refused when it
+    is loaded rather than failing in its first run; on either plant, which
+    simulate the same true robot.
+
+    Args:
+        model: the true robot (a :class:`drake_wmr.robot.RobotModel`).
+    """
+    if (model.mass_scale, model.inertia_scale, model.com_offset) == (1.0, 1.0, 0.0):
+        return
+    true_chassis_inertia(_urdf_chassis_facts(model.urdf), model)
+
+
+def true_chassis_inertia(facts: ChassisFacts, model) -> SpatialInertia:
+    """The chassis' spatial inertia that carries ``model``'s model error.
+
+    Its mass grows by (mass_scale − 1) m̄, its centre of mass moves so that
+    the robot's lies ``com_offset`` ahead of the axle, and its inertia about
+    its centre of mass grows by the (ΔI/2, ΔI/2, ΔI) that brings the rolling
+    yaw inertia to inertia_scale × Ī.
+
+    Args:
+        facts: the robot as described (:class:`ChassisFacts`).
+        model: the true robot (a :class:`drake_wmr.robot.RobotModel`).
+
+    Raises:
+        ConfigError: naming mass_scale when the chassis' mass would not be
+            positive, and inertia_scale with com_offset when its inertia
+            would not be physically valid.
+    """
+    M_BBo_B = facts.inertia
     m_base = M_BBo_B.get_mass()
     p_BoBcm = np.array(M_BBo_B.get_com())
     G_cm = M_BBo_B.Shift(p_BoBcm).CalcRotationalInertia().CopyToFullMatrix3()
-    new_mass = m_base + (model.mass_scale - 1.0) * m_bar
+    new_mass = m_base + (model.mass_scale - 1.0) * facts.m_bar
     require(
         new_mass > 0.0,
         "robot.mass_scale",
         model.mass_scale,
         f"leave the chassis a positive mass (it has {m_base:g} kg)",
     )
-    new_total = total + (new_mass - m_base)
+    new_total = facts.total + (new_mass - m_base)
     # The robot's centre of mass (the wheels sit on the axle) at com_offset ahead.
     new_com = p_BoBcm.copy()
     new_com[0] = model.com_offset * new_total / new_mass
     shift = new_mass * (new_com[0] ** 2 + new_com[1] ** 2) - m_base * (
         p_BoBcm[0] ** 2 + p_BoBcm[1] ** 2
     )
-    delta = (model.inertia_scale - 1.0) * I_bar - shift
+    delta = (model.inertia_scale - 1.0) * facts.I_bar - shift
     moments = np.diag(G_cm) + np.array([0.5 * delta, 0.5 * delta, delta])
-    try:
-        inertia = RotationalInertia(*moments, *G_cm[[0, 0, 1], [1, 2, 2]])
-        M_new = SpatialInertia.MakeFromCentralInertia(new_mass, new_com, inertia)
-    except RuntimeError as error:
+    inertia = RotationalInertia(*moments, *G_cm[[0, 0, 1], [1, 2, 2]])
+    if not (np.all(np.isfinite(moments)) and inertia.CouldBePhysicallyValid()):
         fail(
             "robot.inertia_scale",
             model.inertia_scale,
-            f"leave the chassis a physically valid inertia ({error})",
+            "leave the chassis a physically valid inertia, with com_offset="
+            f"{model.com_offset:g} m (its principal moments about its centre "
+            "of mass would be "
+            + ", ".join(f"{m:.3g}" for m in moments)
+            + " kg m²; each must be >= 0)",
         )
-    base.SetSpatialInertiaInBodyFrame(plant_context, M_new)
+    return SpatialInertia.MakeFromCentralInertia(new_mass, new_com, inertia)
 
 
 __all__ = [
     "BASE_LINK",
+    "ChassisFacts",
+    "FRICTION_RANGE",
+    "check_true_model",
+    "check_urdf",
+    "require_friction",
+    "true_chassis_inertia",
     "CONTACT_APPROXIMATIONS",
     "CONTACT_MODELS",
     "ContactPlant",

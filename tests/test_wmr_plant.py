@@ -1,5 +1,6 @@
 """The URDF robot in a MultibodyPlant: geometry, nominal model, true model, state."""
 
+import logging
 import math
 
 import numpy as np
@@ -23,6 +24,8 @@ from drake_wmr.wmr_plant import (
     ContactPlant,
     add_wmr_plant,
     apply_true_model,
+    check_true_model,
+    check_urdf,
     configure_parser,
     nominal_model,
     resolve_model_path,
@@ -116,6 +119,75 @@ def test_impossible_mass_scale_names_the_field():
     diagram = builder.Build()
     with pytest.raises(ConfigError, match=r"robot\.mass_scale=0\.1"):
         robot.set_initial_state(diagram.CreateDefaultContext(), [0, 0, 0], [0, 0])
+    # And before anything is built, from the URDF alone (what a scenario's
+    # validation calls).
+    with pytest.raises(ConfigError, match=r"robot\.mass_scale must leave the chassis"):
+        check_true_model(model)
+
+
+@pytest.mark.parametrize(
+    "mass_scale, inertia_scale, com_offset",
+    [(1.2, 1.1, 0.0), (0.8, 0.5, 0.02), (2.0, 3.0, -0.05), (1.0, 1.0, 0.1)],
+)
+def test_the_load_check_passes_what_the_plant_accepts(
+    mass_scale, inertia_scale, com_offset
+):
+    # Whatever check_true_model lets through, the plant takes, and its M̄ is
+    # diag(mass_scale m̄, inertia_scale Ī) (hand values of robot_facts).
+    model = RobotModel(
+        mass_scale=mass_scale, inertia_scale=inertia_scale, com_offset=com_offset
+    )
+    check_true_model(model)
+    wmr, _ = build()
+    context = wmr.plant.CreateDefaultContext()
+    apply_true_model(wmr, context, model, robot_geometry(wmr))
+    M0 = nominal_model(wmr, context)[0]
+    np.testing.assert_allclose(
+        np.diag(M0), [mass_scale * M_BAR, inertia_scale * I_BAR], rtol=1e-9
+    )
+
+
+def _shipped_urdf_with(tmp_path, old, new, name="robot.urdf"):
+    with open(resolve_model_path(DEFAULT_URDF), encoding="utf-8") as handle:
+        text = handle.read()
+    assert old in text
+    path = tmp_path / name
+    path.write_text(text.replace(old, new, 1))
+    return str(path)
+
+
+def test_a_urdf_drake_would_fix_up_is_refused_before_drake_reads_it(tmp_path, caplog):
+    path = _shipped_urdf_with(tmp_path, '<mass value="9.0"/>', '<mass value="-9.0"/>')
+    with caplog.at_level(logging.WARNING, logger="drake"):
+        with pytest.raises(ConfigError, match=r"\(link 'base_link', line \d+\)"):
+            add_wmr_plant(DiagramBuilder(), urdf=path)
+    assert [r for r in caplog.records if r.name == "drake"] == []
+    # Drake alone warns and simulates a chassis of 1 kg instead of -9 kg.
+    plant = MultibodyPlant(time_step=1e-3)
+    with caplog.at_level(logging.WARNING, logger="drake"):
+        (instance,) = Parser(plant).AddModels(path)
+    assert plant.GetBodyByName(BASE_LINK, instance).default_mass() == pytest.approx(1)
+    assert any("mass > 0" in r.getMessage() for r in caplog.records)
+
+
+def test_meshes_inside_the_package_are_accepted(tmp_path):
+    # A mesh beside the URDF, and one in a subdirectory of the directory with
+    # the package.xml above it, are inside the package.
+    (tmp_path / "package.xml").write_text("<package/>")
+    (tmp_path / "meshes").mkdir()
+    (tmp_path / "urdf").mkdir()
+    for name in ("meshes/chassis.obj", "urdf/chassis.obj"):
+        (tmp_path / name).write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+    box = '<geometry><box size="0.50 0.40 0.08"/></geometry>'
+    for index, mesh in enumerate(("chassis.obj", "../meshes/chassis.obj")):
+        path = _shipped_urdf_with(
+            tmp_path / "urdf",
+            box,
+            f'<geometry><mesh filename="{mesh}"/></geometry>',
+            name=f"robot_{index}.urdf",
+        )
+        check_urdf("urdf", path)
+        add_wmr_plant(DiagramBuilder(), urdf=path)  # and Drake reads the mesh
 
 
 def test_package_url_resolves_through_parser():
