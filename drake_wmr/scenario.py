@@ -41,7 +41,7 @@ import typing
 from dataclasses import field
 
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
-from pydrake.systems.analysis import SimulatorConfig
+from pydrake.systems.analysis import GetIntegrationSchemes, SimulatorConfig
 
 from drake_wmr.controllers import ControllerEntry, controller_types
 from drake_wmr.robot import (
@@ -61,11 +61,14 @@ from drake_wmr.systems.trajectories import CircleTrajectory, Trajectory
 from drake_wmr.systems.validation import (
     ConfigError,
     fail,
+    is_finite_number,
     require,
+    require_choice,
     require_positive,
     require_vector,
     validate_tree,
 )
+from drake_wmr.wmr_plant import check_true_model, require_friction
 from drake_wmr.yaml_strict import check_types, check_unique_keys, check_value_types
 
 SCENARIO_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "scenarios")
@@ -98,7 +101,33 @@ class InitialState:
 
     def validate(self):
         require_vector("q", self.q, 3)
+        require(
+            abs(self.q[2]) <= MAX_HEADING,
+            "q",
+            self.q,
+            f"have a heading |θ| <= {MAX_HEADING:g} rad (entry 2)",
+        )
         require_vector("V", self.V, 2)
+
+
+#: The largest heading θ(0) taken [rad]: a few hundred turns; beyond it
+#: cos θ and sin θ lose their digits.
+MAX_HEADING = 1000.0
+#: The most samples a run may have, of the controllers (duration /
+#: control_period) and of the log (duration / log_period): 10⁹, 11.6 days at
+#: 1 kHz; so every count and time stays an exact, finite number.
+MAX_SAMPLES = 10**9
+#: The shortest control and logging period [s].
+MIN_PERIOD = 1e-6
+#: The longest sensor delay, in samples (1 s at 1 kHz): a sensor's latency,
+#: not a recording; each sample of delay is state the loop shifts every step.
+MAX_SENSOR_DELAY = 1000
+#: The largest |F_d| [N] and |M_d| [N m] of a disturbance's magnitude: a hundred
+#: times the 10 kg robot's weight, beyond any push it meets.
+MAX_DISTURBANCE = 1.0e4
+#: The longest name (scenario, controller entry), in characters: names become
+#: file names, which the file system limits to 255 bytes.
+MAX_NAME_LENGTH = 64
 
 
 @dataclasses.dataclass
@@ -248,10 +277,12 @@ class Scenario:
                 require(
                     isinstance(name, str)
                     and bool(name)
+                    and len(name) <= MAX_NAME_LENGTH
                     and all(c.isalnum() or c in "_-+" for c in name),
                     group,
                     name,
-                    "have names of letters, digits, '_', '-' or '+'",
+                    f"have names of letters, digits, '_', '-' or '+', at most "
+                    f"{MAX_NAME_LENGTH} characters",
                 )
                 require(
                     isinstance(entry, ControllerEntry),
@@ -271,15 +302,48 @@ class Scenario:
             self.sensor_delay,
             "be a whole number of samples, 0 or more",
         )
+        require(
+            self.sensor_delay <= MAX_SENSOR_DELAY,
+            "sensor_delay",
+            self.sensor_delay,
+            f"be at most {MAX_SENSOR_DELAY} samples (a sensor's latency)",
+        )
+        for period in ("control_period", "log_period"):
+            require(
+                getattr(self, period) >= MIN_PERIOD,
+                period,
+                getattr(self, period),
+                f"be at least {MIN_PERIOD:g} s (1 MHz, beyond any digital "
+                "controller or logger of this robot)",
+            )
         check_run_length("duration", self.duration, self)
         require(
-            isinstance(self.simulator, SimulatorConfig),
-            "simulator",
-            self.simulator,
-            "be a SimulatorConfig",
+            self.sensor_delay * self.control_period < self.duration,
+            "sensor_delay",
+            self.sensor_delay,
+            f"be shorter than the run ({self.duration:g} s; it is "
+            f"{self.sensor_delay * self.control_period:g} s)",
         )
-        require_positive("simulator.max_step_size", self.simulator.max_step_size)
-        require_positive("simulator.accuracy", self.simulator.accuracy)
+        require(
+            self.failure.check_period >= self.control_period,
+            "failure.check_period",
+            self.failure.check_period,
+            f"be at least the control_period ({self.control_period:g} s)",
+        )
+        if self.torque_limit.friction is not None:
+            require_friction("torque_limit.friction", self.torque_limit.friction)
+        magnitude = getattr(self.disturbance, "magnitude", None)
+        if isinstance(magnitude, (list, tuple)):
+            for index, value in enumerate(magnitude):
+                if is_finite_number(value) and abs(value) > MAX_DISTURBANCE:
+                    fail(
+                        "disturbance.magnitude",
+                        magnitude,
+                        f"stay within ±{MAX_DISTURBANCE:g} N and N m (a hundred "
+                        "times the robot's weight)",
+                        where=f"entry {index}",
+                    )
+        check_simulator_config("simulator", self.simulator)
 
     @property
     def plant_name(self) -> str:
@@ -379,7 +443,8 @@ class Scenario:
 
 
 def require_word(name: str, value, extra: str = "_-") -> None:
-    """Raise a ConfigError unless ``value`` is a non-empty word (a name in paths).
+    """Raise a ConfigError unless ``value`` is a non-empty word (a name in paths)
+    of at most :data:`MAX_NAME_LENGTH` characters.
 
     Args:
         name: the field's name, for the message.
@@ -396,13 +461,56 @@ def require_word(name: str, value, extra: str = "_-") -> None:
         value,
         f"be a non-empty word of {allowed}",
     )
+    require(
+        len(value) <= MAX_NAME_LENGTH,
+        name,
+        value,
+        f"be at most {MAX_NAME_LENGTH} characters long (it names files)",
+    )
+
+
+def check_simulator_config(name: str, config) -> None:
+    """Raise a ConfigError unless ``config`` is a SimulatorConfig a run can use.
+
+    Drake aborts the process on a start time it cannot reach and raises
+    mid-run on an unknown integrator, so both are checked here: the run
+    starts at t = 0 (the reference, the disturbances and the logs are
+    functions of t from 0), the integration scheme is one of Drake's own
+    (``GetIntegrationSchemes()``), the step and accuracy are positive, and
+    ``target_realtime_rate`` is 0: a study runs as fast as it can (pace a
+    run to real time with ``drake-wmr run --meshcat --realtime``).
+
+    Args:
+        name: the field's name, for the message (``simulator``).
+        config: the value checked.
+    """
+    require(isinstance(config, SimulatorConfig), name, config, "be a SimulatorConfig")
+    schemes = tuple(GetIntegrationSchemes())
+    require_choice(f"{name}.integration_scheme", config.integration_scheme, schemes)
+    require_positive(f"{name}.max_step_size", config.max_step_size)
+    require_positive(f"{name}.accuracy", config.accuracy)
+    require(
+        config.start_time == 0,
+        f"{name}.start_time",
+        config.start_time,
+        "be 0 (a run starts at t = 0: its reference and disturbance are "
+        "functions of t from 0)",
+    )
+    require(
+        config.target_realtime_rate == 0,
+        f"{name}.target_realtime_rate",
+        config.target_realtime_rate,
+        "be 0 (runs go as fast as they can; drake-wmr run --meshcat --realtime "
+        "paces one to real time)",
+    )
 
 
 def check_run_length(name: str, duration, scenario: "Scenario") -> None:
     """Raise a ConfigError unless ``duration`` is a run length ``scenario`` can have.
 
-    Finite and positive, and at least one control period and one logging
-    period long (a shorter run is a single sample, not a run).
+    Finite and positive, at least one control period and one logging
+    period long (a shorter run is a single sample, not a run), and at most
+    :data:`MAX_SAMPLES` of either.
 
     Args:
         name: the field's name for the message (``duration``, ``--duration``).
@@ -417,6 +525,13 @@ def check_run_length(name: str, duration, scenario: "Scenario") -> None:
             name,
             duration,
             f"be at least the {period} ({value:g} s)",
+        )
+        require(
+            duration <= MAX_SAMPLES * value,
+            name,
+            duration,
+            f"give at most {MAX_SAMPLES:.0e} samples of the {period} ({value:g} s):"
+            f" at most {MAX_SAMPLES * value:.4g} s, or a longer {period}",
         )
 
 
@@ -438,7 +553,45 @@ def validated(scenario: Scenario) -> Scenario:
             read_nominal_model(getattr(scenario, part).urdf)
         except ConfigError as error:
             raise ConfigError(f"scenario.{part}.{error}") from None
+    try:
+        check_true_model(scenario.robot)
+        _check_first_state(scenario)
+    except ConfigError as error:
+        raise ConfigError(f"scenario.{error}") from None
     return scenario
+
+
+def _check_first_state(scenario: Scenario) -> None:
+    """Raise a ConfigError if the state at t = 0 already breaks a failure limit
+    (the run would fail at its first sample): the position error to the
+    reference, the speed, the wheels' rim speeds |v ± R w|."""
+    limits, initial = scenario.failure, scenario.initial
+    (x_r, y_r, _), _, _ = scenario.trajectory.evaluate(0.0)
+    x, y, _ = initial.q
+    error = math.hypot(x - x_r, y - y_r)
+    require(
+        error <= limits.max_position_error,
+        "initial.q",
+        initial.q,
+        f"lie within failure.max_position_error ({limits.max_position_error:g} m)"
+        f" of the reference's start ({x_r:.3g}, {y_r:.3g}); it is {error:.3g} m away",
+    )
+    v, w = initial.V
+    require(
+        abs(v) <= limits.max_speed,
+        "initial.V",
+        initial.V,
+        f"have |v| within failure.max_speed ({limits.max_speed:g} m/s)",
+    )
+    R = read_nominal_model(scenario.robot.urdf).geometry.half_axle
+    rim = max(abs(v + R * w), abs(v - R * w))
+    require(
+        rim <= limits.max_wheel_speed,
+        "initial.V",
+        initial.V,
+        f"give wheel rim speeds |v ± R w| within failure.max_wheel_speed "
+        f"({limits.max_wheel_speed:g} m/s, R = {R:g} m); they reach {rim:.3g} m/s",
+    )
 
 
 def scenario_path(source: str) -> str:
@@ -790,6 +943,13 @@ __all__ = [
     "BUILT_IN",
     "PAPER_STUDY",
     "check_run_length",
+    "check_simulator_config",
+    "MAX_DISTURBANCE",
+    "MAX_HEADING",
+    "MAX_NAME_LENGTH",
+    "MAX_SAMPLES",
+    "MAX_SENSOR_DELAY",
+    "MIN_PERIOD",
     "require_word",
     "TrackingCriteria",
     "CONTROLLER_TYPES",
