@@ -193,6 +193,91 @@ class MonteCarlo:
             self.parameters,
             "name at least one dotted path to draw when samples > 0",
         )
+        for path, distribution in self.parameters.items():
+            check_distribution(f"parameters.{path}", distribution)
+
+
+def check_distribution(name: str, distribution) -> None:
+    """Raise a ConfigError unless ``distribution`` can be drawn from as written.
+
+    Drake samples whatever it is given: a ``!Uniform`` with min > max draws
+    from [max, min], a ``!Gaussian`` with a negative stddev from the
+    Gaussian of |stddev|. So: every number finite, min <= max (each entry of
+    a vector), stddev >= 0, a vector's min and max (or mean and stddev, one
+    stddev for all entries allowed) of one length, a discrete choice of at
+    least one value.
+
+    Args:
+        name: the field's name, for the message (``parameters.plant.friction``).
+        distribution: one of :data:`Distribution`'s types.
+    """
+
+    def numbers(field_name):
+        value = getattr(distribution, field_name)
+        values = np.atleast_1d(np.asarray(value, dtype=float)).tolist()
+        for index, item in enumerate(values):
+            if not math.isfinite(item):
+                fail(
+                    f"{name}.{field_name}",
+                    _plain(value),
+                    "contain only finite numbers",
+                    where=f"entry {index}" if np.ndim(value) else "",
+                )
+        return values
+
+    if isinstance(distribution, (schema.Deterministic, schema.DeterministicVectorX)):
+        numbers("value")
+    elif isinstance(distribution, (schema.Gaussian, schema.GaussianVectorX)):
+        mean, stddev = numbers("mean"), numbers("stddev")
+        for index, value in enumerate(stddev):
+            if value < 0:
+                fail(
+                    f"{name}.stddev",
+                    _plain(distribution.stddev),
+                    "be >= 0",
+                    where=f"entry {index}" if len(stddev) > 1 else "",
+                )
+        if isinstance(distribution, schema.GaussianVectorX):
+            require(
+                len(stddev) in (1, len(mean)),
+                f"{name}.stddev",
+                stddev,
+                f"have one entry or one per entry of mean ({len(mean)})",
+            )
+    elif isinstance(distribution, (schema.Uniform, schema.UniformVectorX)):
+        low, high = numbers("min"), numbers("max")
+        require(
+            len(low) == len(high),
+            f"{name}.max",
+            high,
+            f"have as many entries as min ({len(low)})",
+        )
+        for index, (a, b) in enumerate(zip(low, high, strict=True)):
+            if a > b:
+                entry = f" (entry {index})" if len(low) > 1 else ""
+                raise ConfigError(
+                    f"{name} must have min <= max, got min={_plain(distribution.min)}"
+                    f", max={_plain(distribution.max)}{entry}"
+                )
+    elif isinstance(distribution, schema.UniformDiscrete):
+        values = numbers("values")
+        require(bool(values), f"{name}.values", values, "hold at least one value")
+
+
+def range_ends(distribution) -> list:
+    """The values that bound ``distribution``'s draws (min and max, each
+    discrete value, the one value); a Gaussian has no bound: its mean.
+
+    Args:
+        distribution: one of :data:`Distribution`'s types.
+    """
+    if isinstance(distribution, (schema.Uniform, schema.UniformVectorX)):
+        return [_plain(distribution.min), _plain(distribution.max)]
+    if isinstance(distribution, schema.UniformDiscrete):
+        return list(_plain(distribution.values))
+    if isinstance(distribution, (schema.Gaussian, schema.GaussianVectorX)):
+        return [_plain(distribution.mean)]
+    return [_plain(distribution.value)]
 
 
 @dataclasses.dataclass
@@ -401,11 +486,10 @@ def base_scenario(spec: SweepSpec) -> Scenario:
             for v, value in enumerate(axis.values):
                 where = f"sweep.parts.{name}.grid[{a}].values[{v}]"
                 _try(base, [f"{axis.path}={yaml_text(value)}"], where)
-        generator = RandomGenerator(base.random_seed)
         for path, distribution in part.monte_carlo.parameters.items():
             where = f"sweep.parts.{name}.monte_carlo.parameters.{path}"
-            drawn = _plain(distribution.Sample(generator))
-            _try(base, [f"{path}={yaml_text(drawn)}"], where)
+            for end in range_ends(distribution):  # the range fits the field
+                _try(base, [f"{path}={yaml_text(end)}"], where)
     return base
 
 
@@ -460,7 +544,10 @@ def iter_tasks(spec: SweepSpec) -> Iterator[RunTask]:
                         drawn = _plain(distribution.Sample(generator))
                         overrides.append(f"{path}={yaml_text(drawn)}")
                         values[path] = _scalar_or_json(drawn)
-                scenario = apply_overrides(base, overrides)
+                # A draw out of its field's range (a Gaussian's tail) is named
+                # by its part and sample, before any run starts.
+                where = f"sweep.parts.{part_name}.monte_carlo sample {sample}"
+                scenario = _try(base, overrides, where)
                 shared = _scenario_text(scenario, texts)
                 for name in names:
                     single = _with_controller(scenario, name, entries[name])
@@ -647,9 +734,9 @@ def _as_text_node(node) -> ScalarNode:
     return ScalarNode("tag:yaml.org,2002:str", text, style="'")
 
 
-def _try(base: Scenario, overrides: list[str], where: str) -> None:
+def _try(base: Scenario, overrides: list[str], where: str) -> Scenario:
     try:
-        apply_overrides(base, overrides)
+        return apply_overrides(base, overrides)
     except ConfigError as error:
         message = str(error).removeprefix("--set: ").removeprefix("--set ")
         raise ConfigError(f"{where}: {message}") from None
@@ -723,6 +810,8 @@ __all__ = [
     "SweepPart",
     "SweepSpec",
     "base_scenario",
+    "check_distribution",
+    "range_ends",
     "count_runs",
     "expand",
     "iter_tasks",
