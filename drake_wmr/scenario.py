@@ -113,6 +113,9 @@ class InitialState:
 #: The largest heading θ(0) taken [rad]: a few hundred turns; beyond it
 #: cos θ and sin θ lose their digits.
 MAX_HEADING = 1000.0
+#: The farthest the robot may start from the reference's start [m]: a robot
+#: a kilometre from its path is not tracking it.
+MAX_START_DISTANCE = 1000.0
 #: The most samples a run may have, of the controllers (duration /
 #: control_period) and of the log (duration / log_period): 10⁹, 11.6 days at
 #: 1 kHz; so every count and time stays an exact, finite number.
@@ -562,19 +565,20 @@ def validated(scenario: Scenario) -> Scenario:
 
 
 def _check_first_state(scenario: Scenario) -> None:
-    """Raise a ConfigError if the state at t = 0 already breaks a failure limit
-    (the run would fail at its first sample): the position error to the
-    reference, the speed, the wheels' rim speeds |v ± R w|."""
+    """Raise a ConfigError if the state at t = 0 cannot start a run: a pose
+    more than :data:`MAX_START_DISTANCE` from the reference's start, or a
+    speed or wheel rim speed |v ± R w| beyond the failure limits (the run
+    would fail at its first sample)."""
     limits, initial = scenario.failure, scenario.initial
     (x_r, y_r, _), _, _ = scenario.trajectory.evaluate(0.0)
     x, y, _ = initial.q
     error = math.hypot(x - x_r, y - y_r)
     require(
-        error <= limits.max_position_error,
+        error <= MAX_START_DISTANCE,
         "initial.q",
         initial.q,
-        f"lie within failure.max_position_error ({limits.max_position_error:g} m)"
-        f" of the reference's start ({x_r:.3g}, {y_r:.3g}); it is {error:.3g} m away",
+        f"lie within {MAX_START_DISTANCE:g} m of the reference's start "
+        f"({x_r:.3g}, {y_r:.3g}); it is {error:.3g} m away",
     )
     v, w = initial.V
     require(
@@ -949,6 +953,7 @@ __all__ = [
     "MAX_NAME_LENGTH",
     "MAX_SAMPLES",
     "MAX_SENSOR_DELAY",
+    "MAX_START_DISTANCE",
     "MIN_PERIOD",
     "require_word",
     "TrackingCriteria",

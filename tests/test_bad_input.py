@@ -468,7 +468,8 @@ CASES = [
         "initial pose far from the reference",
         "initial: {q: [1.0e+300, 0, 0]}\n",
         [],
-        "initial.q must lie within failure.max_position_error (25 m)",
+        "initial.q must lie within 1000 m of the reference's start (0, 0); it is "
+        "1e+300 m away",
     ),
     (
         "initial heading 1e300",
