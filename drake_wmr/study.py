@@ -84,7 +84,12 @@ class StudyResult:
 
 
 class ResultWriteError(RuntimeError):
-    """A run's result file could not be written: ``path`` and ``reason``."""
+    """A run's result file could not be written: ``path`` and ``reason``.
+
+    Args:
+        path: the file that could not be written.
+        reason: why (the OS error, as text).
+    """
 
     def __init__(self, path: str, reason: str):
         super().__init__(path, reason)  # args survive the trip from a worker

@@ -328,14 +328,15 @@ CASES = [
         "--duration 1e308",
         None,
         ["--duration", "1e308"],
-        "duration must give at most 1e+09 samples of the control_period",
+        "log_period must keep the log of a run within 192.0 MiB: this run would "
+        "log an unbounded amount",
     ),
     (
         "duration beyond a billion samples",
         "duration: 2.0e+6\n",
         [],
-        "duration must give at most 1e+09 samples of the control_period (0.001 s):"
-        " at most 1e+06 s",
+        "log_period must keep the log of a run within 192.0 MiB: this run would "
+        "log 610.9 GiB (2e+09 samples of duration=2e+06 s x 41 columns x 8 bytes)",
     ),
     (
         "subnormal log period",

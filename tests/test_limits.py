@@ -64,7 +64,7 @@ def test_the_log_columns_are_the_time_and_every_signal():
 @pytest.mark.parametrize(
     "text, extra, field, value, count",
     [
-        ("control_period: 1.0e-7\nduration: 11\n", [], "control_period", 1e-7, 1.1e8),
+        ("control_period: 2.0e-6\nduration: 250\n", [], "control_period", 2e-6, 1.25e8),
         (
             "plant: !ContactPlant {multibody: {time_step: 1.0e-9}}\n",
             [],
