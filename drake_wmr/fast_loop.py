@@ -166,7 +166,7 @@ def add_fused_loop(
             scenario.wheel_torque_limit(),
             limit.mode,
             plant,
-            disturbance.force,
+            disturbance,
             drag,
             control_period=h,
             noise=_noise(scenario),

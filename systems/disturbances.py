@@ -12,6 +12,12 @@ eq. (26):
 - :class:`SinusoidDisturbance`: τ̄_d = magnitude · sin(2π frequency t) from
   ``start_time`` on.
 
+Each profile's law is a kernel
+(:mod:`drake_wmr.systems.kernels.disturbance`, compiled where built), which
+the profile builds once and delegates ``force`` to; the systems below and the
+fused loop call the kernel (:func:`disturbance_kernel`), a profile of your
+own through a Python wrapper.
+
 A scenario field ``disturbance: Disturbance`` (the union of
 :data:`DISTURBANCE_TYPES`) picks one in YAML by its tag,
 ``disturbance: !StepDisturbance {magnitude: [2, 0], start_time: 1}``;
@@ -25,13 +31,19 @@ forces on the contact plant's chassis.
 
 import copy
 import dataclasses
-import math
 from dataclasses import field
 
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
+from drake_wmr.systems.kernels import KernelConfig, kernel_of
 from drake_wmr.systems.kernels import plant as _plant
+from drake_wmr.systems.kernels.disturbance import (
+    DisturbanceKernel,
+    PythonDisturbance,
+    SinusoidForce,
+    StepForce,
+)
 from drake_wmr.systems.registry import Registry
 from drake_wmr.systems.validation import (
     fail,
@@ -40,33 +52,46 @@ from drake_wmr.systems.validation import (
     validate_tree,
 )
 
-_TWO_PI = 2.0 * math.pi
-
 #: The disturbance profiles: the built-in ones below, then those of any module
 #: ``drake_wmr.systems.disturbance_<name>``.
 DISTURBANCES = Registry("disturbance", "drake_wmr.systems", prefix="disturbance_")
 
 
+class _Profile(KernelConfig):
+    """What the profiles share: a kernel (``build_kernel()``) that gives ``force``.
+
+    A profile's law is its
+    :class:`~drake_wmr.systems.kernels.disturbance.DisturbanceKernel`, built
+    once from its fields (:class:`~drake_wmr.systems.kernels.KernelConfig`);
+    ``force`` is the kernel's, and so is what the systems below and the fused
+    loop evaluate.
+    """
+
+    def force(self, t: float) -> tuple[float, float]:
+        """τ̄_d(t) = [F_d, M_d] [N, N m].
+
+        Args:
+            t: time [s].
+        """
+        return self.kernel().force(t)
+
+
 @DISTURBANCES.register
 @dataclasses.dataclass
-class NoDisturbance:
+class NoDisturbance(_Profile):
     """No disturbance: τ̄_d = 0."""
 
     def validate(self) -> None:
         """Nothing to check (no fields)."""
 
-    def force(self, t: float) -> tuple[float, float]:
-        """τ̄_d(t) = [F_d, M_d] = [0, 0] [N, N m].
-
-        Args:
-            t: time [s].
-        """
-        return 0.0, 0.0
+    def build_kernel(self) -> DisturbanceKernel:
+        """The kernel of τ̄_d = 0."""
+        return DisturbanceKernel()
 
 
 @DISTURBANCES.register
 @dataclasses.dataclass
-class ConstantDisturbance:
+class ConstantDisturbance(_Profile):
     """A constant disturbance: τ̄_d = magnitude at all times.
 
     Args:
@@ -82,19 +107,14 @@ class ConstantDisturbance:
         """Raise ConfigError naming the field, value and rule of a bad field."""
         require_vector("magnitude", self.magnitude, 2)
 
-    def force(self, t: float) -> tuple[float, float]:
-        """τ̄_d(t) = [F_d, M_d] [N, N m].
-
-        Args:
-            t: time [s].
-        """
-        F, M = self.magnitude
-        return float(F), float(M)
+    def build_kernel(self) -> StepForce:
+        """A step at −∞: always on."""
+        return StepForce(self.magnitude, -float("inf"))
 
 
 @DISTURBANCES.register
 @dataclasses.dataclass
-class StepDisturbance:
+class StepDisturbance(_Profile):
     """A step: τ̄_d = magnitude for t ≥ start_time, 0 before.
 
     Args:
@@ -113,21 +133,14 @@ class StepDisturbance:
         require_vector("magnitude", self.magnitude, 2)
         require_nonnegative("start_time", self.start_time)
 
-    def force(self, t: float) -> tuple[float, float]:
-        """τ̄_d(t) = [F_d, M_d] [N, N m].
-
-        Args:
-            t: time [s].
-        """
-        if t < self.start_time:
-            return 0.0, 0.0
-        F, M = self.magnitude
-        return float(F), float(M)
+    def build_kernel(self) -> StepForce:
+        """The step's kernel."""
+        return StepForce(self.magnitude, self.start_time)
 
 
 @DISTURBANCES.register
 @dataclasses.dataclass
-class SinusoidDisturbance:
+class SinusoidDisturbance(_Profile):
     """A sinusoid: τ̄_d = magnitude · sin(2π frequency t) for t ≥ start_time.
 
     The phase is that of t, not of t − start_time: the sinusoid is switched on
@@ -152,17 +165,9 @@ class SinusoidDisturbance:
         require_nonnegative("frequency", self.frequency)
         require_nonnegative("start_time", self.start_time)
 
-    def force(self, t: float) -> tuple[float, float]:
-        """τ̄_d(t) = [F_d, M_d] [N, N m].
-
-        Args:
-            t: time [s].
-        """
-        if t < self.start_time:
-            return 0.0, 0.0
-        F, M = self.magnitude
-        gain = math.sin(_TWO_PI * self.frequency * t)
-        return float(F) * gain, float(M) * gain
+    def build_kernel(self) -> SinusoidForce:
+        """The sinusoid's kernel."""
+        return SinusoidForce(self.magnitude, self.frequency, self.start_time)
 
 
 #: The disturbance profiles, in the order of :data:`Disturbance`.
@@ -194,7 +199,7 @@ class DisturbanceSource(LeafSystem):
     def __init__(self, disturbance: Disturbance):
         super().__init__()
         self._disturbance = _validated_copy(disturbance)
-        force = self._disturbance.force
+        force = disturbance_kernel(self._disturbance).force
 
         def calc(context, output):
             F_d, M_d = force(context.get_time())
@@ -311,7 +316,7 @@ def _make_chassis_calc(system: ChassisDisturbance, start: int, disturbance):
     of the body in world, then its translational velocity, so its yaw torque
     sits at ``start + 2`` and the planar force at ``start + 3``, ``start + 4``.
     """
-    force = disturbance.force
+    force = disturbance_kernel(disturbance).force
     eval_q = system.q_input.Eval
     eval_V = system.V_input.Eval
     b_v, b_w = system.viscous_friction
@@ -335,6 +340,17 @@ def _make_chassis_calc(system: ChassisDisturbance, start: int, disturbance):
 #: in world. The plant kernel's, which :class:`ChassisDisturbance` and the
 #: fused loop call.
 chassis_wrench = _plant.chassis_wrench
+
+
+def disturbance_kernel(disturbance) -> DisturbanceKernel:
+    """The kernel of a profile: its own, or a profile of yours through
+    :class:`~drake_wmr.systems.kernels.disturbance.PythonDisturbance`.
+
+    Args:
+        disturbance: one of :data:`DISTURBANCE_TYPES`, a kernel, or any
+            object with a ``force(t)`` returning two floats.
+    """
+    return kernel_of(disturbance, DisturbanceKernel, PythonDisturbance)
 
 
 def _validated_copy(disturbance):

@@ -15,7 +15,8 @@ hold's sample and the logger all read the same value), it does, on plain
 floats and with the same pure functions the modular systems call:
 
 1. the readout of the robot (:func:`~drake_wmr.systems.robot_state.planar_state`),
-2. the reference (the shape's ``evaluate``),
+2. the reference (the shape's kernel,
+   :mod:`drake_wmr.systems.kernels.reference`),
 3. the sensors (:func:`~drake_wmr.systems.sensors.odometry`, ``delayed``, the
    noise), then the kinematic law
    (:func:`~drake_wmr.systems.kinematics.kinematic_law` and its derivative;
@@ -23,7 +24,9 @@ floats and with the same pure functions the modular systems call:
 4. the torque map of the held τ̄ (:func:`~drake_wmr.systems.actuation.torque_map`),
 5. the controller's sample (its kernel, a
    :class:`~drake_wmr.systems.kernels.controller.ControllerKernel`),
-6. the chassis disturbance (:func:`~drake_wmr.systems.disturbances.chassis_wrench`),
+6. the chassis disturbance (the profile's kernel,
+   :mod:`drake_wmr.systems.kernels.disturbance`, and
+   :func:`~drake_wmr.systems.disturbances.chassis_wrench`),
 7. on the ideal plant, one fixed step of Drake's RK3 over the sample period
    (:func:`~drake_wmr.systems.ideal_plant.rk3_step`): the plant lives in the
    held vector and there is no continuous state.
@@ -51,7 +54,9 @@ composed by :class:`~drake_wmr.systems.kernels.loop.FusedStep`: the same
 kernels the modular LeafSystems call, compiled by Cython from the same
 source at install time, or interpreted where they were not built (same
 results, slower). :attr:`FusedTrackingStep.implementation` says which form
-runs; a part added to the loop is a kernel, written once.
+runs; a part added to the loop is a kernel, written once. Only the sensor
+noise of the instant is drawn in Python (a table of seeded draws,
+:class:`~drake_wmr.systems.sensors.NoiseTable`) and passed to the step.
 """
 
 from __future__ import annotations
@@ -63,6 +68,7 @@ from pydrake.systems.framework import LeafSystem
 
 from drake_wmr.systems import kernels
 from drake_wmr.systems.actuation import inverse_input_matrix
+from drake_wmr.systems.disturbances import disturbance_kernel
 from drake_wmr.systems.ideal_plant import IdealDynamics
 from drake_wmr.systems.kernels import loop
 from drake_wmr.systems.kernels.actuation import TorqueMapKernel
@@ -72,6 +78,7 @@ from drake_wmr.systems.kernels.loop import FusedStep
 from drake_wmr.systems.kernels.sensors import OdometryKernel
 from drake_wmr.systems.kinematics import KinematicGains
 from drake_wmr.systems.sensors import ODOMETRY_SIZE, Odometry, initial_odometry
+from drake_wmr.systems.trajectories import reference_kernel
 from drake_wmr.systems.validation import fail, require_positive
 
 #: The logged signals, in order, with their widths (those of
@@ -133,7 +140,10 @@ class FusedTrackingStep(LeafSystem):
             :class:`~drake_wmr.systems.kernels.controller.ControllerKernel`;
             its state's first two entries are the held τ̄), e.g.
             ``TerminalSlidingModeController(...).kernel()``.
-        reference: a trajectory shape (``evaluate(t) -> (q_r, V_r, V_r_dot)``).
+        reference: a trajectory shape (``evaluate(t) -> (q_r, V_r, V_r_dot)``;
+            a built-in one runs as its kernel, one of yours through
+            :class:`~drake_wmr.systems.kernels.reference.PythonReference`),
+            or a reference kernel.
         kinematic: the kinematic law's gains.
         B: the nominal input matrix B̄ (2x2).
         torque_limit: per-wheel motor limit [N m] or None.
@@ -141,7 +151,10 @@ class FusedTrackingStep(LeafSystem):
         plant: a :class:`ContactReadout` (the contact plant steps outside) or
             the :class:`~drake_wmr.systems.ideal_plant.IdealDynamics` of the
             ideal plant (stepped inside).
-        force: ``t -> (F_d, M_d)``, the chassis disturbance.
+        disturbance: the chassis disturbance: a profile (``force(t) -> (F_d,
+            M_d)``; a built-in one runs as its kernel, one of yours through
+            :class:`~drake_wmr.systems.kernels.disturbance.PythonDisturbance`)
+            or a disturbance kernel.
         viscous_friction: (b_v, b_w) of the chassis drag on the contact
             plant (the ideal plant's is in its dynamics).
         control_period: the sample period h [s].
@@ -165,7 +178,7 @@ class FusedTrackingStep(LeafSystem):
         torque_limit,
         saturation_mode,
         plant,
-        force,
+        disturbance,
         viscous_friction=(0.0, 0.0),
         *,
         control_period: float,
@@ -228,6 +241,8 @@ class FusedTrackingStep(LeafSystem):
         #: The composed kernels (:class:`~drake_wmr.systems.kernels.loop.FusedStep`).
         self.fused = FusedStep(
             kernel,
+            reference_kernel(reference),
+            disturbance_kernel(disturbance),
             KinematicLawKernel(kinematic),
             TorqueMapKernel(B.ravel(), inverse_input_matrix(B), torque_limit,
                             saturation_mode),
@@ -241,8 +256,8 @@ class FusedTrackingStep(LeafSystem):
         )  # fmt: skip
         fused = self.fused
         form, reason = kernels.implementation(
-            fused, fused.controller, getattr(kernel, "tsmc", None), fused.law,
-            fused.torques, fused.ideal, fused.odometry,
+            fused, fused.controller, getattr(kernel, "tsmc", None), fused.reference,
+            fused.disturbance, fused.law, fused.torques, fused.ideal, fused.odometry,
         )  # fmt: skip
         if python_kernel:
             form = "python"
@@ -253,7 +268,7 @@ class FusedTrackingStep(LeafSystem):
         self.implementation = form
         #: Why the interpreted form runs ("" when compiled).
         self.implementation_reason = reason
-        calc = _make_calc(self, reference.evaluate, force, noise, control_period)
+        calc = _make_calc(self, noise)
         self.step_output = self.DeclareVectorOutputPort("step", self.size, calc)
 
     def get_held_input_port(self):
@@ -293,52 +308,28 @@ class FusedTrackingStep(LeafSystem):
         return held
 
 
-def _make_calc(system, evaluate, force, noise, h):
-    """The ``step`` callback: the reference, the disturbance and the noise of
-    the instant (Python), then the composed kernels."""
+def _make_calc(system, noise):
+    """The ``step`` callback: the noise of the instant (Python), then the
+    composed kernels (the ideal plant's state is in ``held``)."""
     eval_held = system.held_input.Eval
+    contact = system.contact
+    eval_plant = system.plant_state_input.Eval if contact else None
     step = system.fused.step
     compiled = loop.COMPILED  # the compiled step takes arrays, the .py lists
     offsets = (lambda t: (0.0,) * 5) if noise is None else noise.offsets
-    half = 0.5 * h
-    if system.contact:
-        eval_plant = system.plant_state_input.Eval
 
-        def calc(context, output):
-            t = context.get_time()
-            (x_r, y_r, theta_r), (v_r, w_r), (v_r_dot, w_r_dot) = evaluate(t)
-            F_d, M_d = force(t)
-            held = eval_held(context)
-            x = eval_plant(context)
-            if compiled:
-                step(t, held, x, output.get_mutable_value(),
-                     x_r, y_r, theta_r, v_r, w_r, v_r_dot, w_r_dot,
-                     F_d, M_d, 0.0, 0.0, 0.0, 0.0, *offsets(t))  # fmt: skip
-            else:
-                out = [0.0] * system.size
-                step(t, held.tolist(), x.tolist(), out,
-                     x_r, y_r, theta_r, v_r, w_r, v_r_dot, w_r_dot,
-                     F_d, M_d, 0.0, 0.0, 0.0, 0.0, *offsets(t))  # fmt: skip
-                output.get_mutable_value()[:] = out
-
-        return calc
-
-    def calc_ideal(context, output):
+    def calc(context, output):
         t = context.get_time()
-        (x_r, y_r, theta_r), (v_r, w_r), (v_r_dot, w_r_dot) = evaluate(t)
         held = eval_held(context)
+        x = eval_plant(context) if contact else held
         if compiled:
-            step(t, held, held, output.get_mutable_value(),
-                 x_r, y_r, theta_r, v_r, w_r, v_r_dot, w_r_dot,
-                 *force(t), *force(t + half), *force(t + h), *offsets(t))  # fmt: skip
+            step(t, held, x, output.get_mutable_value(), *offsets(t))
         else:
-            held = held.tolist()
             out = [0.0] * system.size
-            step(t, held, held, out, x_r, y_r, theta_r, v_r, w_r, v_r_dot, w_r_dot,
-                 *force(t), *force(t + half), *force(t + h), *offsets(t))  # fmt: skip
+            step(t, held.tolist(), x.tolist(), out, *offsets(t))
             output.get_mutable_value()[:] = out
 
-    return calc_ideal
+    return calc
 
 
 __all__ = ["LOGGED", "ContactReadout", "FusedTrackingStep"]

@@ -5,19 +5,20 @@ through points that a unicycle runs along at a constant speed, with its pose
 q = [x, y, θ], velocity V = [v, w] and V̇ = [v̇, ẇ] in closed form;
 :func:`velocity_along_curve` turns the first three time derivatives of any
 curve x(t), y(t) into V and V̇. ``drake_wmr.systems.trajectories`` builds its
-shapes on these.
+shapes on these. The geometry is built here; its evaluation at a time is the
+reference kernel's (:class:`~drake_wmr.systems.kernels.reference.SplineReference`,
+compiled where built), as is :func:`velocity_along_curve`.
 
 The unicycle convention is that of the trajectories module: the heading θ is
 the direction of travel (continuous, not wrapped), v > 0 the speed along the
 curve and w = θ̇ the yaw rate.
 """
 
-import bisect
 import math
 
 import numpy as np
 
-from drake_wmr.systems.angles import wrap_angle
+from drake_wmr.systems.kernels.reference import SplineReference, velocity_along_curve
 from drake_wmr.systems.validation import fail, require, require_vector
 
 #: One sample of a unicycle reference: (q = (x, y, θ), V = (v, w), V̇ = (v̇, ẇ)).
@@ -98,7 +99,7 @@ class SplineCurve:
             widths = _arc_lengths(coefficients, np.zeros_like(widths), widths)
         coefficients = _spline_coefficients(points, widths, closed)
         self._widths = widths.tolist()
-        self._coefficients = [tuple(row) for row in coefficients.tolist()]
+        self._coefficients = coefficients.ravel().tolist()  # 8 per segment
         self._build_headings(coefficients, widths, points)
         self._build_arc_length_map(coefficients, widths)
 
@@ -126,58 +127,21 @@ class SplineCurve:
             ((x, y, θ) [m, m, rad], (v, w) [m/s, rad/s], (v̇, ẇ) [m/s², rad/s²]),
             plain floats, θ continuous in t.
         """
-        s = speed * t
-        heading_offset = 0.0
-        if self.closed:
-            lap = math.floor(s / self.length)
-            s -= lap * self.length
-            heading_offset = lap * self.turn_per_lap
-        elif s < 0.0:
-            return self._straight(self._start_point, self._start_direction, s, speed, 0)
-        elif s > self.length:
-            return self._straight(
-                self._end_point, self._end_direction, s - self.length, speed, -1
-            )
-        k = bisect.bisect_right(self._arc_knots, s) - 1
-        k = min(max(k, 0), len(self._quintics) - 1)
-        sigma = s - self._arc_knots[k]
-        q0, q1, q2, q3, q4, q5 = self._quintics[k]
-        tau = q0 + sigma * (
-            q1 + sigma * (q2 + sigma * (q3 + sigma * (q4 + sigma * q5)))
-        )
-        tau_s = q1 + sigma * (
-            2.0 * q2 + sigma * (3.0 * q3 + sigma * (4.0 * q4 + sigma * 5.0 * q5))
-        )
-        tau_ss = 2.0 * q2 + sigma * (6.0 * q3 + sigma * (12.0 * q4 + sigma * 20.0 * q5))
-        i = k // self._PIECES
-        ax, bx, cx, dx, ay, by, cy, dy = self._coefficients[i]
-        x = ax + tau * (bx + tau * (cx + tau * dx))
-        y = ay + tau * (by + tau * (cy + tau * dy))
-        x1 = bx + tau * (2.0 * cx + 3.0 * tau * dx)
-        y1 = by + tau * (2.0 * cy + 3.0 * tau * dy)
-        x2 = 2.0 * cx + 6.0 * tau * dx
-        y2 = 2.0 * cy + 6.0 * tau * dy
-        x3 = 6.0 * dx
-        y3 = 6.0 * dy
-        # Chain rule for P(τ(s(t))), s = speed·t. The third derivative's term
-        # P'·d³τ/dt³ is parallel to the velocity and drops out of ẇ (it enters
-        # only through ẋ y⃛ − ẏ x⃛), so it is left out.
-        r1 = speed * tau_s
-        r2 = speed * speed * tau_ss
-        r1_2 = r1 * r1
-        r1_3 = r1_2 * r1
-        v, w, v_dot, w_dot = velocity_along_curve(
-            x1 * r1,
-            y1 * r1,
-            x2 * r1_2 + x1 * r2,
-            y2 * r1_2 + y1 * r2,
-            x3 * r1_3 + 3.0 * x2 * r1 * r2,
-            y3 * r1_3 + 3.0 * y2 * r1 * r2,
-        )
-        j = int(tau / self._widths[i] * self._HEADING_SAMPLES + 0.5)
-        reference = self._headings[i][min(max(j, 0), self._HEADING_SAMPLES)]
-        theta = reference + wrap_angle(math.atan2(y1, x1) - reference) + heading_offset
-        return (x, y, theta), (v, w), (v_dot, w_dot)
+        return self.kernel(speed).evaluate(t)
+
+    def kernel(self, speed: float) -> SplineReference:
+        """The unicycle at ``speed`` along this curve as a reference kernel.
+
+        Args:
+            speed: the speed along the curve [m/s] (> 0).
+        """
+        return SplineReference(
+            self._arc_knots, self._quintics, self._coefficients, self._widths,
+            self._headings, self._PIECES, self._HEADING_SAMPLES, self.closed,
+            self.length, self.turn_per_lap,
+            (*self._start_point, *self._start_direction),
+            (*self._end_point, *self._end_direction), speed,
+        )  # fmt: skip
 
     def _build_headings(self, coefficients, widths, points):
         m = self._HEADING_SAMPLES
@@ -192,7 +156,7 @@ class SplineCurve:
                 "define a curve without cusps or hairpins (spread the points "
                 "more evenly or add points around sharp turns)",
             )
-        self._headings = headings.tolist()
+        self._headings = headings.ravel().tolist()  # m + 1 per segment
         total_turn = float(headings[-1, -1] - headings[0, 0])
         self.turn_per_lap = (
             _TWO_PI * round(total_turn / _TWO_PI) if self.closed else 0.0
@@ -219,8 +183,8 @@ class SplineCurve:
         )
         self._arc_knots = [0.0, *np.cumsum(lengths.ravel()).tolist()]
         self.length = self._arc_knots[-1]
-        self._quintics = [tuple(row) for row in quintics.reshape(-1, 6).tolist()]
-        first, last = self._coefficients[0], self._coefficients[-1]
+        self._quintics = quintics.ravel().tolist()  # 6 per piece
+        first, last = self._coefficients[:8], self._coefficients[-8:]
         h = self._widths[-1]
         start_tangent = (first[1], first[5])
         end_tangent = (
@@ -234,54 +198,6 @@ class SplineCurve:
         )
         self._start_direction = _unit(start_tangent)
         self._end_direction = _unit(end_tangent)
-
-    def _straight(self, point, direction, distance, speed, end):
-        theta = self._headings[end][end]
-        return (
-            (
-                point[0] + distance * direction[0],
-                point[1] + distance * direction[1],
-                theta,
-            ),
-            (speed, 0.0),
-            (0.0, 0.0),
-        )
-
-
-def velocity_along_curve(
-    dx: float, dy: float, ddx: float, ddy: float, dddx: float, dddy: float
-) -> tuple[float, float, float, float]:
-    """V and V̇ of a unicycle running along a planar curve x(t), y(t).
-
-    From the first three time derivatives of the curve (the velocity must not
-    vanish), with s² = ẋ² + ẏ², N = ẋÿ − ẏẍ, P = ẋẍ + ẏÿ:
-
-        v = s,  w = N/s² (curvature·v),  v̇ = P/s,
-        ẇ = (ẋ y⃛ − ẏ x⃛)/s² − 2 N P / s⁴
-
-    (the ẍÿ terms of Ṅ cancel).
-
-    Args:
-        dx: ẋ [m/s].
-        dy: ẏ [m/s].
-        ddx: ẍ [m/s²].
-        ddy: ÿ [m/s²].
-        dddx: x⃛ [m/s³].
-        dddy: y⃛ [m/s³].
-
-    Returns:
-        (v, w, v̇, ẇ) [m/s, rad/s, m/s², rad/s²].
-    """
-    s2 = dx * dx + dy * dy
-    speed = math.sqrt(s2)
-    turn = dx * ddy - dy * ddx
-    stretch = dx * ddx + dy * ddy
-    return (
-        speed,
-        turn / s2,
-        stretch / speed,
-        (dx * dddy - dy * dddx) / s2 - 2.0 * turn * stretch / (s2 * s2),
-    )
 
 
 def _checked_points(points, closed: bool, name: str) -> np.ndarray:
@@ -409,3 +325,6 @@ def _arc_lengths(
     speed = np.hypot(dx, dy).reshape(tau.shape)
     weight = np.tile(weights, pieces) * 0.5 / pieces
     return ((speed * weight).sum(axis=-1) * flat_span).reshape(span.shape)
+
+
+__all__ = ["SplineCurve", "TrajectorySample", "velocity_along_curve"]

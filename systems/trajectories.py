@@ -12,7 +12,9 @@ V̇_r come from the curve's derivatives, never from differencing, and θ_r is
 continuous (not wrapped), so it grows by 2π per lap of a circle.
 
 The shapes are the configuration: each is a dataclass, validated, loadable
-from YAML, that evaluates itself and builds its own system:
+from YAML, that builds its kernel (its law, once, in
+:mod:`drake_wmr.systems.kernels.reference`, compiled where built), evaluates
+itself through it and builds its own system:
 
 - :class:`CircleTrajectory`: the paper's circle (section 5), V_r = [2, 1],
   q_r(0) = [0, 0, π/4], radius v/|w| = 2 m. The default.
@@ -34,14 +36,19 @@ Adding a shape of your own: write a class (best a dataclass with a
 ``validate()`` method, like the ones here) whose ``evaluate(t)`` returns
 ``(q_r, V_r, V_r_dot)`` as three tuples of floats, analytic, consistent with
 the unicycle equations above (the heading is the direction of travel and
-v_r > 0) and with θ_r continuous in t. :func:`velocity_along_curve` turns the
-first three time derivatives of a curve x(t), y(t) into V_r and V̇_r. Pass an
-instance to ``ReferenceTrajectory(shape)``; it satisfies
-:class:`TrajectoryShape` by having that method. To make it a scenario's
-``trajectory:`` (a YAML tag), put it in a module
-``systems/trajectory_<name>.py`` decorated with ``@TRAJECTORIES.register``:
-the registry finds the module (:mod:`drake_wmr.systems.registry`), nothing
-else changes (``trajectory_ellipse.py`` is one).
+v_r > 0) and with θ_r continuous in t.
+:func:`~drake_wmr.systems.spline.velocity_along_curve` turns the first three
+time derivatives of a curve x(t), y(t) into V_r and V̇_r. Pass an instance to
+``ReferenceTrajectory(shape)``; it satisfies :class:`TrajectoryShape` by
+having that method and runs through a
+:class:`~drake_wmr.systems.kernels.reference.PythonReference` (in Python at
+every sample). To make it a scenario's ``trajectory:`` (a YAML tag), put it
+in a module ``systems/trajectory_<name>.py`` decorated with
+``@TRAJECTORIES.register``: the registry finds the module
+(:mod:`drake_wmr.systems.registry`), nothing else changes. To compile its law
+too, subclass ``_Shape`` with a ``build_kernel()`` returning a
+``ReferenceKernel`` of a kernel module ``systems/kernels/trajectory_<name>.py``
+(and its ``pyproject.toml`` entry): ``trajectory_ellipse.py`` is one.
 """
 
 import copy
@@ -52,12 +59,16 @@ from typing import Protocol, runtime_checkable
 
 from pydrake.systems.framework import LeafSystem
 
-from drake_wmr.systems.registry import Registry
-from drake_wmr.systems.spline import (
-    SplineCurve,
-    TrajectorySample,
-    velocity_along_curve,
+from drake_wmr.systems.kernels import KernelConfig, kernel_of
+from drake_wmr.systems.kernels.reference import (
+    CircleReference,
+    FigureEightReference,
+    LineReference,
+    PythonReference,
+    ReferenceKernel,
 )
+from drake_wmr.systems.registry import Registry
+from drake_wmr.systems.spline import SplineCurve, TrajectorySample
 from drake_wmr.systems.validation import (
     require,
     require_finite,
@@ -66,8 +77,6 @@ from drake_wmr.systems.validation import (
     require_vector,
     validate_tree,
 )
-
-_TWO_PI = 2.0 * math.pi
 
 #: The reference shapes: the built-in ones below, then those of any module
 #: ``drake_wmr.systems.trajectory_<name>`` (a new shape is such a module).
@@ -87,8 +96,23 @@ class TrajectoryShape(Protocol):
         ...
 
 
-class _Shape:
-    """What the shapes of this module share: building their own system."""
+class _Shape(KernelConfig):
+    """What the shapes share: a kernel (``build_kernel()``), evaluated and in a system.
+
+    A shape's law is its :class:`~drake_wmr.systems.kernels.reference.ReferenceKernel`
+    (:mod:`drake_wmr.systems.kernels.reference`), built once from its fields
+    (:class:`~drake_wmr.systems.kernels.KernelConfig`); ``evaluate`` is the
+    kernel's, and so is what :class:`ReferenceTrajectory` and the fused loop
+    evaluate.
+    """
+
+    def evaluate(self, t: float) -> TrajectorySample:
+        """(q_r [m, m, rad], V_r [m/s, rad/s], V̇_r [m/s², rad/s²]) at time t.
+
+        Args:
+            t: time [s].
+        """
+        return self.kernel().evaluate(t)
 
     def make_system(self) -> "ReferenceTrajectory":
         """A :class:`ReferenceTrajectory` of (a validated copy of) this shape."""
@@ -136,20 +160,9 @@ class CircleTrajectory(_Shape):
         rho = self.v / self.w
         return (x0 - rho * math.sin(theta0), y0 + rho * math.cos(theta0))
 
-    def evaluate(self, t: float) -> TrajectorySample:
-        """(q_r, V_r, V̇_r) at time t.
-
-        Args:
-            t: time [s].
-        """
-        x0, y0, theta0 = self.start
-        v = self.v
-        w = self.w
-        rho = v / w
-        theta = theta0 + w * t
-        x = x0 + rho * (math.sin(theta) - math.sin(theta0))
-        y = y0 - rho * (math.cos(theta) - math.cos(theta0))
-        return (x, y, theta), (v, w), (0.0, 0.0)
+    def build_kernel(self) -> CircleReference:
+        """The circle's kernel."""
+        return CircleReference(self.v, self.w, self.start)
 
 
 @TRAJECTORIES.register
@@ -189,39 +202,11 @@ class FigureEightTrajectory(_Shape):
         require_positive("period", self.period)
         require_finite("orientation", self.orientation)
 
-    def evaluate(self, t: float) -> TrajectorySample:
-        """(q_r, V_r, V̇_r) at time t.
-
-        Args:
-            t: time [s].
-        """
-        a = self.size
-        rate = _TWO_PI / self.period
-        phi = rate * t
-        s1 = math.sin(phi)
-        c1 = math.cos(phi)
-        s2 = math.sin(2.0 * phi)
-        c2 = math.cos(2.0 * phi)
-        # Local position and its first three time derivatives.
-        x = a * s1
-        y = 0.5 * a * s2
-        a1 = a * rate
-        a2 = a1 * rate
-        a3 = a2 * rate
-        dx, dy = a1 * c1, a1 * c2
-        v, w, v_dot, w_dot = velocity_along_curve(
-            dx, dy, -a2 * s1, -2.0 * a2 * s2, -a3 * c1, -4.0 * a3 * c2
+    def build_kernel(self) -> FigureEightReference:
+        """The figure eight's kernel."""
+        return FigureEightReference(
+            self.center, self.size, self.period, self.orientation
         )
-        # The tangent never points along local +y while moving (dx = 0 forces
-        # dy = −a1), so measuring it from local −y keeps atan2 off its cut and
-        # the heading continuous, within (−5π/4, π/4).
-        theta_local = -0.5 * math.pi + math.atan2(dx, -dy)
-        psi = self.orientation
-        cp = math.cos(psi)
-        sp = math.sin(psi)
-        cx, cy = self.center
-        q_r = (cx + cp * x - sp * y, cy + sp * x + cp * y, psi + theta_local)
-        return q_r, (v, w), (v_dot, w_dot)
 
 
 @TRAJECTORIES.register
@@ -256,32 +241,9 @@ class LineTrajectory(_Shape):
         require_positive("speed", self.speed)
         require_nonnegative("acceleration", self.acceleration)
 
-    def evaluate(self, t: float) -> TrajectorySample:
-        """(q_r, V_r, V̇_r) at time t.
-
-        Args:
-            t: time [s].
-        """
-        x0, y0, theta0 = self.start
-        speed = self.speed
-        accel = self.acceleration
-        if accel == 0.0:
-            distance, v, v_dot = speed * t, speed, 0.0
-        elif t <= 0.0:
-            distance, v, v_dot = 0.0, 0.0, 0.0
-        else:
-            ramp_time = speed / accel
-            if t < ramp_time:
-                distance, v, v_dot = 0.5 * accel * t * t, accel * t, accel
-            else:
-                distance = 0.5 * speed * ramp_time + speed * (t - ramp_time)
-                v, v_dot = speed, 0.0
-        q_r = (
-            x0 + distance * math.cos(theta0),
-            y0 + distance * math.sin(theta0),
-            theta0,
-        )
-        return q_r, (v, 0.0), (v_dot, 0.0)
+    def build_kernel(self) -> LineReference:
+        """The line's kernel."""
+        return LineReference(self.start, self.speed, self.acceleration)
 
 
 @TRAJECTORIES.register
@@ -343,13 +305,9 @@ class WaypointTrajectory(_Shape):
         """Time from the first waypoint to the last (one lap if closed) [s]."""
         return self._spline().length / self.speed
 
-    def evaluate(self, t: float) -> TrajectorySample:
-        """(q_r, V_r, V̇_r) at time t.
-
-        Args:
-            t: time [s].
-        """
-        return self._spline().evaluate(t, self.speed)
+    def build_kernel(self):
+        """The spline's kernel at ``speed``."""
+        return self._spline().kernel(self.speed)
 
     def _spline(self) -> SplineCurve:
         if getattr(self, "_built_from", None) != self._inputs():
@@ -404,8 +362,10 @@ class ReferenceTrajectory(LeafSystem):
         self._shape = copy.deepcopy(shape)
         if dataclasses.is_dataclass(self._shape):
             validate_tree(self._shape, type(self._shape).__name__)
+        #: The shape's kernel (a shape of your own runs through PythonReference).
+        self.kernel = reference_kernel(self._shape)
         time_only = {self.time_ticket()}
-        calc_q_r, calc_V_r, calc_V_r_dot = _make_calcs(self._shape.evaluate)
+        calc_q_r, calc_V_r, calc_V_r_dot = _make_calcs(self.kernel.evaluate)
         self._q_r_port = self.DeclareVectorOutputPort(
             "q_r", 3, calc_q_r, prerequisites_of_calc=time_only
         )
@@ -429,6 +389,17 @@ class ReferenceTrajectory(LeafSystem):
 
     def get_V_r_dot_output_port(self):
         return self._V_r_dot_port
+
+
+def reference_kernel(shape) -> ReferenceKernel:
+    """The kernel of a shape: its own, or a shape of yours through
+    :class:`~drake_wmr.systems.kernels.reference.PythonReference`.
+
+    Args:
+        shape: one of :data:`TRAJECTORY_TYPES`, a kernel, or any
+            :class:`TrajectoryShape`.
+    """
+    return kernel_of(shape, ReferenceKernel, PythonReference)
 
 
 def _make_calcs(evaluate):

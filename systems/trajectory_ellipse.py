@@ -6,19 +6,18 @@ and placed at ``center``; the reference starts at (a, 0) in its own frame,
 heading along +y. Speed and yaw rate vary along it (v from b·2π/T at the
 ends of the long axis to a·2π/T at the ends of the short one, for a > b);
 with a = b it is a circle. It registers itself
-(:data:`~drake_wmr.systems.trajectories.TRAJECTORIES`): this module is all
-that adding it took, with its test and its docs entry.
+(:data:`~drake_wmr.systems.trajectories.TRAJECTORIES`); its law is its own
+kernel module, ``systems/kernels/trajectory_ellipse.py`` (compiled by its
+``pyproject.toml`` entry). These two modules were all that adding it took,
+with its test, that entry and its docs entry.
 """
 
 import dataclasses
-import math
 from dataclasses import field
 
-from drake_wmr.systems.spline import TrajectorySample, velocity_along_curve
+from drake_wmr.systems.kernels.trajectory_ellipse import EllipseReference
 from drake_wmr.systems.trajectories import TRAJECTORIES, _Shape
 from drake_wmr.systems.validation import require, require_finite, require_vector
-
-_TWO_PI = 2.0 * math.pi
 
 
 @TRAJECTORIES.register
@@ -54,32 +53,11 @@ class EllipseTrajectory(_Shape):
         require(self.period > 0, "period", self.period, "be positive")
         require_finite("orientation", self.orientation)
 
-    def evaluate(self, t: float) -> TrajectorySample:
-        """(q_r, V_r, V̇_r) at time t.
-
-        Args:
-            t: time [s].
-        """
-        a, b = (float(x) for x in self.semi_axes)
-        rate = _TWO_PI / self.period
-        phi = rate * t
-        s = math.sin(phi)
-        c = math.cos(phi)
-        r1, r2, r3 = rate, rate * rate, rate * rate * rate
-        dx, dy = -a * r1 * s, b * r1 * c
-        v, w, v_dot, w_dot = velocity_along_curve(
-            dx, dy, -a * r2 * c, -b * r2 * s, a * r3 * s, -b * r3 * c
+    def build_kernel(self) -> EllipseReference:
+        """The ellipse's kernel (``kernels/trajectory_ellipse.py``)."""
+        return EllipseReference(
+            self.center, self.semi_axes, self.period, self.orientation
         )
-        # The tangent turns with φ and stays within a quarter turn of the
-        # circle's (φ + π/2): measured from it, the heading is continuous.
-        circle = phi + 0.5 * math.pi
-        theta_local = circle + math.remainder(math.atan2(dy, dx) - circle, _TWO_PI)
-        psi = float(self.orientation)
-        cp, sp = math.cos(psi), math.sin(psi)
-        x, y = a * c, b * s
-        x0, y0 = (float(p) for p in self.center)
-        q_r = (x0 + cp * x - sp * y, y0 + sp * x + cp * y, theta_local + psi)
-        return q_r, (v, w), (v_dot, w_dot)
 
 
 __all__ = ["EllipseTrajectory"]

@@ -19,14 +19,22 @@ N = 400  # random samples per configuration
 def evaluate(seed: int = 7) -> dict[str, np.ndarray]:
     """``{case: outputs}`` of every kernel on seeded inputs (see module docstring)."""
     from drake_wmr.systems.bel_tsmc import BelConfig
+    from drake_wmr.systems.disturbances import (
+        ConstantDisturbance,
+        NoDisturbance,
+        SinusoidDisturbance,
+        StepDisturbance,
+    )
     from drake_wmr.systems.fast_terminal import FastTerminalGains
     from drake_wmr.systems.ideal_plant import IdealDynamics
     from drake_wmr.systems.kernels import (
         actuation,
+        disturbance,
         fast_terminal,
         kinematics,
         observer,
         plant,
+        reference,
         sensors,
         sliding_mode,
         super_twisting,
@@ -37,6 +45,13 @@ def evaluate(seed: int = 7) -> dict[str, np.ndarray]:
     from drake_wmr.systems.sensors import Odometry
     from drake_wmr.systems.sliding_mode import SmcGains, TsmcGains, nominal_dynamics
     from drake_wmr.systems.super_twisting import SuperTwistingGains
+    from drake_wmr.systems.trajectories import (
+        CircleTrajectory,
+        FigureEightTrajectory,
+        LineTrajectory,
+        WaypointTrajectory,
+    )
+    from drake_wmr.systems.trajectory_ellipse import EllipseTrajectory
 
     rng = np.random.default_rng(seed)
     out: dict[str, list] = {}
@@ -222,6 +237,47 @@ def evaluate(seed: int = 7) -> dict[str, np.ndarray]:
                 sensors.encoder_count(rng.normal() * 10, 4096),
             ],
         )
+
+    # The references: every shape; the spline open (before its start, along
+    # it, after its end) and closed (laps either way); a Python shape.
+    shapes = {
+        "circle": CircleTrajectory(v=1.3, w=-0.7, start=[1.0, -2.0, 3.0]),
+        "figure_eight": FigureEightTrajectory([1.0, 2.0], 3.0, 7.0, 0.4),
+        "line": LineTrajectory([1.0, 2.0, 0.3], speed=2.0),
+        "line_ramp": LineTrajectory([1.0, 2.0, 0.3], speed=2.0, acceleration=0.7),
+        "spline_open": WaypointTrajectory([[0, 0], [2, 1], [4, 0], [6, 1.5]], 1.3),
+        "spline_closed": WaypointTrajectory(
+            [[0, 0], [2, 0], [2.5, 2], [0, 2]], 1.7, closed=True
+        ),
+        "spline_clockwise": WaypointTrajectory(
+            [[0, 0], [0, 2], [2.5, 2], [2, 0]], 0.9, closed=True
+        ),
+        "ellipse": EllipseTrajectory([1.0, 1.0], [1.0, 3.0], 5.0, -1.0),
+    }
+    for name, shape in shapes.items():
+        kernel = shape.kernel()
+        span = shape.duration if name.startswith("spline") else 10.0
+        for t in [0.0, span, *rng.uniform(-1.5 * span, 2.5 * span, N).tolist()]:
+            (x, y, theta), (v, w), (v_dot, w_dot) = kernel.evaluate(t)
+            record(f"reference/{name}", [t, x, y, theta, v, w, v_dot, w_dot])
+    python_shape = reference.PythonReference(shapes["circle"])
+    for t in rng.uniform(-10, 10, 20).tolist():
+        record("reference/python", [t, *sum(python_shape.evaluate(t), ())])
+
+    # The disturbances: every profile, before and after its start.
+    profiles = {
+        "none": NoDisturbance(),
+        "constant": ConstantDisturbance([1.5, -2.0]),
+        "step": StepDisturbance([1.5, -2.0], 1.0),
+        "sinusoid": SinusoidDisturbance([1.5, -2.0], 0.7, 1.0),
+    }
+    for name, profile in profiles.items():
+        kernel = profile.kernel()
+        for t in [1.0, *rng.uniform(-1.0, 3.0, N // 4).tolist()]:
+            record(f"disturbance/{name}", [t, *kernel.force(t)])
+    python_profile = disturbance.PythonDisturbance(profiles["sinusoid"])
+    for t in rng.uniform(-1.0, 3.0, 20).tolist():
+        record("disturbance/python", [t, *python_profile.force(t)])
 
     return {case: np.array(values, dtype=float) for case, values in out.items()}
 

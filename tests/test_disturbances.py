@@ -22,7 +22,9 @@ from drake_wmr.systems.disturbances import (
     NoDisturbance,
     SinusoidDisturbance,
     StepDisturbance,
+    disturbance_kernel,
 )
+from drake_wmr.systems.kernels.disturbance import PythonDisturbance
 from drake_wmr.systems.validation import ConfigError, validate_tree
 from drake_wmr.wmr_plant import BASE_LINK, add_wmr_plant
 
@@ -73,6 +75,34 @@ def test_systems_keep_their_own_copy():
     push.magnitude = [5.0, 5.0]
     context = source.CreateDefaultContext()
     np.testing.assert_array_equal(source.get_tau_d_output_port().Eval(context), [1, 2])
+
+
+def test_assigning_a_field_rebuilds_the_kernel():
+    step = StepDisturbance(magnitude=[1.0, 2.0], start_time=2.0)
+    assert step.force(1.0) == (0.0, 0.0)
+    step.start_time = 0.5  # assigned, as yaml_load_typed does after __init__
+    step.magnitude[1] = -3.0  # edited in place
+    assert step.force(1.0) == (1.0, -3.0)
+    step.start_time = -1.0
+    with pytest.raises(ConfigError, match="start_time"):
+        step.force(1.0)
+
+
+def test_a_profile_of_your_own_runs_through_the_python_kernel():
+    class Ramp:
+        def force(self, t):
+            return 2 * t, -t  # ints for integer t: the kernel gives floats
+
+    kernel = disturbance_kernel(Ramp())
+    assert isinstance(kernel, PythonDisturbance)
+    assert kernel.force(3) == (6.0, -3.0) and type(kernel.force(3)[0]) is float
+    source = DisturbanceSource(Ramp())
+    context = source.CreateDefaultContext()
+    context.SetTime(1.5)
+    np.testing.assert_array_equal(
+        source.get_tau_d_output_port().Eval(context), [3.0, -1.5]
+    )
+    assert disturbance_kernel(kernel) is kernel
 
 
 @dataclasses.dataclass

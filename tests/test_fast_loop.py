@@ -17,9 +17,16 @@ from drake_wmr.results import SIGNALS
 from drake_wmr.scenario import BUILT_IN, apply_overrides, load_scenario
 from drake_wmr.simulation import check_times, simulate
 from drake_wmr.systems import kernels
+from drake_wmr.systems.disturbances import StepDisturbance
 from drake_wmr.systems.fused_loop import LOGGED
 from drake_wmr.systems.ideal_plant import IdealDynamics, rk3_step
 from drake_wmr.systems.sliding_mode import TerminalSlidingModeController
+from drake_wmr.systems.trajectories import (
+    FigureEightTrajectory,
+    LineTrajectory,
+    WaypointTrajectory,
+)
+from drake_wmr.systems.trajectory_ellipse import EllipseTrajectory
 
 CASES = [
     (scenario, plant, controller)
@@ -129,6 +136,60 @@ def test_the_compiled_kernels_give_the_interpreted_kernels_doubles(
     _assert_equal_to_interpreted(
         compiled, interpreted, _case(scenario, plant, controller)
     )
+
+
+#: The shapes the built-in scenarios (circles) do not run, each with a step.
+OTHER_SHAPES = {
+    "figure_eight": FigureEightTrajectory(size=1.0, period=8.0),
+    "line_ramp": LineTrajectory(speed=1.0, acceleration=2.0),
+    "open_waypoints": WaypointTrajectory(
+        waypoints=[[0, 0], [1, 0.5], [2, 0], [3, 0.5]], speed=1.5
+    ),
+    "closed_waypoints": WaypointTrajectory(
+        waypoints=[[0, 0], [1, 0], [1.2, 1], [0, 1]], speed=1.5, closed=True
+    ),
+    "ellipse": EllipseTrajectory(semi_axes=[1.0, 0.6], period=4.0),
+}
+
+
+class _InPython:
+    """A shape and profile of the user's: a built-in one's methods, in Python."""
+
+    def __init__(self, config):
+        self.config = config
+
+    def evaluate(self, t):
+        return self.config.evaluate(t)
+
+    def force(self, t):
+        return self.config.force(t)
+
+
+@pytest.mark.parametrize("shape", sorted(OTHER_SHAPES))
+def test_every_shape_runs_equal_modular_fused_and_through_python(shape):
+    sc = dataclasses.replace(
+        load_scenario("field"),
+        trajectory=OTHER_SHAPES[shape],
+        disturbance=StepDisturbance([2.0, 0.5], 0.2),
+    )
+    runs = [
+        simulate(sc, "TSMC", duration=0.5, structure="modular"),
+        simulate(sc, "TSMC", duration=0.5),
+        simulate(
+            dataclasses.replace(
+                sc,
+                trajectory=_InPython(sc.trajectory),
+                disturbance=_InPython(sc.disturbance),
+            ),
+            "TSMC",
+            duration=0.5,
+        ),
+    ]
+    # Python's shape and profile run through the kernels' Python wrappers.
+    assert runs[2].metadata["fused_step"] == runs[1].metadata["fused_step"]
+    for name in SIGNALS:
+        assert np.array_equal(runs[0].signals[name], runs[1].signals[name]), name
+        assert np.array_equal(runs[1].signals[name], runs[2].signals[name]), name
 
 
 #: Far from the reference the bounded law's square-root branch and speed clip act.

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from drake_wmr.systems import kernels
+from drake_wmr.systems.trajectories import WaypointTrajectory
 
 HERE = Path(__file__).resolve().parent
 
@@ -62,6 +63,28 @@ def test_the_cases_reach_every_branch(both_forms):
     # The encoders: counts that moved and counts that did not.
     moved = here["sensors"][:, 0] != 0.0
     assert 0 < moved.sum() < len(moved)
+    # The open spline before its start, along it and after its end (straight:
+    # w = 0 exactly); the closed ones over laps before and after the first.
+    duration = WaypointTrajectory([[0, 0], [2, 1], [4, 0], [6, 1.5]], 1.3).duration
+    t, v, w = here["reference/spline_open"][:, [0, 4, 5]].T
+    # The natural spline's ends (t = 0 and its duration) have no curvature.
+    straight = (t <= 0.0) | (t >= duration)
+    assert (t < 0.0).any() and (t > duration).any() and (~straight).any()
+    assert np.all((w == 0.0) == straight)
+    assert np.all(v[(t < 0.0) | (t > duration)] == 1.3)
+    for name in ("spline_closed", "spline_clockwise"):
+        t = here[f"reference/{name}"][:, 0]
+        laps = np.unique(np.floor(t / t[1]))  # t[1] is one lap
+        assert laps.min() <= -2 and laps.max() >= 2
+    # The line: cruising from t = 0, and resting, ramping and cruising.
+    v_dot = here["reference/line_ramp"][:, 6]
+    assert {0.0, 0.7} == set(v_dot)
+    v = here["reference/line_ramp"][:, 4]
+    assert {0.0, 2.0} < set(v)
+    # The step and the sinusoid: off before their start, on after.
+    for name in ("step", "sinusoid"):
+        t, F = here[f"disturbance/{name}"][:, :2].T
+        assert np.all((F == 0.0) == (t < 1.0)) and (t < 1.0).any()
 
 
 def test_the_form_loaded_is_reported():

@@ -158,12 +158,12 @@ def test_the_module_is_plain_numpy():
             imported.update(alias.name for alias in node.names)
         elif isinstance(node, ast.ImportFrom):
             imported.add(node.module)
-    # Pure modules only: validation and angles import no Drake either.
+    # Pure modules only: validation and the reference kernel (its evaluation)
+    # import no Drake either.
     assert imported == {
-        "bisect",
         "math",
         "numpy",
-        "drake_wmr.systems.angles",
+        "drake_wmr.systems.kernels.reference",
         "drake_wmr.systems.validation",
     }
     assert os.path.basename(spline.__file__) == "spline.py"

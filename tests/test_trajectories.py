@@ -1,8 +1,10 @@
 """Reference trajectories: analytic V_r and V̇_r, shapes as typed configs, the system."""
 
+import copy
 import dataclasses
 import inspect
 import math
+import pickle
 import re
 import typing
 from dataclasses import field
@@ -12,6 +14,7 @@ import pytest
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
 from drake_wmr.systems import disturbances, spline, trajectories
+from drake_wmr.systems.kernels.reference import PythonReference
 from drake_wmr.systems.trajectories import (
     TRAJECTORY_TYPES,
     CircleTrajectory,
@@ -257,6 +260,31 @@ def test_changing_the_waypoint_list_in_place_rebuilds_the_curve():
         shape.evaluate(1.0)
 
 
+def test_assigning_a_field_rebuilds_the_kernel():
+    shape = CircleTrajectory()
+    before = shape.kernel()
+    assert shape.kernel() is before  # built once while the fields stay
+    shape.w = -1.0  # a clockwise circle, also radius 2, from the same pose
+    (x, y, theta), V, _ = shape.evaluate(math.pi / 2)
+    # Centre (√2, −√2); a quarter turn clockwise from the origin: (2√2, 0).
+    assert (x, y, theta) == pytest.approx((2 * SQRT2, 0.0, -math.pi / 4))
+    assert V == (2.0, -1.0) and shape.kernel() is not before
+    shape.start[2] = 0.0  # edited in place
+    assert shape.evaluate(0.0)[0] == (0.0, 0.0, 0.0)
+    shape.w = 0.0
+    with pytest.raises(ConfigError, match="w must be non-zero"):
+        shape.evaluate(1.0)
+
+
+@pytest.mark.parametrize("name", sorted(SHAPES))
+def test_a_shape_copies_and_pickles_without_its_kernel(name):
+    shape = SHAPES[name]
+    expected = [shape.evaluate(t) for t in TIMES]
+    for other in (copy.deepcopy(shape), pickle.loads(pickle.dumps(shape))):
+        assert other == shape and "_kernel" not in vars(other)
+        assert [other.evaluate(t) for t in TIMES] == expected
+
+
 def test_reference_trajectory_ports_and_values():
     system = ReferenceTrajectory(CircleTrajectory())
     assert system.num_input_ports() == 0
@@ -298,6 +326,7 @@ def test_reference_trajectory_accepts_a_user_shape():
 
     assert isinstance(Parked(), TrajectoryShape)
     system = ReferenceTrajectory(Parked())
+    assert isinstance(system.kernel, PythonReference)
     context = system.CreateDefaultContext()
     np.testing.assert_array_equal(
         system.get_q_r_output_port().Eval(context), [3.0, 4.0, 0.5]

@@ -18,8 +18,14 @@ it too.
 ``DRAKE_WMR_FUSED_STEP=python`` (read when this package is first imported)
 loads the interpreted form even where the compiled one is built: the
 reference the tests compare the compiled form with.
+
+A configuration whose law is a kernel (a reference shape, a disturbance
+profile) is a :class:`KernelConfig`: it builds its kernel once and delegates
+to it; :func:`kernel_of` gives the kernel of such a config, or runs any other
+object with the same Python method through a wrapper kernel.
 """
 
+import dataclasses
 import importlib
 import importlib.abc
 import importlib.util
@@ -107,4 +113,50 @@ def implementation(*kernels) -> tuple[str, str]:
     )
 
 
-__all__ = ["IMPLEMENTATIONS", "implementation"]
+class KernelConfig:
+    """A config dataclass whose law is a kernel, built from its fields once.
+
+    A subclass gives ``validate()`` and ``build_kernel()`` (the kernel of the
+    fields as they are). :meth:`kernel` keeps the kernel while the fields
+    keep their values, and validates and rebuilds it when they change
+    (assigned, as ``yaml_load_typed`` does after ``__init__``, or a list
+    edited in place). Copies and pickles leave it out: it is rebuilt on first
+    use.
+    """
+
+    def kernel(self):
+        """The kernel of the fields' current values."""
+        fields = dataclasses.astuple(self)
+        cached = self.__dict__.get("_kernel")
+        if cached is None or cached[0] != fields:
+            self.validate()
+            cached = (fields, self.build_kernel())
+            self.__dict__["_kernel"] = cached
+        return cached[1]
+
+    def build_kernel(self):
+        """A new kernel of the fields (a subclass gives it)."""
+        raise NotImplementedError
+
+    def __getstate__(self):
+        return {k: v for k, v in self.__dict__.items() if k != "_kernel"}
+
+
+def kernel_of(config, interface, wrapper):
+    """The kernel of ``config``: its own, or ``config`` run through ``wrapper``.
+
+    Args:
+        config: a kernel (an ``interface``, returned as it is), a
+            :class:`KernelConfig`, or any other object (a user's, in Python).
+        interface: the kernels' base class (e.g. ``ReferenceKernel``).
+        wrapper: the kernel class that runs a Python object through
+            ``interface`` (e.g. ``PythonReference``).
+    """
+    if isinstance(config, interface):
+        return config
+    if isinstance(config, KernelConfig):
+        return config.kernel()
+    return wrapper(config)
+
+
+__all__ = ["IMPLEMENTATIONS", "KernelConfig", "implementation", "kernel_of"]

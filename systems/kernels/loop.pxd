@@ -1,11 +1,15 @@
 from drake_wmr.systems.kernels.actuation cimport TorqueMapKernel
 from drake_wmr.systems.kernels.controller cimport ControllerKernel
+from drake_wmr.systems.kernels.disturbance cimport DisturbanceKernel
 from drake_wmr.systems.kernels.kinematics cimport KinematicLawKernel
 from drake_wmr.systems.kernels.plant cimport IdealDynamicsKernel
+from drake_wmr.systems.kernels.reference cimport ReferenceKernel
 from drake_wmr.systems.kernels.sensors cimport OdometryKernel
 
 cdef class FusedStep:
     cdef public ControllerKernel controller
+    cdef public ReferenceKernel reference
+    cdef public DisturbanceKernel disturbance
     cdef public KinematicLawKernel law
     cdef public TorqueMapKernel torques
     cdef public IdealDynamicsKernel ideal
@@ -15,10 +19,7 @@ cdef class FusedStep:
     cdef public Py_ssize_t plant_at, buffer_at, buffer_size, encoder_at, c0, c1, log_at
     cdef public double wheel_r, half_axle, drag_v, drag_w, h
     cpdef void step(self, double t, const double[::1] held, const double[::1] plant,
-                    double[::1] out, double x_r, double y_r, double theta_r,
-                    double v_r, double w_r, double v_r_dot, double w_r_dot,
-                    double F0, double M0, double F1, double M1, double F2, double M2,
-                    double n0, double n1, double n2, double n3, double n4)
+                    double[::1] out, double n0, double n1, double n2, double n3, double n4)
     cdef void sample_controller(self, const double[::1] held, double[::1] out,
                                 double v_d, double w_d, double v_d_dot, double w_d_dot,
                                 double v_c, double w_c, double saturated, double f_a,

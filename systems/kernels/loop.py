@@ -3,9 +3,12 @@
 
 :class:`FusedStep` is what :class:`~drake_wmr.systems.fused_loop.FusedTrackingStep`
 runs at every control sample, on the held vector (``held``), the plant's state
-and the values evaluated in Python before it (the reference, the disturbance
-and the sensor noise of the instant), writing the ``step`` vector (``out``):
+and the sensor noise of the instant (drawn in Python before it), writing the
+``step`` vector (``out``):
 
+0. the reference (any :class:`~.reference.ReferenceKernel`) and the
+   disturbance (any :class:`~.disturbance.DisturbanceKernel`) at the instant
+   (and, on the ideal plant, at the RK3 stages t + h/2 and t + h),
 1. the robot's readout (:func:`~drake_wmr.systems.kernels.plant.planar_state`,
    or the ideal plant's state held in ``held``),
 2. the sensors: encoders (:class:`~.sensors.OdometryKernel`), the delay line
@@ -37,6 +40,8 @@ class FusedStep:
 
     Args:
         controller: a controller kernel.
+        reference: the reference's kernel.
+        disturbance: the disturbance's kernel.
         law: the kinematic law's kernel.
         torques: the torque map's kernel.
         layout: name -> slice of the step vector (``plant_state``,
@@ -52,9 +57,11 @@ class FusedStep:
         noisy: whether ``noise`` is added to what the controller reads.
     """
 
-    def __init__(self, controller, law, torques, layout, readout, ideal, odometry,
-                 drag, h, noisy):  # fmt: skip
+    def __init__(self, controller, reference, disturbance, law, torques, layout,
+                 readout, ideal, odometry, drag, h, noisy):  # fmt: skip
         self.controller = controller
+        self.reference = reference
+        self.disturbance = disturbance
         self.law = law
         self.torques = torques
         self.contact = readout is not None
@@ -76,8 +83,7 @@ class FusedStep:
         self.c1 = layout["controller"].stop
         self.log_at = layout["q"].start
 
-    def step(self, t, held, plant, out, x_r, y_r, theta_r, v_r, w_r, v_r_dot,
-             w_r_dot, F0, M0, F1, M1, F2, M2, n0, n1, n2, n3, n4):  # fmt: skip
+    def step(self, t, held, plant, out, n0, n1, n2, n3, n4):
         """One sample (module docstring) from ``held`` into ``out``.
 
         Args:
@@ -85,14 +91,15 @@ class FusedStep:
             held: the held vector.
             plant: the contact plant's state (ignored on the ideal plant).
             out: the step vector to write (every entry is written).
-            x_r, y_r, theta_r, v_r, w_r, v_r_dot, w_r_dot: the reference.
-            F0, M0, F1, M1, F2, M2: the disturbance (F_d, M_d) at t, t + h/2
-                and t + h (the contact plant uses the first).
             n0, n1, n2, n3, n4: the noise added to [x, y, θ, v, w] as read
                 (if ``noisy``).
         """
-        ref = (x_r, y_r, theta_r, v_r, w_r, v_r_dot, w_r_dot)
-        forces = (F0, M0, F1, M1, F2, M2)
+        if cython.compiled:
+            ref = cython.declare(cython.double[7])
+        else:
+            ref = [0.0] * 7
+        self.reference.sample(t, ref)
+        F_d, M_d = self.disturbance.force(t)
         pa = self.plant_at
         if self.contact:
             px, py, theta, v, w, slip_R, slip_L, height, tilt = planar_state(
@@ -166,9 +173,7 @@ class FusedStep:
         if self.contact:
             out[0] = t0
             out[1] = t1
-            wrench = chassis_wrench(
-                forces[0], forces[1], theta, v, w, self.drag_v, self.drag_w
-            )
+            wrench = chassis_wrench(F_d, M_d, theta, v, w, self.drag_v, self.drag_w)
             out[2] = wrench[0]
             out[3] = wrench[1]
             out[4] = wrench[2]
@@ -182,6 +187,10 @@ class FusedStep:
             out[2] = 0.0
             out[3] = 0.0
             out[4] = 0.0
+            # The disturbance at RK3's other stages, t + h/2 and t + h.
+            mid = self.disturbance.force(t + 0.5 * self.h)
+            end = self.disturbance.force(t + self.h)
+            forces = (F_d, M_d, mid[0], mid[1], end[0], end[1])
             self.ideal.rk3_step(held, pa, t, self.h, nt[2], nt[3], forces, out, pa)
 
     def sample_controller(self, held, out, v_d, w_d, v_d_dot, w_d_dot, v_c, w_c,

@@ -1,0 +1,11 @@
+cdef class DisturbanceKernel:
+    cpdef (double, double) force(self, double t)
+
+cdef class StepForce(DisturbanceKernel):
+    cdef public double F, M, start_time
+
+cdef class SinusoidForce(StepForce):
+    cdef public double frequency
+
+cdef class PythonDisturbance(DisturbanceKernel):
+    cdef public object disturbance
