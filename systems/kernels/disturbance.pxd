@@ -3,6 +3,7 @@ cdef class DisturbanceKernel:
 
 cdef class StepForce(DisturbanceKernel):
     cdef public double F, M, start_time
+    cdef double gain(self, double t) noexcept
 
 cdef class SinusoidForce(StepForce):
     cdef public double frequency

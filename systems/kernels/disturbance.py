@@ -51,7 +51,16 @@ class StepForce(DisturbanceKernel):
         """
         if t < self.start_time:
             return 0.0, 0.0
-        return self.F, self.M
+        gain = self.gain(t)
+        return self.F * gain, self.M * gain
+
+    def gain(self, t):
+        """The factor of the magnitude once on: 1 (exact: F · 1 is F).
+
+        Args:
+            t: time [s] (≥ ``start_time``).
+        """
+        return 1.0
 
 
 class SinusoidForce(StepForce):
@@ -67,16 +76,13 @@ class SinusoidForce(StepForce):
         super().__init__(magnitude, start_time)
         self.frequency = float(frequency)
 
-    def force(self, t):
-        """τ̄_d(t) = (F_d, M_d) [N, N m].
+    def gain(self, t):
+        """sin(2π frequency t), the phase of t.
 
         Args:
-            t: time [s].
+            t: time [s] (≥ ``start_time``).
         """
-        if t < self.start_time:
-            return 0.0, 0.0
-        gain = sin(TWO_PI * self.frequency * t)
-        return self.F * gain, self.M * gain
+        return sin(TWO_PI * self.frequency * t)
 
 
 class PythonDisturbance(DisturbanceKernel):

@@ -1,6 +1,9 @@
 cpdef (double, double, double, double) velocity_along_curve(
     double dx, double dy, double ddx, double ddy, double dddx, double dddy)
 
+cdef inline void write_sample(double* out, double x, double y, double theta, double v,
+                              double w, double v_dot, double w_dot) noexcept
+
 cdef class ReferenceKernel:
     cdef void sample(self, double t, double* out) except *
 

@@ -60,6 +60,24 @@ def velocity_along_curve(dx, dy, ddx, ddy, dddx, dddy):
     )
 
 
+def write_sample(out, x, y, theta, v, w, v_dot, w_dot):
+    """One sample into ``out``: [x_r, y_r, θ_r, v_r, w_r, v̇_r, ẇ_r].
+
+    Args:
+        out: 7 doubles.
+        x, y, theta: q_r [m, m, rad].
+        v, w: V_r [m/s, rad/s].
+        v_dot, w_dot: V̇_r [m/s², rad/s²].
+    """
+    out[0] = x
+    out[1] = y
+    out[2] = theta
+    out[3] = v
+    out[4] = w
+    out[5] = v_dot
+    out[6] = w_dot
+
+
 class ReferenceKernel:
     """The interface of every reference kernel (a subclass gives ``sample``)."""
 
@@ -114,13 +132,16 @@ class CircleReference(ReferenceKernel):
             out: 7 doubles.
         """
         theta = self.theta0 + self.w * t
-        out[0] = self.x0 + self.rho * (sin(theta) - self.sin0)
-        out[1] = self.y0 - self.rho * (cos(theta) - self.cos0)
-        out[2] = theta
-        out[3] = self.v
-        out[4] = self.w
-        out[5] = 0.0
-        out[6] = 0.0
+        write_sample(
+            out,
+            self.x0 + self.rho * (sin(theta) - self.sin0),
+            self.y0 - self.rho * (cos(theta) - self.cos0),
+            theta,
+            self.v,
+            self.w,
+            0.0,
+            0.0,
+        )
 
 
 class FigureEightReference(ReferenceKernel):
@@ -175,13 +196,16 @@ class FigureEightReference(ReferenceKernel):
         theta_local = -HALF_PI + atan2(dx, -dy)
         cp = self.cos_psi
         sp = self.sin_psi
-        out[0] = self.cx + cp * x - sp * y
-        out[1] = self.cy + sp * x + cp * y
-        out[2] = self.psi + theta_local
-        out[3] = v
-        out[4] = w
-        out[5] = v_dot
-        out[6] = w_dot
+        write_sample(
+            out,
+            self.cx + cp * x - sp * y,
+            self.cy + sp * x + cp * y,
+            self.psi + theta_local,
+            v,
+            w,
+            v_dot,
+            w_dot,
+        )
 
 
 class LineReference(ReferenceKernel):
@@ -229,13 +253,16 @@ class LineReference(ReferenceKernel):
                 distance = 0.5 * speed * ramp_time + speed * (t - ramp_time)
                 v = speed
                 v_dot = 0.0
-        out[0] = self.x0 + distance * self.cos0
-        out[1] = self.y0 + distance * self.sin0
-        out[2] = self.theta0
-        out[3] = v
-        out[4] = 0.0
-        out[5] = v_dot
-        out[6] = 0.0
+        write_sample(
+            out,
+            self.x0 + distance * self.cos0,
+            self.y0 + distance * self.sin0,
+            self.theta0,
+            v,
+            0.0,
+            v_dot,
+            0.0,
+        )
 
 
 class SplineReference(ReferenceKernel):
@@ -358,13 +385,16 @@ class SplineReference(ReferenceKernel):
         samples = self.samples
         j = cython.cast(cython.Py_ssize_t, tau / self.widths[i] * samples + 0.5)
         reference = self.headings[i * (samples + 1) + min(max(j, 0), samples)]
-        out[0] = ax + tau * (bx + tau * (cx + tau * dx))
-        out[1] = ay + tau * (by + tau * (cy + tau * dy))
-        out[2] = reference + wrap_angle(atan2(y1, x1) - reference) + heading_offset
-        out[3] = v
-        out[4] = w
-        out[5] = v_dot
-        out[6] = w_dot
+        write_sample(
+            out,
+            ax + tau * (bx + tau * (cx + tau * dx)),
+            ay + tau * (by + tau * (cy + tau * dy)),
+            reference + wrap_angle(atan2(y1, x1) - reference) + heading_offset,
+            v,
+            w,
+            v_dot,
+            w_dot,
+        )
 
     def piece(self, s):
         """The piece holding arc length ``s``: the last knot ≤ s, within range.
@@ -394,13 +424,16 @@ class SplineReference(ReferenceKernel):
                 the first point).
             out: 7 doubles.
         """
-        out[0] = x + distance * dx
-        out[1] = y + distance * dy
-        out[2] = theta
-        out[3] = self.speed
-        out[4] = 0.0
-        out[5] = 0.0
-        out[6] = 0.0
+        write_sample(
+            out,
+            x + distance * dx,
+            y + distance * dy,
+            theta,
+            self.speed,
+            0.0,
+            0.0,
+            0.0,
+        )
 
 
 class PythonReference(ReferenceKernel):
@@ -421,13 +454,7 @@ class PythonReference(ReferenceKernel):
             out: 7 doubles.
         """
         (x, y, theta), (v, w), (v_dot, w_dot) = self.shape.evaluate(t)
-        out[0] = x
-        out[1] = y
-        out[2] = theta
-        out[3] = v
-        out[4] = w
-        out[5] = v_dot
-        out[6] = w_dot
+        write_sample(out, x, y, theta, v, w, v_dot, w_dot)
 
     def evaluate(self, t):
         """The shape's ``evaluate(t)``, as it gives it.
@@ -446,4 +473,5 @@ __all__ = [
     "ReferenceKernel",
     "SplineReference",
     "velocity_along_curve",
+    "write_sample",
 ]

@@ -11,6 +11,7 @@ import cython
 from cython.cimports.drake_wmr.systems.kernels.reference import (
     ReferenceKernel,
     velocity_along_curve,
+    write_sample,
 )
 from cython.cimports.libc.math import atan2, cos, remainder, sin
 
@@ -69,13 +70,16 @@ class EllipseReference(ReferenceKernel):
         sp = self.sin_psi
         x = a * c
         y = b * s
-        out[0] = self.x0 + cp * x - sp * y
-        out[1] = self.y0 + sp * x + cp * y
-        out[2] = theta_local + self.psi
-        out[3] = v
-        out[4] = w
-        out[5] = v_dot
-        out[6] = w_dot
+        write_sample(
+            out,
+            self.x0 + cp * x - sp * y,
+            self.y0 + sp * x + cp * y,
+            theta_local + self.psi,
+            v,
+            w,
+            v_dot,
+            w_dot,
+        )
 
 
 __all__ = ["EllipseReference"]
