@@ -83,6 +83,10 @@ def main(argv=None) -> int:
     except Exception as error:  # noqa: BLE001 (one line for a user; --debug for more)
         if debug:
             raise
+        line, code = _error_line(error, args)
+        if line is not None:
+            print(f"drake-wmr: error: {line}", file=sys.stderr)
+            return code
         detail = " ".join(str(error).split())
         print(
             f"drake-wmr: error: {type(error).__name__}: {detail} "
@@ -93,6 +97,65 @@ def main(argv=None) -> int:
     finally:
         for signum, handler in previous.items():
             signal.signal(signum, handler)
+
+
+def _error_line(error: Exception, args) -> tuple[str | None, int]:
+    """One line for an error of a known class, and its exit status; else (None, 1).
+
+    An OSError names its path (a full disk or a read-only ``--out``: 1); a
+    YAML reader error names the file and line (2); a file nested too deeply
+    to read says so (2). None of them repeats the file's content.
+    """
+    if isinstance(error, OSError):
+        where = error.filename or getattr(args, "out", None)
+        reason = error.strerror or " ".join(str(error).split())
+        if error.filename2:
+            where = f"{where} -> {error.filename2}"
+        return (f"{where}: {reason}" if where else reason), 1
+    source = next(
+        (
+            path
+            for path in (getattr(args, "scenario", None), getattr(args, "spec", None))
+            if isinstance(path, str) and os.path.isfile(path)
+        ),
+        None,
+    )
+    if type(error).__module__.split(".")[0] == "yaml":
+        return _yaml_error_line(error, source), 2
+    if isinstance(error, RecursionError):
+        what = source or "the input"
+        return f"{what}: nested too deeply to read (lists or mappings within)", 2
+    return None, 1
+
+
+def _yaml_error_line(error, source: str | None) -> str:
+    """``FILE: line L, column C: not valid YAML: PROBLEM`` (no content repeated)."""
+    mark = getattr(error, "problem_mark", None)
+    problem = getattr(error, "problem", None) or getattr(error, "reason", None)
+    problem = " ".join(str(problem or type(error).__name__).split())
+    if isinstance(getattr(error, "character", None), int):
+        problem = f"unacceptable character #x{error.character:04x}: {problem}"
+    name = getattr(error, "name", None) or getattr(mark, "name", None)
+    where = source if name in (None, "<unicode string>", "<file>") else name
+    line = column = None
+    if mark is not None:
+        line, column = mark.line + 1, mark.column + 1
+    elif getattr(error, "position", None) is not None and where is not None:
+        # A reader error (e.g. a NUL byte) gives only the character's offset.
+        try:
+            with open(where, encoding="utf-8", errors="replace") as handle:
+                text = handle.read()
+        except OSError:
+            text = ""
+        position = error.position
+        character = getattr(error, "character", None)
+        if position < len(text) and (
+            not isinstance(character, int) or ord(text[position]) == character
+        ):
+            line = text.count("\n", 0, position) + 1
+            column = position - (text.rfind("\n", 0, position) + 1) + 1
+    at = f"line {line}, column {column}: " if line is not None else ""
+    return f"{where or 'a --set value'}: {at}not valid YAML: {problem}"
 
 
 def _interrupt(signum, frame):

@@ -32,7 +32,8 @@ import tempfile
 import threading
 import time
 from collections.abc import Callable
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures import TimeoutError as FutureTimeout
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 
@@ -43,6 +44,7 @@ from tqdm import tqdm
 from drake_wmr.catalog import versions
 from drake_wmr.claims import judge_claims
 from drake_wmr.controllers import controller_metadata
+from drake_wmr.interrupts import HeldInterrupts
 from drake_wmr.plots import plot_overview, plot_study
 from drake_wmr.replay import write_replay
 from drake_wmr.report import write_report
@@ -53,6 +55,9 @@ from drake_wmr.simulation import controller_entry, simulate
 from drake_wmr.status import STATUSES
 from drake_wmr.systems.validation import fail
 from drake_wmr.tables import write_metrics_csv
+
+# How long the study waits for a run before it looks for an interrupt [s].
+_POLL_PERIOD = 0.2
 
 
 @dataclass
@@ -246,10 +251,18 @@ def _run_study(loaded, plants, out, replay, ablation, jobs, progress, bar):
             else None
         )
         interrupted = False
+        # With a pool, Ctrl-C and SIGTERM are held and raised where the loop
+        # waits (drake_wmr.interrupts); without one, the run in this process
+        # is interrupted at once.
+        interrupts = HeldInterrupts()
+        if pool is not None:
+            interrupts.hold()
         try:
             renders = {}
             remaining = [set(indices) for indices in members]
-            for index, result in _completed(pool, tasks, meter if bar else None):
+            for index, result in _completed(
+                pool, tasks, meter if bar else None, interrupts
+            ):
                 # Save it and measure it now, before any figure is drawn:
                 # the two never need their working memory at the same time.
                 # (A run counts as done once it is saved.)
@@ -267,7 +280,7 @@ def _run_study(loaded, plants, out, replay, ablation, jobs, progress, bar):
                         )
             meter.set_description("figures and replays")
             for g, render in renders.items():
-                outputs[g] = _rendered(render)
+                outputs[g] = _rendered(render, interrupts)
                 meter.update(1)
         except KeyboardInterrupt:
             # Ctrl-C or SIGTERM: stop at once, keep what is finished.
@@ -275,6 +288,8 @@ def _run_study(loaded, plants, out, replay, ablation, jobs, progress, bar):
         finally:
             if pool is not None:
                 _stop_pool(pool)
+                # One that came as the pool stopped after the last run.
+                interrupted = interrupts.release() or interrupted
 
     runs, verdicts, ablations = [], {}, []
     for g, ((scenario, plant), indices) in enumerate(zip(groups, members, strict=True)):
@@ -370,19 +385,27 @@ def _summary_of(task, result: SimulationResult, out: str) -> RunSummary:
     return _summarize(result, where, entry, variant, scenario)
 
 
-def _completed(pool, tasks, meter):
-    """(index, result) of each task as it finishes (in order without a pool)."""
+def _completed(pool, tasks, meter, interrupts):
+    """(index, result) of each task as it finishes (in order without a pool).
+
+    With a pool, a held interrupt is raised between waits (``interrupts``).
+    """
     if pool is None:
         for index, task in enumerate(tasks):
             yield index, _run_task(task, _time_meter(meter, task))
         return
     futures = {pool.submit(_run_task, task): i for i, task in enumerate(tasks)}
-    for future in as_completed(futures):
-        index = futures[future]
-        try:
-            yield index, future.result()
-        except Exception as error:  # noqa: BLE001 (e.g. its worker died)
-            yield index, _failed_result(tasks[index], error)
+    pending = set(futures)
+    while pending:
+        interrupts.check()
+        finished, pending = wait(pending, _POLL_PERIOD, FIRST_COMPLETED)
+        for future in finished:
+            index = futures[future]
+            try:
+                result = future.result()
+            except Exception as error:  # noqa: BLE001 (e.g. its worker died)
+                result = _failed_result(tasks[index], error)
+            yield index, result
 
 
 def _time_meter(meter, task):
@@ -415,15 +438,19 @@ def _start_render(pool, group, indices, tasks, done, out, replay):
         return _render_group(job)
 
 
-def _rendered(render) -> dict:
+def _rendered(render, interrupts) -> dict:
     """The files of a render (:func:`_start_render`); drawn here if its worker died."""
     if isinstance(render, dict):
         return render
     future, job = render
-    try:
-        return future.result()
-    except BrokenProcessPool:
-        return _render_group(job)
+    while True:
+        interrupts.check()
+        try:
+            return future.result(timeout=_POLL_PERIOD)
+        except FutureTimeout:
+            continue
+        except BrokenProcessPool:
+            return _render_group(job)
 
 
 def _write_provenance(out, loaded, plants, command) -> None:

@@ -25,12 +25,12 @@ closes its cluster within a few seconds and raises :class:`SweepInterrupted`.
 """
 
 import contextlib
+import gc
 import json
 import logging
 import math
 import os
 import signal
-import threading
 import time
 from collections.abc import Callable
 
@@ -40,7 +40,8 @@ from distributed import Client, LocalCluster, wait
 from distributed.client import FutureCancelledError
 from tqdm import tqdm
 
-from drake_wmr.results import SimulationResult, atomic_write
+from drake_wmr.interrupts import HeldInterrupts, sigint_blocked
+from drake_wmr.results import SimulationResult
 from drake_wmr.runs import run_metrics
 from drake_wmr.scenario import Scenario
 from drake_wmr.simulation import simulate
@@ -84,7 +85,6 @@ _POLL_PERIOD = 0.5
 # How long closing the client, then the cluster, may take before the
 # workers are killed [s].
 _CLOSE_TIMEOUT = 3.0
-_STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
 # The statuses whose arrays come back, by the spec's ``arrays``.
 _KEEP = {"none": (), "failed": ("failed",), "not_ok": ("failed", "not_converged")}
 
@@ -140,6 +140,10 @@ def run_sweep(
             by ``drake-wmr``), after cancelling the queued runs and closing
             the cluster (its workers killed if they do not stop within a few
             seconds); every run that finished is in the store.
+        ConfigError: another sweep (another process, or another call in
+            this one) is writing into ``out``: it holds ``out/.lock``.
+        OSError: the store could not be written; its ``filename`` is the
+            file (or ``out``).
     """
     source_text = None
     if not isinstance(spec, SweepSpec):
@@ -165,16 +169,26 @@ def run_sweep(
             "not be given with --scheduler (the cluster has its own workers)",
         )
     say = progress or (lambda line: None)
+    options = {
+        "scheduler": scheduler,
+        "workers": workers,
+        "bar": bar,
+        "run_function": run_function,
+    }
     tasks = expand(spec, limit)
     _check_columns(tasks)
     store = ResultStore(out, store_format)
+    with store.lock():
+        return _sweep(spec, tasks, store, source_text, say, report, options)
+
+
+def _sweep(spec, tasks, store, source_text, say, report, options) -> pd.DataFrame:
+    """:func:`run_sweep` once it holds the store's lock."""
     if source_text is not None:
-        atomic_write(
-            os.path.join(store.out, "spec.yaml"),
-            lambda handle: handle.write(source_text),
-            binary=False,
-        )
+        store.write_file("spec.yaml", source_text)
     stored = store.run_ids()
+    for line in store.quarantined:
+        say(line)
     todo = [task for task in tasks if task.run_id not in stored]
     say(
         f"sweep {spec.name}: {len(tasks)} runs, {len(tasks) - len(todo)} already "
@@ -183,33 +197,78 @@ def run_sweep(
     start = time.perf_counter()
     timing = {"cluster_start_s": 0.0, "runs_s": 0.0, "runs": len(todo)}
     if todo:
-        client = _client(scheduler, workers)
-        timing["cluster_start_s"] = time.perf_counter() - start
-        say(f"dask: {_describe(client)}")
-        run = _Execution(client, spec, todo, len(tasks), store, bar, run_function)
         try:
-            run.execute()
-        except KeyboardInterrupt:  # Ctrl-C, or SIGTERM through drake-wmr
-            with _signals_ignored():
-                run.stop()
-                _close(client, timeout=_CLOSE_TIMEOUT)
+            with HeldInterrupts() as interrupts:
+                finished = _execute(
+                    spec, todo, len(tasks), store, interrupts, timing, say, options
+                )
+        except KeyboardInterrupt:  # held while the cluster closed: all stored
+            finished = len(todo)
+        if finished is not None:  # interrupted: the cluster is closed
             raise SweepInterrupted(
-                len(tasks) - len(todo) + run.finished, len(tasks), store.out
-            ) from None
-        except BaseException:
-            _close(client, timeout=_CLOSE_TIMEOUT)
-            raise
-        _close(client, timeout=_CLOSE_TIMEOUT)
-        timing["runs_s"] = run.runs_s
+                len(tasks) - len(todo) + finished, len(tasks), store.out
+            )
+    try:
+        return _finish_sweep(spec, tasks, store, say, report, start, timing, todo)
+    except SweepInterrupted:
+        raise
+    except KeyboardInterrupt:  # while merging or reporting: every run is stored
+        raise SweepInterrupted(len(tasks), len(tasks), store.out) from None
+
+
+def _finish_sweep(spec, tasks, store, say, report, start, timing, todo):
+    """Merge the store, make the table, write the report."""
     store.merge()
     table = sweep_table(store.read(), tasks)
     table.attrs["timing"] = timing
     wall = time.perf_counter() - start
     say(f"sweep {spec.name}: {_tally(table)}; {len(todo)} runs in {wall:.1f} s")
     if report:
-        report_path = write_sweep_report(table, spec, store.out, wall, len(todo))
+        report_path = store.writing(
+            lambda: write_sweep_report(table, spec, store.out, wall, len(todo))
+        )
         say(f"report: {report_path}")
     return table
+
+
+def _execute(spec, todo, total, store, interrupts, timing, say, options) -> int | None:
+    """Run ``todo`` on the cluster; None, or the runs stored if interrupted.
+
+    Signals are held (``interrupts``) from the start of the cluster to its
+    close: an interrupt is raised only where the sweep waits for its runs,
+    never inside dask's waiting, and not in the workers while they start
+    (they inherit SIGINT blocked, and then ignore it).
+    """
+    start = time.perf_counter()
+    with sigint_blocked():
+        client = _client(options["scheduler"], options["workers"])
+    timing["cluster_start_s"] = time.perf_counter() - start
+    run, stopped = None, False
+    try:
+        run = _Execution(client, spec, todo, total, store, options, interrupts)
+        interrupts.check()  # Ctrl-C while the cluster started
+        say(f"dask: {_describe(client)}")
+        run.execute()
+        interrupts.check()
+    except KeyboardInterrupt:  # Ctrl-C, or SIGTERM through drake-wmr
+        stopped = True
+        if run is not None:
+            run.stop()
+    except BaseException:
+        _close(client, timeout=_CLOSE_TIMEOUT)
+        raise
+    _close(client, timeout=_CLOSE_TIMEOUT, kill=stopped)
+    timing["runs_s"] = run.runs_s if run is not None else 0.0
+    if not stopped:
+        return None
+    finished = run.finished if run is not None else 0
+    # The nannies of an interrupted cluster keep multiprocessing queues (named
+    # semaphores) in reference cycles; free them now, so that none is left for
+    # multiprocessing's resource tracker to report as leaked however this
+    # process ends (drake-wmr leaves by os._exit after an interrupt).
+    del run, client
+    gc.collect()
+    return finished
 
 
 class SweepInterrupted(KeyboardInterrupt):
@@ -337,7 +396,9 @@ def local_cluster(workers: int) -> LocalCluster:
             n_workers=workers,
             threads_per_worker=1,
             processes=True,
-            dashboard_address=":0",  # any free port: never a clash
+            # Any free port (never a clash), on loopback only: its HTTP server
+            # (dask starts one even without bokeh) answers anyone, no auth.
+            dashboard_address="127.0.0.1:0",
             silence_logs=logging.CRITICAL,
             preload=["drake_wmr.sweep_worker"],  # workers leave Ctrl-C to us
         )
@@ -351,29 +412,47 @@ class _OwnedClient(Client):
         self.own_cluster = cluster
 
 
-def _close(client: Client, *, timeout: float) -> None:
+def _close(client: Client, *, timeout: float, kill: bool = False) -> None:
     """Close ``client`` and its own cluster, if any, within about ``timeout``.
 
-    The workers of an own cluster that are still running then are killed (a
-    run holding its worker's thread does not let it close).
+    The nannies of an own cluster are told first not to restart a worker
+    that ends. Its workers still running after the close are killed (a run
+    holding its worker's thread does not let it close), or before it with
+    ``kill`` (an interrupt: their runs are cancelled anyway), and the cluster
+    is closed once more, which then ends at once: the nannies, seeing their
+    workers gone, close and release what they hold (multiprocessing queues,
+    whose named semaphores would otherwise be reported leaked at exit).
     """
     cluster = getattr(client, "own_cluster", None)
     processes = _worker_processes(cluster) if cluster is not None else []
-    try:
+    if cluster is not None:
+        for nanny in list(getattr(cluster, "workers", {}).values()):
+            if hasattr(nanny, "close_gracefully"):
+                with contextlib.suppress(Exception):
+                    cluster.loop.add_callback(nanny.close_gracefully)
+        if kill:
+            _kill(processes)
+    with contextlib.suppress(Exception):  # closing what is broken: go on
         client.close(timeout=timeout)
-    except Exception:  # noqa: BLE001, S110 (closing what is broken: go on)
-        pass
     if cluster is None:
         return
-    try:
+    with contextlib.suppress(Exception):  # a timeout: the kill below ends it
         cluster.close(timeout=timeout)
-    except Exception:  # noqa: BLE001, S110 (a timeout: the kill below ends it)
-        pass
+    if _kill(processes):
+        with contextlib.suppress(Exception):
+            cluster.close(timeout=timeout)
+
+
+def _kill(processes) -> bool:
+    """SIGKILL each of ``processes`` still running; whether any was."""
+    killed = False
     for process in processes:
         # Only a process dask has not seen end: its pid is still its own.
         if process.is_alive() and process.pid:
             with contextlib.suppress(ProcessLookupError, PermissionError):
                 os.kill(process.pid, signal.SIGKILL)
+                killed = True
+    return killed
 
 
 def _worker_processes(cluster) -> list:
@@ -384,20 +463,6 @@ def _worker_processes(cluster) -> list:
         if process is not None and hasattr(process, "is_alive"):
             found.append(process)
     return found
-
-
-@contextlib.contextmanager
-def _signals_ignored():
-    """SIGINT and SIGTERM ignored inside (a second Ctrl-C while stopping)."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    previous = {s: signal.signal(s, signal.SIG_IGN) for s in _STOP_SIGNALS}
-    try:
-        yield
-    finally:
-        for signum, handler in previous.items():
-            signal.signal(signum, handler)
 
 
 def _describe(client: Client) -> str:
@@ -415,16 +480,18 @@ class _Execution:
     looks at few futures.
     """
 
-    def __init__(self, client, spec, todo, total, store, bar, run_function):
+    def __init__(self, client, spec, todo, total, store, options, interrupts):
         self.client, self.spec, self.store = client, spec, store
-        self.todo, self.total, self.bar = list(todo), total, bar
+        self.todo, self.total, self.bar = list(todo), total, options["bar"]
+        self.interrupts = interrupts
         keep = {
             "none": (),
             "failed": ("failed",),
             "not_ok": ("failed", "not_converged"),
         }
         self.keep = keep.get(spec.arrays, "all")
-        self.run_function = run_function
+        self.run_function = options["run_function"]
+        self.stopped = False  # by an interrupt
         self.arrays = os.path.join(store.out, "arrays")
         self.counts = dict.fromkeys(STATUSES, 0)
         self.versions = {
@@ -451,6 +518,7 @@ class _Execution:
             leave=False,
         ) as meter:
             while self.pending:
+                self.interrupts.check()  # the one place an interrupt is raised
                 try:
                     done, _ = wait(
                         list(self.pending),
@@ -480,13 +548,16 @@ class _Execution:
                     if now - started[key] > limit:
                         self.pending.pop(future)
                         future.cancel()
-                        self.client.restart_workers([worker])
+                        # Not raising if it comes back late (a loaded machine):
+                        # its runs wait for it, or go to the other workers.
+                        self.client.restart_workers([worker], raise_for_error=False)
                         self._finish(task, _timed_out(limit), meter, start)
                         self._fill(queue)
         self.runs_s = time.perf_counter() - start
 
     def stop(self) -> None:
         """Cancel every submitted run (the store keeps what finished)."""
+        self.stopped = True
         futures, self.pending = list(self.pending), {}
         with contextlib.suppress(Exception):
             self.client.cancel(futures, force=True)
@@ -521,7 +592,8 @@ class _Execution:
     def _finish(self, task, outcome, meter, start) -> None:
         result = outcome.pop("result", None)
         if result is not None:
-            result.save(os.path.join(self.arrays, f"{task.run_id}.npz"))
+            path = os.path.join(self.arrays, f"{task.run_id}.npz")
+            self.store.writing(lambda: result.save(path), path)
         self.store.append(_row(self.spec, task, outcome, self.versions))
         self.finished += 1
         self.counts[outcome["status"]] += 1

@@ -10,6 +10,11 @@ still end with the parent, and SIGTERM and SIGKILL still end them.
 import signal
 import threading
 
+# What a run imports (Drake, the plants, the controllers), imported as the
+# worker starts: a run's wall-time limit then counts the run, not these
+# imports, which a worker's first run (or a restarted worker's) would pay.
+import drake_wmr.sweep  # noqa: F401
+
 
 def dask_setup(worker) -> None:
     """Run by dask in each worker process as it starts (``preload``).
@@ -19,6 +24,10 @@ def dask_setup(worker) -> None:
     """
     if threading.current_thread() is threading.main_thread():
         signal.signal(signal.SIGINT, signal.SIG_IGN)
+        # The sweep starts its workers with SIGINT blocked (they inherit
+        # it), so that a Ctrl-C while they import stops none of them.
+        if hasattr(signal, "pthread_sigmask"):
+            signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
 
 
 __all__ = ["dask_setup"]

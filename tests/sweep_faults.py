@@ -2,11 +2,18 @@
 
 ``fine`` simulates; ``raise`` raises; ``hang`` sleeps past any limit; ``die``
 kills the worker process it runs in; ``die_once:<file>`` kills it only if
-``<file>`` does not exist yet (it creates it first), then simulates.
+``<file>`` does not exist yet (it creates it first), then simulates;
+``listen:<file>`` writes to ``<file>`` (JSON) every socket listening in the
+sweep's processes (the sweep, which runs the scheduler, and every process it
+started), then simulates.
 """
 
+import json
 import os
 import time
+
+import psutil
+from distributed import get_worker
 
 from drake_wmr.simulation import simulate
 
@@ -24,4 +31,20 @@ def faulty_run(scenario, controller):
         if not os.path.exists(marker):
             open(marker, "w").close()
             os._exit(13)
+    if what.startswith("listen:"):
+        sweep = psutil.Process(os.getppid())  # the worker's nanny runs in it
+        listening = [
+            [process.pid, c.laddr.ip, c.laddr.port]
+            for process in [sweep, *sweep.children(recursive=True)]
+            for c in process.net_connections(kind="inet")
+            if c.status == psutil.CONN_LISTEN
+        ]
+        record = {
+            "sweep": sweep.pid,
+            "worker": os.getpid(),
+            "scheduler": get_worker().scheduler.address,
+            "listening": listening,
+        }
+        with open(what.split(":", 1)[1], "w") as handle:
+            json.dump(record, handle)
     return simulate(scenario, controller, raise_on_failure=False)

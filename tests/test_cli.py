@@ -130,3 +130,30 @@ def test_the_same_controller_twice_is_an_error(tmp_path, capsys):
     argv = ["run", "paper", "--controller", "TSMC,tsmc", "--out", str(tmp_path / "o")]
     assert main(argv) == 2
     assert "--controller must name each controller once" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("command", ["show", "sweep"])
+def test_a_file_yaml_cannot_read_is_one_line_naming_file_and_line(
+    tmp_path, capsys, command
+):
+    path = tmp_path / "bad.yaml"
+    path.write_bytes(b"name: secret-words\nbase: fi\x00eld\n")  # a NUL byte
+    out = tmp_path / "out"
+    argv = [command, str(path)] + (["--out", str(out)] if command == "sweep" else [])
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1
+    assert err[0].startswith(f"drake-wmr: error: {path}: line 2, column 9: ")
+    assert "#x0000" in err[0] and "secret-words" not in err[0]
+    assert not out.exists()
+
+
+def test_a_file_nested_too_deeply_is_one_line_naming_it(tmp_path, capsys):
+    path = tmp_path / "deep.yaml"
+    path.write_text("name: deep\ndescription: " + "[" * 5000 + "]" * 5000 + "\n")
+    assert main(["show", str(path)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == [
+        f"drake-wmr: error: {path}: nested too deeply to read (lists or "
+        "mappings within)"
+    ]

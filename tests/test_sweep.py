@@ -2,6 +2,8 @@
 SIGKILL, determinism. Runs are short (0.4 s simulated); timeouts here are
 hang guards only, never assertions on speed."""
 
+import ipaddress
+import json
 import os
 import signal
 import subprocess
@@ -12,6 +14,7 @@ import numpy as np
 import pandas as pd
 import sweep_faults
 
+from drake_wmr.cli import main as cli_main
 from drake_wmr.results import SimulationResult
 from drake_wmr.runs import run_metrics
 from drake_wmr.scenario import apply_overrides, load_scenario
@@ -133,18 +136,14 @@ def test_a_sweep_on_a_cluster_of_your_own_gives_the_same_rows(tmp_path):
 
 def test_runs_that_raise_hang_or_kill_their_worker_become_rows(tmp_path):
     marker = tmp_path / "died_once"
+    sockets = tmp_path / "sockets.json"
+    faults = ["fine", "raise", "hang", "die", f"die_once:{marker}", f"listen:{sockets}"]
     spec = small_spec(
         controllers=["TSMC"],
         wall_time_limit=30.0,
         parts={
             "faults": SweepPart(
-                grid=[
-                    GridAxis(
-                        path="description",
-                        values=["fine", "raise", "hang", "die", f"die_once:{marker}"],
-                        name="fault",
-                    )
-                ]
+                grid=[GridAxis(path="description", values=faults, name="fault")]
             )
         },
     )
@@ -156,7 +155,7 @@ def test_runs_that_raise_hang_or_kill_their_worker_become_rows(tmp_path):
         report=False,
     )
     rows = {row.fault: row for row in table.itertuples()}
-    assert list(rows) == ["fine", "raise", "hang", "die", f"die_once:{marker}"]
+    assert list(rows) == faults
     assert rows["raise"].status == "failed"
     assert rows["raise"].reason == "the run raised RuntimeError: a fault on purpose"
     assert rows["hang"].status == "failed"
@@ -169,9 +168,24 @@ def test_runs_that_raise_hang_or_kill_their_worker_become_rows(tmp_path):
     assert (once.status, once.reason) == (rows["fine"].status, rows["fine"].reason)
     assert once.rms_error_m == rows["fine"].rms_error_m
     assert rows["fine"].n_samples > 0
+    # While it ran, no process of the sweep listened beyond loopback: not the
+    # scheduler, its HTTP server (the dashboard), nor a worker.
+    seen = json.loads(sockets.read_text())
+    assert rows[f"listen:{sockets}"].status == rows["fine"].status
+    by_pid = {}
+    for pid, ip, port in seen["listening"]:
+        by_pid.setdefault(pid, []).append((ip, port))
+    scheduler_port = int(seen["scheduler"].rsplit(":", 1)[1])
+    assert scheduler_port in [port for _, port in by_pid[seen["sweep"]]]
+    assert len(by_pid[seen["sweep"]]) >= 2  # the scheduler and its HTTP server
+    assert seen["worker"] in by_pid  # and the worker that ran it
+    outside = [
+        a for a in seen["listening"] if not ipaddress.ip_address(a[1]).is_loopback
+    ]
+    assert outside == []
 
 
-def test_a_sweep_killed_midway_resumes_with_every_run_once(tmp_path):
+def test_a_sweep_killed_midway_resumes_with_every_run_once(tmp_path, capsys):
     spec_file = tmp_path / "spec.yaml"
     spec_file.write_text(
         "name: killed\n"
@@ -203,21 +217,49 @@ def test_a_sweep_killed_midway_resumes_with_every_run_once(tmp_path):
             break
         time.sleep(0.05)
     assert process.poll() is None, (tmp_path / "stderr.txt").read_text()
+    # A second sweep into the same --out is refused while the first runs,
+    # in one line naming the directory and the process holding it.
+    before = sorted(os.listdir(parts))
+    assert cli_main(["sweep", str(spec_file), "--out", str(out)]) == 2
+    (line,) = capsys.readouterr().err.strip().splitlines()
+    assert line.startswith("drake-wmr: error: --out must not be in use by another")
+    assert f"process {process.pid} is writing into {out}" in line
     process.send_signal(signal.SIGKILL)
     process.wait(timeout=HANG_GUARD)
     errors.close()
+    assert set(before) <= set(os.listdir(parts))  # the refused one wrote nothing
     stored = ResultStore(str(out)).run_ids()
     assert 3 <= len(stored) < 12
 
+    # Damage the store: one run's file cut short, and a file that is no
+    # table of runs. Each is moved aside, said so, and its run is run again.
+    cut = sorted(parts.glob("*.parquet"))[0]
+    cut.write_bytes(cut.read_bytes()[:100])
+    pd.DataFrame({"x": [1]}).to_parquet(parts / "garbage.parquet")
     lines = []
     table = run_sweep(str(spec_file), str(out), workers=2, progress=lines.append)
-    assert f"{len(stored)} already stored" in lines[0]
+    # The killed sweep's lock is taken over (its process is gone).
+    assert lines[0] == (
+        f"store: took over the lock of {out} left by process {process.pid}, which "
+        "is no longer running"
+    )
+    damaged = sorted(line for line in lines if " is damaged " in line)
+    assert len(damaged) == 2
+    assert damaged[0].startswith(f"store: {cut} is damaged (")
+    assert damaged[1].startswith(f"store: {parts / 'garbage.parquet'} is damaged (")
+    assert "no run_id in every row" in damaged[1]
+    assert f"{len(stored) - 1} already stored" in lines[3]
+    assert (parts / f"{cut.name}.damaged").is_file()
+    assert (parts / "garbage.parquet.damaged").is_file()
     expected = [task.run_id for task in expand(load_sweep_spec(str(spec_file))[0])]
     assert list(table["run_id"]) == expected
     assert list(table["random_seed"]) == list(range(12))
     on_disk = pd.read_parquet(out / "runs.parquet")
     assert sorted(on_disk["run_id"]) == sorted(expected)
-    assert not [n for n in os.listdir(parts) if not n.startswith(".")]
+    assert not [
+        n for n in os.listdir(parts) if not n.startswith(".") and "damaged" not in n
+    ]
+    assert (out / ".lock").read_text() == ""  # released cleanly this time
 
 
 def test_the_sweep_bench_times_cluster_start_warm_up_and_steady_state_apart():

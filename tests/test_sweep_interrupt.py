@@ -105,3 +105,56 @@ def test_a_signal_stops_the_sweep_and_keeps_every_stored_run(tmp_path, signum, g
     assert set(rows["status"]) <= {"ok", "not_converged", "failed"}
     assert rows["n_samples"].notna().all()
     assert not [n for n in os.listdir(out / "parts") if ".partial-" in n]
+
+
+def spawning(pid):
+    """The worker processes ``pid`` has started (multiprocessing's spawn)."""
+    found = []
+    for child in descendants(pid):
+        try:
+            with open(f"/proc/{child}/cmdline", "rb") as handle:
+                if b"spawn_main" in handle.read():
+                    found.append(child)
+        except FileNotFoundError:
+            pass
+    return found
+
+
+def test_ctrl_c_while_the_workers_start_is_one_line_with_the_count(tmp_path):
+    # A terminal's Ctrl-C reaches every process of the group, the workers
+    # too, while they are still importing: they start with SIGINT blocked,
+    # so none prints a traceback, and the sweep stops once its cluster is up.
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(SPEC)
+    out = tmp_path / "out"
+    command = [sys.executable, "-m", "drake_wmr.cli", "sweep", str(spec)]
+    process = subprocess.Popen(
+        [*command, "--out", str(out), "--workers", "2", "--no-report"],
+        cwd=tmp_path,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+        env={**os.environ, "MPLBACKEND": "Agg"},
+        start_new_session=True,
+    )
+    try:
+        deadline = time.monotonic() + HANG_GUARD
+        while not spawning(process.pid) and time.monotonic() < deadline:
+            assert process.poll() is None, process.stderr.read()
+            time.sleep(0.01)
+        workers = spawning(process.pid)
+        os.killpg(process.pid, signal.SIGINT)
+        _, err = process.communicate(timeout=HANG_GUARD)
+    finally:
+        if process.poll() is None:
+            process.kill()
+            process.communicate()
+    assert workers
+    assert process.returncode == 130, err
+    rows = ResultStore(str(out)).read()
+    assert err.strip().splitlines() == [
+        f"drake-wmr: interrupted: {len(rows)} of {RUNS} runs stored in {out}; run "
+        "the same sweep again to resume"
+    ]
+    assert len(rows) < RUNS
+    assert wait_gone(workers) == []
