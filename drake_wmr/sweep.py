@@ -21,7 +21,13 @@ Every finished run is stored at once (:class:`~drake_wmr.sweep_store.ResultStore
 so a sweep that is killed, even by SIGKILL, resumes where it stopped when run
 again into the same ``out``: stored runs are skipped, none is run twice. On
 Ctrl-C (or SIGTERM through ``drake-wmr``) the sweep cancels its queued runs,
-closes its cluster within a few seconds and raises :class:`SweepInterrupted`.
+closes its cluster within a few seconds and raises :class:`SweepInterrupted`;
+while the cluster runs the signal is held and raised in the sweep's own loop
+(:mod:`drake_wmr.interrupts`), and its workers start with SIGINT blocked.
+
+One sweep at a time writes into an ``out`` (:meth:`ResultStore.lock`); a
+store file that cannot be read is moved aside and its runs run again. The
+cluster listens on 127.0.0.1 only, its dashboard too.
 """
 
 import contextlib
