@@ -49,6 +49,7 @@ from tqdm import tqdm
 from drake_wmr.catalog import versions
 from drake_wmr.claims import judge_claims
 from drake_wmr.controllers import controller_metadata
+from drake_wmr.interrupts import HeldInterrupts
 from drake_wmr.plots import plot_overview, plot_study
 from drake_wmr.replay import write_replay
 from drake_wmr.report import write_report
@@ -64,6 +65,9 @@ from drake_wmr.simulation import controller_entry, simulate
 from drake_wmr.status import STATUSES
 from drake_wmr.systems.validation import fail
 from drake_wmr.tables import write_metrics_csv
+
+# How long the study waits for a run before it looks for an interrupt [s].
+_POLL_PERIOD = 0.2
 
 
 @dataclass
@@ -285,9 +289,17 @@ def _run_study(loaded, plants, out, replay, ablation, jobs, progress, bar):
                     job = _render_job(groups[g], members[g], tasks, done, out, replay)
                     renders.append((g, job))
 
+        # With a pool, Ctrl-C and SIGTERM are held and raised where the loop
+        # waits (drake_wmr.interrupts); without one, the run in this process
+        # is interrupted at once.
+        interrupts = HeldInterrupts()
+        if pool is not None:
+            interrupts.hold()
         try:
             queue_ready_renders()
-            events = _scheduled(pool, jobs, tasks, out, renders, meter if bar else None)
+            events = _scheduled(
+                pool, jobs, tasks, out, renders, meter if bar else None, interrupts
+            )
             for kind, key, value in events:
                 meter.update(1)
                 if kind == "render":
@@ -317,6 +329,8 @@ def _run_study(loaded, plants, out, replay, ablation, jobs, progress, bar):
                 for path in _result_paths(tasks[index], out).values():
                     if os.path.exists(path):
                         os.unlink(path)
+            # One that came as the pool stopped after the last run.
+            interrupted = interrupts.release() or interrupted
 
     runs, verdicts, ablations = [], {}, []
     for g, ((scenario, plant), indices) in enumerate(zip(groups, members, strict=True)):
@@ -403,7 +417,7 @@ def _stop_pool(pool) -> None:
         process.join(timeout=5)
 
 
-def _scheduled(pool, jobs, tasks, out, renders, meter):
+def _scheduled(pool, jobs, tasks, out, renders, meter, interrupts):
     """Run the tasks, and the renders the caller queues, as workers come free.
 
     Yields ``("run", index, (result, summary))`` as each run finishes (its
@@ -411,7 +425,8 @@ def _scheduled(pool, jobs, tasks, out, renders, meter):
     render does. ``renders`` is a deque of ``(group, job)`` the caller appends
     to between yields; a queued render goes before any run not yet started,
     so a group's figures are drawn while the other runs simulate instead of
-    after all of them. Without a pool, everything runs here in order.
+    after all of them. Without a pool, everything runs here in order; with
+    one, a held interrupt (``interrupts``) is raised between waits.
 
     Raises:
         ResultWriteError: a run's file could not be written (its path named).
@@ -448,7 +463,8 @@ def _scheduled(pool, jobs, tasks, out, renders, meter):
                     running[future] = ("run", index, None)
         if not running:
             continue
-        finished, _ = wait(running, return_when=FIRST_COMPLETED)
+        interrupts.check()
+        finished, _ = wait(running, _POLL_PERIOD, FIRST_COMPLETED)
         for future in finished:
             kind, key, job = running.pop(future)
             try:
