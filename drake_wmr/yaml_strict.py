@@ -48,7 +48,9 @@ def check_unique_keys(text: str, source: str) -> None:
     except (_DuplicateKey, _TooManyNodes) as problem:
         raise ConfigError(f"{source} {problem}") from None
     except yaml.YAMLError as error:
-        raise ConfigError(f"{source}: not valid YAML: {_describe(error)}") from None
+        raise ConfigError(
+            f"{source}: not valid YAML: {_describe(error, text)}"
+        ) from None
     except RecursionError:
         raise ConfigError(
             f"{source}: not valid YAML: values nest too deep to read"
@@ -88,7 +90,9 @@ def check_depth(text: str, source: str) -> None:
             elif isinstance(token, _CLOSES):
                 depth -= 1
     except yaml.YAMLError as error:
-        raise ConfigError(f"{source}: not valid YAML: {_describe(error)}") from None
+        raise ConfigError(
+            f"{source}: not valid YAML: {_describe(error, text)}"
+        ) from None
 
 
 _OPENS = (
@@ -233,13 +237,18 @@ def _node_paths(root: Node) -> dict[int, str]:
     return paths
 
 
-def _describe(error: yaml.YAMLError) -> str:
+def _describe(error: yaml.YAMLError, text: str | None = None) -> str:
     """One line from a PyYAML error: its problem and the line it was found on
     (never the text around it, which may be a file that is not YAML)."""
     if isinstance(error, yaml.reader.ReaderError):
+        where = f"at character {error.position}"
+        if text is not None:  # the line and column of that character
+            before = text[: error.position]
+            column = error.position - (before.rfind("\n") + 1) + 1
+            where = f"at line {before.count(chr(10)) + 1}, column {column}"
         return (
-            f"character #x{error.character:04x} at byte {error.position} is not "
-            "allowed in YAML (special characters such as NUL are not)"
+            f"character #x{error.character:04x} {where} is not allowed in YAML "
+            "(special characters such as NUL are not)"
         )
     problem = getattr(error, "problem", None) or type(error).__name__
     mark = getattr(error, "problem_mark", None)
@@ -268,7 +277,9 @@ def check_types(text: str, source: str, schema: type, name: str = "scenario") ->
     try:
         root = yaml.compose(text, Loader=yaml.SafeLoader)
     except yaml.YAMLError as error:
-        raise ConfigError(f"{source}: not valid YAML: {_describe(error)}") from None
+        raise ConfigError(
+            f"{source}: not valid YAML: {_describe(error, text)}"
+        ) from None
     if root is None:
         raise ConfigError(
             f"{source} must hold a mapping of {name} keys, got an empty document"

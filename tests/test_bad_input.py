@@ -398,7 +398,7 @@ CASES = [
         [],
         "controllers must have names of letters, digits",
     ),
-    ("NUL byte", "name: ab\0\n", [], "character #x0000 at byte 8 is not allowed"),
+    ("NUL byte", "name: ab\0\n", [], "#x0000 at line 1, column 9 is not allowed"),
     (
         "5000-deep list",
         "duration: " + "[" * 5000 + "]" * 5000 + "\n",

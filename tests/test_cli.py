@@ -143,8 +143,9 @@ def test_a_file_yaml_cannot_read_is_one_line_naming_file_and_line(
     assert main(argv) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1
-    assert err[0].startswith(f"drake-wmr: error: {path}: line 2, column 9: ")
-    assert "#x0000" in err[0] and "secret-words" not in err[0]
+    assert err[0].startswith(f"drake-wmr: error: {path}: not valid YAML: ")
+    assert "#x0000 at line 2, column 9" in err[0]  # "fi" + NUL: column 9
+    assert "secret-words" not in err[0]
     assert not out.exists()
 
 
@@ -154,6 +155,6 @@ def test_a_file_nested_too_deeply_is_one_line_naming_it(tmp_path, capsys):
     assert main(["show", str(path)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert err == [
-        f"drake-wmr: error: {path}: nested too deeply to read (lists or "
-        "mappings within)"
+        f"drake-wmr: error: {path} line 2: values nest more than 50 deep "
+        "(mappings and lists in one another)"
     ]
