@@ -437,6 +437,8 @@ def _close(client: Client, *, timeout: float, kill: bool = False) -> None:
     workers gone, close and release what they hold (multiprocessing queues,
     whose named semaphores would otherwise be reported leaked at exit).
     """
+    if kill:  # the comms the kill cuts are logged as errors: not ours to show
+        _silence_dask_logs()
     cluster = getattr(client, "own_cluster", None)
     processes = _worker_processes(cluster) if cluster is not None else []
     if cluster is not None:
@@ -455,6 +457,18 @@ def _close(client: Client, *, timeout: float, kill: bool = False) -> None:
     if _kill(processes):
         with contextlib.suppress(Exception):
             cluster.close(timeout=timeout)
+
+
+def _silence_dask_logs() -> None:
+    """Silence dask's and tornado's loggers in this process for good (after an
+    interrupt: the sweep's one line is what remains to say)."""
+    names = [
+        name
+        for name in logging.root.manager.loggerDict
+        if name.split(".")[0] in ("distributed", "tornado", "asyncio")
+    ]
+    for name in {"distributed", "tornado", "asyncio", *names}:
+        logging.getLogger(name).setLevel(logging.CRITICAL + 1)
 
 
 def _kill(processes) -> bool:
