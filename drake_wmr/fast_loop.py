@@ -244,7 +244,7 @@ def build_fused_diagram(
         builder,
         loop.step.get_step_output_port(),
         {signal: layout[signal] for signal, _ in LOGGED},
-        scenario.log_period,
+        scenario.logged_period,
     )
     for signal, port in loop.signals.items():
         builder.ExportOutput(port, signal)

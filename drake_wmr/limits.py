@@ -27,10 +27,12 @@ MAX_YAML_NODES = 100_000
 MAX_RUN_SAMPLES = 10**8
 
 #: Most memory the signal log of one run may take [bytes]: rows
-#: (duration / log_period + 1) x :data:`LOG_COLUMNS` x 8 bytes; 613 s at
-#: the default 1 ms log period fit. Peak memory is more than the log: 720 001
-#: samples (3600 s of the ideal plant at 5 ms) peaked at 631 MB here.
-LOG_BUDGET_BYTES = 192 * 2**20
+#: (duration / log_period + 1) x :data:`LOG_COLUMNS` x 8 bytes; 409 s at a
+#: 1 ms log period fit. A run without a ``log_period`` logs every control
+#: sample up to it and every n-th past it (:func:`auto_log_period`), so its
+#: process holds the log, the ~210 MB of pydrake and the figures: an hour of
+#: the contact plant (a 9 ms log) peaks under 500 MB.
+LOG_BUDGET_BYTES = 128 * 2**20
 
 #: Columns of a run's log at most: the time and every column of
 #: :data:`drake_wmr.results.SIGNALS` (a test holds the two equal).
@@ -126,6 +128,22 @@ def check_log_size(duration: float, log_period: float, grid: float = 0.0) -> Non
     )
 
 
+def auto_log_period(duration: float, control_period: float) -> float:
+    """The log period of a run that sets none: every control sample, or every
+    n-th with the smallest n whose log fits :data:`LOG_BUDGET_BYTES`.
+
+    Args:
+        duration: the run length [s].
+        control_period: the control period [s].
+    """
+    most_rows = LOG_BUDGET_BYTES // (LOG_COLUMNS * 8)
+    samples = duration / control_period
+    if not math.isfinite(samples) or samples > MAX_RUN_SAMPLES:
+        return control_period  # refused by check_samples, which says why
+    n = max(1, math.ceil(samples / (most_rows - 1) * (1 - 1e-12)))
+    return n * control_period
+
+
 def check_samples(field: str, period: float, duration: float, what: str) -> None:
     """Refuse ``duration / period`` above :data:`MAX_RUN_SAMPLES`.
 
@@ -182,6 +200,7 @@ __all__ = [
     "MAX_RUN_SAMPLES",
     "MAX_YAML_NODES",
     "PROCESSES_PER_CPU",
+    "auto_log_period",
     "check_log_size",
     "check_samples",
     "max_processes",

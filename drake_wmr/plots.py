@@ -446,10 +446,12 @@ def _reference_run(runs: list[_Run]) -> _Run:
     return max(runs, key=lambda run: run.valid("q_r"))
 
 
-#: Most points a full-length line is drawn with. A 600 s run logged at 1 kHz
-#: has 600 001 samples; drawing them all costs hundreds of MB in matplotlib
-#: and shows nothing more than its envelope at a figure's resolution.
-MAX_LINE_POINTS = 20_000
+#: Most points a full-length line is drawn with: the lowest and the highest
+#: sample of each of 2000 buckets, about two per pixel column of a figure
+#: (8 in at 120 dpi), so nothing visible is lost. A chattering torque drawn
+#: from 20 000 points made Agg rasterise 10 000 full-height strokes, 75 MB a
+#: figure for a 120 s run; a 600 s run logged at 1 kHz has 600 001 samples.
+MAX_LINE_POINTS = 4_000
 
 
 def envelope(x, y, max_points: int = MAX_LINE_POINTS):

@@ -43,9 +43,15 @@ from dataclasses import field
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 from pydrake.systems.analysis import GetIntegrationSchemes, SimulatorConfig
 
+from drake_wmr import limits
 from drake_wmr.catalog import BUILT_IN, PAPER_STUDY
 from drake_wmr.controllers import ControllerEntry, controller_types
-from drake_wmr.limits import check_log_size, check_samples, read_input
+from drake_wmr.limits import (
+    auto_log_period,
+    check_log_size,
+    check_samples,
+    read_input,
+)
 from drake_wmr.robot import (
     ContactPlant,
     NominalModelConfig,
@@ -241,8 +247,10 @@ class Scenario:
     encoders: EncoderConfig = field(default_factory=EncoderConfig)
     # Run length [s].
     duration: float = 10.0
-    # Logging period [s].
-    log_period: float = 1e-3
+    # Logging period [s]; None (the default): every control sample, or, for
+    # a run whose log would pass drake_wmr.limits.LOG_BUDGET_BYTES, every
+    # n-th with the smallest n that fits (logged_period says which).
+    log_period: float | None = None
     # Drake's simulator settings (the integrator of the ideal plant).
     simulator: SimulatorConfig = field(default_factory=default_simulator_config)
     # When a run counts as failed.
@@ -292,7 +300,8 @@ class Scenario:
         both = set(self.controllers) & set(self.ablation)
         require(not both, "ablation", sorted(both), "not repeat a controllers name")
         require_positive("duration", self.duration)
-        require_positive("log_period", self.log_period)
+        if self.log_period is not None:
+            require_positive("log_period", self.log_period)
         require(
             isinstance(self.sensor_delay, int)
             and not isinstance(self.sensor_delay, bool)
@@ -308,6 +317,8 @@ class Scenario:
             f"be at most {MAX_SENSOR_DELAY} samples (a sensor's latency)",
         )
         for period in ("control_period", "log_period"):
+            if getattr(self, period) is None:
+                continue
             require(
                 getattr(self, period) >= MIN_PERIOD,
                 period,
@@ -343,6 +354,29 @@ class Scenario:
                         where=f"entry {index}",
                     )
         check_simulator_config("simulator", self.simulator)
+
+    @property
+    def logged_period(self) -> float:
+        """The period the run logs at [s]: ``log_period``, or when that is
+        None every control sample, or every n-th with the smallest n whose
+        log fits :data:`~drake_wmr.limits.LOG_BUDGET_BYTES`
+        (:func:`~drake_wmr.limits.auto_log_period`)."""
+        if self.log_period is not None:
+            return self.log_period
+        return auto_log_period(self.duration, self.control_period)
+
+    def logging(self) -> str:
+        """How the run logs, in words (``describe_scenario``, the metadata)."""
+        period = self.logged_period
+        if self.log_period is not None:
+            return f"logged every {period * 1e3:g} ms (log_period)"
+        n = round(period / self.control_period)
+        if n == 1:
+            return "every control sample logged"
+        return (
+            f"every {_ordinal(n)} control sample logged ({period * 1e3:g} ms), to keep "
+            f"the log within {limits.LOG_BUDGET_BYTES / 2**20:.3g} MiB"
+        )
 
     @property
     def plant_name(self) -> str:
@@ -521,13 +555,16 @@ def check_run_length(name: str, duration, scenario: "Scenario") -> None:
     require_positive(name, duration)
     for period in ("control_period", "log_period"):
         value = getattr(scenario, period)
+        if value is None:
+            continue
         require(
             duration >= value,
             name,
             duration,
             f"be at least the {period} ({value:g} s)",
         )
-    check_log_size(duration, scenario.log_period, scenario.control_period)
+    if scenario.log_period is not None:
+        check_log_size(duration, scenario.log_period, scenario.control_period)
     check_samples("control_period", scenario.control_period, duration, "samples")
     time_step = getattr(getattr(scenario.plant, "multibody", None), "time_step", 0)
     if time_step:  # a discrete contact plant
@@ -657,6 +694,12 @@ def load_scenario(source: str, overrides=()) -> Scenario:
     return scenario
 
 
+def _ordinal(n: int) -> str:
+    """2nd, 3rd, 9th, 11th, 21st."""
+    suffix = {1: "st", 2: "nd", 3: "rd"}.get(n % 10, "th")
+    return f"{n}{'th' if 10 <= n % 100 <= 20 else suffix}"
+
+
 def describe_scenario(scenario: Scenario) -> str:
     """What ``scenario`` runs, in one paragraph made from its resolved values.
 
@@ -688,7 +731,7 @@ def describe_scenario(scenario: Scenario) -> str:
         _sensor_text(scenario),
         f"Controllers {', '.join(scenario.controllers)}, sampled every "
         f"{scenario.control_period * 1e3:g} ms.",
-        f"{scenario.duration:g} s per run.",
+        f"{scenario.duration:g} s per run, {scenario.logging()}.",
     ]
     return " ".join(sentences)
 

@@ -215,7 +215,7 @@ def build_tracking_diagram(scenario: Scenario, controller: str, meshcat=None):
     """
     builder = DiagramBuilder()
     loop = add_tracking_loop(builder, scenario, controller)
-    log = SignalLog(builder, loop.signals, scenario.log_period)
+    log = SignalLog(builder, loop.signals, scenario.logged_period)
     scene_graph = getattr(loop.robot, "scene_graph", None)
     if meshcat is not None and scene_graph is not None:
         # The scene graph of the robot's own plant (pydrake.visualization's
@@ -607,6 +607,8 @@ def simulate(
         result.metadata["fused_step"] = loop.step.implementation
         result.metadata["fused_step_reason"] = loop.step.implementation_reason
         _say_why_interpreted(loop.step.implementation_reason)
+    if scenario.log_period is None and scenario.logged_period > scenario.control_period:
+        _say_once(f"drake-wmr: {scenario.duration:g} s runs: {scenario.logging()}")
     result.metadata["real_time_factor"] = (
         float(result.t[-1]) / wall if len(result.t) and wall > 0 else math.nan
     )
@@ -633,9 +635,15 @@ _SAID: set[str] = set()
 
 def _say_why_interpreted(reason: str) -> None:
     """One line on stderr the first time a run falls back to interpreted kernels."""
-    if reason and reason not in _SAID:
-        _SAID.add(reason)
-        print(f"drake-wmr: the fused loop runs interpreted: {reason}", file=sys.stderr)
+    if reason:
+        _say_once(f"drake-wmr: the fused loop runs interpreted: {reason}")
+
+
+def _say_once(line: str) -> None:
+    """``line`` on stderr, the first time this process says it."""
+    if line not in _SAID:
+        _SAID.add(line)
+        print(line, file=sys.stderr)
 
 
 def _structure(scenario, controller, structure):
@@ -710,6 +718,8 @@ def _collect(scenario, loop, log, context, failure):
         **controller_metadata(scenario.all_controllers(), loop.name),
         "measures_slip": loop.robot.measures_slip,
         "random_seed": scenario.random_seed,
+        "log_period_s": scenario.logged_period,
+        "logging": scenario.logging(),
         "torque_limit": scenario.wheel_torque_limit(),
         "motor_limit": limit.limit,
         "saturation_mode": limit.mode,

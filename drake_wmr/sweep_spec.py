@@ -757,6 +757,8 @@ def _scenario_text(scenario: Scenario, cache: dict) -> str:
     pieces = []
     for name, kind in _SCENARIO_FIELDS:
         value = getattr(scenario, name)
+        if value is None:  # an unset optional field: Drake writes nothing
+            continue
         key = (name, type(value), repr(value))
         text = cache.get(key)
         if text is None:

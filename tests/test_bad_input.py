@@ -328,14 +328,21 @@ CASES = [
         "--duration 1e308",
         None,
         ["--duration", "1e308"],
-        "log_period must keep the log of a run within 192.0 MiB: this run would "
+        "control_period must give at most 100,000,000 samples per run "
+        "(duration / control_period: inf for duration=1e+308 s)",
+    ),
+    (
+        "--duration 1e308 with a log period",
+        "log_period: 0.001\n",
+        ["--duration", "1e308"],
+        "log_period must keep the log of a run within 128.0 MiB: this run would "
         "log an unbounded amount",
     ),
     (
         "duration beyond a billion samples",
-        "duration: 2.0e+6\n",
+        "duration: 2.0e+6\nlog_period: 0.001\n",
         [],
-        "log_period must keep the log of a run within 192.0 MiB: this run would "
+        "log_period must keep the log of a run within 128.0 MiB: this run would "
         "log 610.9 GiB (2e+09 samples of duration=2e+06 s x 41 columns x 8 bytes)",
     ),
     (

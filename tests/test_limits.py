@@ -23,7 +23,7 @@ from drake_wmr.limits import (
     process_count,
 )
 from drake_wmr.results import SIGNALS
-from drake_wmr.scenario import load_scenario
+from drake_wmr.scenario import describe_scenario, load_scenario
 from drake_wmr.sweep_spec import load_sweep_spec
 from drake_wmr.systems.validation import ConfigError
 
@@ -97,9 +97,9 @@ def test_runs_of_too_many_samples_are_refused(
 @pytest.mark.parametrize(
     "text, extra, duration, log_period",
     [
-        ("duration: 1.0e6\n", [], 1e6, 1e-3),
+        ("duration: 1.0e5\nlog_period: 0.001\n", [], 1e5, 1e-3),
         ("log_period: 1.0e-6\n", [], 10.0, 1e-6),
-        ("name: long\n", ["--duration", "3600"], 3600.0, 1e-3),
+        ("log_period: 0.001\n", ["--duration", "3600"], 3600.0, 1e-3),
     ],
     ids=["duration", "log_period", "--duration"],
 )
@@ -112,7 +112,7 @@ def test_runs_whose_log_would_not_fit_are_refused_before_running(
     line = _refused(argv, capsys, out)
     rows = duration / log_period + 1
     gib = rows * LOG_COLUMNS * 8 / 2**30
-    assert "log_period must keep the log of a run within 192.0 MiB" in line
+    assert "log_period must keep the log of a run within 128.0 MiB" in line
     assert f"this run would log {gib:.1f} GiB" in line
     assert f"got log_period={log_period!r}" in line
     # The two ways out it names fit, and one control period (1 ms) or 1 %
@@ -136,10 +136,38 @@ def check_fits(duration, log_period):
 
 
 def test_a_log_within_the_budget_runs(tmp_path):
-    # 600 s at 1 ms is 600 001 x 41 x 8 bytes = 188 MiB: allowed (the
-    # README's 600 s example).
-    assert (600 / 1e-3 + 1) * LOG_COLUMNS * 8 < LOG_BUDGET_BYTES
-    assert load_scenario("field", ["duration=600"]).duration == 600
+    # 400 s at 1 ms is 400 001 x 41 x 8 bytes = 125 MiB: allowed as given.
+    assert (400 / 1e-3 + 1) * LOG_COLUMNS * 8 < LOG_BUDGET_BYTES
+    scenario = load_scenario("field", ["duration=400", "log_period=0.001"])
+    assert scenario.logged_period == 1e-3
+
+
+@pytest.mark.parametrize(
+    "duration, every",
+    # Rows that fit: 128 MiB / (41 x 8 bytes) = 409 200; a run of n samples
+    # logged every k-th has n / k + 1 rows.
+    [(10.0, 1), (409.0, 1), (409.2, 2), (600.0, 2), (818.4, 3), (3600.0, 9)],
+)
+def test_a_run_without_a_log_period_logs_every_nth_sample_to_fit(duration, every):
+    most_rows = LOG_BUDGET_BYTES // (LOG_COLUMNS * 8)
+    assert most_rows == 409_200
+    scenario = load_scenario("field", [f"duration={duration}"])
+    assert scenario.log_period is None
+    assert scenario.logged_period == pytest.approx(every * scenario.control_period)
+    assert duration / scenario.logged_period + 1 <= most_rows
+    # The smallest such k: every (k - 1)-th would not fit.
+    if every > 1:
+        assert duration / ((every - 1) * scenario.control_period) + 1 > most_rows
+    words = scenario.logging()
+    if every == 1:
+        assert words == "every control sample logged"
+    else:
+        ordinal = {2: "2nd", 3: "3rd", 9: "9th"}[every]
+        assert words == (
+            f"every {ordinal} control sample logged ({every:g} ms), to keep "
+            "the log within 128 MiB"
+        )
+    assert words in describe_scenario(scenario)
 
 
 @pytest.mark.parametrize("kind", ["scenario", "sweep"])
@@ -282,7 +310,7 @@ def test_a_sweep_starts_no_more_workers_than_runs(tmp_path, monkeypatch):
 #: (check_period = duration): each would take minutes to its end.
 _HANG = """
 import json, sys
-from drake_wmr.scenario import load_scenario
+from drake_wmr.scenario import describe_scenario, load_scenario
 from drake_wmr.simulation import simulate
 out = {}
 limit = ["failure.wall_time_grace=0.5", "failure.max_wall_time_rate=0.01",
@@ -312,3 +340,31 @@ def test_the_wall_time_limit_stops_a_run_that_barely_advances():
         # Stopped long before the one check at t = 10 s that would have come.
         assert last < 1.0, (plant, last)
         assert math.isfinite(last)
+
+
+def test_a_decimated_log_holds_the_same_samples_as_the_full_one(monkeypatch, capsys):
+    # A budget of 1001 rows: a 2 s run at 1 ms (2001 samples) logs every 2nd.
+    from drake_wmr.simulation import simulate  # noqa: PLC0415
+
+    full = simulate(
+        load_scenario("paper", ["duration=2", "log_period=0.001"]),
+        "TSMC",
+        structure="fused",
+    )
+    monkeypatch.setattr(limits, "LOG_BUDGET_BYTES", 1001 * LOG_COLUMNS * 8)
+    scenario = load_scenario("paper", ["duration=2"])
+    assert scenario.logged_period == pytest.approx(2e-3)
+    thin = simulate(scenario, "TSMC", structure="fused")
+    assert len(full.t) == 2001 and len(thin.t) == 1001
+    # Logging less changes what is kept, not what is simulated: every kept
+    # sample is the full log's sample at the same time, bit for bit.
+    assert thin.t == pytest.approx(full.t[::2], abs=1e-12)
+    for name, value in thin.signals.items():
+        assert (value == full.signals[name][::2]).all(), name
+    assert thin.metadata["log_period_s"] == pytest.approx(2e-3)
+    assert thin.metadata["logging"] == (
+        "every 2nd control sample logged (2 ms), to keep the log within 0.313 MiB"
+    )
+    assert full.metadata["logging"] == "logged every 1 ms (log_period)"
+    err = capsys.readouterr().err
+    assert "drake-wmr: 2 s runs: every 2nd control sample logged (2 ms)" in err

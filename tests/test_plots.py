@@ -504,3 +504,29 @@ def test_overview_zooms_both_torques_on_the_steady_window():
         assert colors == [STYLES[c].color for c in CONTROLLERS]
     notes = [text.get_text() for axes in figure.axes for text in axes.texts]
     assert any("steady window t = 1.66–2.16 s" in note for note in notes)
+
+
+def test_a_long_line_is_drawn_from_each_buckets_lowest_and_highest_sample():
+    # A chattering signal of 1 000 001 samples: +-1 alternating, with one
+    # spike up and one down that the envelope must keep.
+    n = 1_000_001
+    t = np.arange(n) * 1e-3
+    y = np.where(np.arange(n) % 2 == 0, 1.0, -1.0)
+    y[123_457] = 7.0
+    y[876_543] = -9.0
+    x_kept, y_kept = plots.envelope(t, y)
+    assert len(x_kept) <= plots.MAX_LINE_POINTS
+    assert np.all(np.diff(x_kept) > 0)  # in time order, no sample twice
+    assert y_kept.max() == 7.0 and y_kept.min() == -9.0
+    # Every bucket of the 2000 keeps its own extremes, so the band stays the
+    # band: outside the spikes' buckets it spans -1 to +1 everywhere.
+    edges = np.linspace(0, n, plots.MAX_LINE_POINTS // 2 + 1).astype(int)
+    index = np.searchsorted(t, x_kept)
+    bucket = np.searchsorted(edges, index, side="right") - 1
+    for b in (0, 500, 1999):
+        kept = y_kept[bucket == b]
+        chunk = y[edges[b] : edges[b + 1]]
+        assert sorted(kept) == sorted({chunk.min(), chunk.max()})
+    # A short series is drawn as it is.
+    short_t, short_y = plots.envelope(t[:4000], y[:4000])
+    assert (short_t == t[:4000]).all() and (short_y == y[:4000]).all()

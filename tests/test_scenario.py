@@ -316,7 +316,7 @@ def test_the_description_says_each_part_that_runs():
     )
     text = describe_scenario(scenario)
     for words in (
-        "2.5 s per run.",
+        "2.5 s per run, every control sample logged.",
         "a 3-sample (3 ms) delay",
         "V from 2048-count wheel encoders",
         "Disturbance !StepDisturbance {magnitude: [1.5, 0.25], start_time: 1}.",
