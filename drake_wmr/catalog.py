@@ -1,8 +1,8 @@
 """What ships with drake-wmr, by name, and what it runs on: cheap to import.
 
-The names of the built-in scenarios and sweep specs, the paper's study and the
-formats a sweep stores are defined here, and only here, and re-exported by
-:mod:`drake_wmr.scenario`, :mod:`drake_wmr.sweep_spec` and
+The names of the built-in scenarios, sweep specs and tuning specs, the paper's
+study and the formats a sweep stores are defined here, and only here, and
+re-exported by :mod:`drake_wmr.scenario`, :mod:`drake_wmr.sweep_spec` and
 :mod:`drake_wmr.sweep_store`. This module imports neither Drake nor numpy, so
 the ``drake-wmr`` command lists them in its help, and prints its version,
 without loading the library.
@@ -17,6 +17,8 @@ BUILT_IN = ("paper", "field", "learning", "field_sensed")
 PAPER_STUDY = ("paper", "field")
 #: The built-in sweep specs, ``drake_wmr/sweeps/<name>.yaml``.
 BUILT_IN_SPECS = ("robustness",)
+#: The built-in tuning specs, ``drake_wmr/tunings/<name>.yaml``.
+BUILT_IN_TUNINGS = ("field_robust",)
 #: The file formats of a sweep's results store.
 FORMATS = ("parquet", "csv")
 
@@ -33,4 +35,11 @@ def versions() -> dict:
     return found
 
 
-__all__ = ["BUILT_IN", "BUILT_IN_SPECS", "FORMATS", "PAPER_STUDY", "versions"]
+__all__ = [
+    "BUILT_IN",
+    "BUILT_IN_SPECS",
+    "BUILT_IN_TUNINGS",
+    "FORMATS",
+    "PAPER_STUDY",
+    "versions",
+]

@@ -7,6 +7,8 @@
     drake-wmr show SCENARIO [--plant ...]
     drake-wmr sweep SPEC [--out DIR] [--scheduler ADDRESS] [--workers N]
                     [--limit N] [--format parquet|csv] [--no-report]
+    drake-wmr tune SPEC [--controller NAME] [--budget N] [--out DIR]
+                   [--workers N] [--scheduler ADDRESS] [--seed S]
     drake-wmr bench [--duration S] [--repetitions N] [--plant contact|ideal|both]
                     [--sweep [--runs N]]
 
@@ -29,7 +31,14 @@ import os
 import signal
 import sys
 
-from drake_wmr.catalog import BUILT_IN, BUILT_IN_SPECS, FORMATS, PAPER_STUDY, versions
+from drake_wmr.catalog import (
+    BUILT_IN,
+    BUILT_IN_SPECS,
+    BUILT_IN_TUNINGS,
+    FORMATS,
+    PAPER_STUDY,
+    versions,
+)
 
 PLANT_CHOICES = {
     "contact": ["contact"],
@@ -310,6 +319,56 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sweep.set_defaults(handler=_cmd_sweep)
 
+    tune = commands.add_parser(
+        "tune",
+        help="tune a controller entry's gains by CMA-ES over a set of runs",
+        description="Search the gains of a controller entry (CMA-ES) that minimise "
+        "the objective over the tuning spec's training runs, each candidate a "
+        "batch of runs on dask; then compare the start and tuned gains on its "
+        "validation runs. Writes DIR/evaluations.parquet, best.yaml and "
+        "report.md. A tuning that was stopped resumes in the same DIR without "
+        "evaluating a stored candidate again. Built-in spec: "
+        f"{_names(BUILT_IN_TUNINGS, 'or')}.",
+        formatter_class=formatter,
+    )
+    tune.add_argument(
+        "spec",
+        help="path of a tuning YAML file, or a built-in spec: "
+        f"{_names(BUILT_IN_TUNINGS, 'or')}",
+    )
+    tune.add_argument(
+        "--controller",
+        metavar="NAME",
+        help="the controller entry to tune (default: the spec's)",
+    )
+    tune.add_argument(
+        "--budget",
+        type=_positive_int,
+        help="candidates to evaluate, the start gains included (default: the spec's)",
+    )
+    tune.add_argument(
+        "--out",
+        default=None,
+        help="tuning directory (default: drake_wmr_tune_<spec name>_<controller>)",
+    )
+    tune.add_argument(
+        "--workers",
+        type=_positive_int,
+        help="worker processes of the LocalCluster, at most 4 per CPU (default: "
+        "the number of CPUs)",
+    )
+    tune.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        help="address of a running dask scheduler (default: start a LocalCluster)",
+    )
+    tune.add_argument(
+        "--seed",
+        type=_seed,
+        help="seed of the search (default: the spec's)",
+    )
+    tune.set_defaults(handler=_cmd_tune)
+
     bench = commands.add_parser(
         "bench",
         help="measure the closed loops against the plant alone",
@@ -462,6 +521,18 @@ def _positive_int(text: str) -> int:
     return value
 
 
+def _seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"must be a whole number, got {text!r}"
+        ) from None
+    if not 0 <= value < 2**31:
+        raise argparse.ArgumentTypeError(f"must be in [0, 2^31), got {text!r}")
+    return value
+
+
 def _cmd_paper(args) -> int:
     from drake_wmr.scenario import load_scenario
 
@@ -592,6 +663,34 @@ def _cmd_sweep(args) -> int:
         print(f"drake-wmr: {stopped}", file=sys.stderr, flush=True)
         return 130
     print(f"{len(table)} rows in {os.path.abspath(out)}", flush=True)
+    return 0
+
+
+def _cmd_tune(args) -> int:
+    from drake_wmr.tune import TuningInterrupted, run_tuning
+
+    out = args.out
+    if out is None:
+        name = os.path.splitext(os.path.basename(args.spec))[0]
+        which = (args.controller or "default").replace("/", "_")
+        out = f"drake_wmr_tune_{name}_{which}"
+    try:
+        result = run_tuning(
+            args.spec,
+            out,
+            controller=args.controller,
+            budget=args.budget,
+            seed=args.seed,
+            workers=args.workers,
+            scheduler=args.scheduler,
+            bar=True,
+            progress=lambda line: print(line, flush=True),
+        )
+    except TuningInterrupted as stopped:
+        print(f"drake-wmr: {stopped}", file=sys.stderr, flush=True)
+        return 130
+    values = ", ".join(f"{k} = {v:.4g}" for k, v in result.best.items())
+    print(f"{result.controller}: {values}; scenario: {result.best_yaml}", flush=True)
     return 0
 
 

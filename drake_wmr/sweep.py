@@ -108,6 +108,7 @@ def run_sweep(
     progress: Callable[[str], None] | None = None,
     report: bool = True,
     run_function: Callable[[Scenario, str], SimulationResult] | None = None,
+    cluster: "SweepCluster | None" = None,
 ) -> pd.DataFrame:
     """Run every run of ``spec`` not yet stored under ``out``; return the table.
 
@@ -135,6 +136,10 @@ def run_sweep(
             the workers (default: :func:`drake_wmr.simulation.simulate`
             without raising); it must be importable there, like any function
             a dask task calls.
+        cluster: a :class:`SweepCluster` kept open across several sweeps (a
+            tuning's candidates): the sweep runs on it and leaves it open
+            (an interrupt closes it); not allowed with ``scheduler`` or
+            ``workers``, which it has already.
 
     Returns:
         One row per run of the spec (up to ``limit``), in the spec's order:
@@ -177,12 +182,20 @@ def run_sweep(
             workers,
             "not be given with --scheduler (the cluster has its own workers)",
         )
+    if cluster is not None:
+        require(
+            scheduler is None and workers is None,
+            "cluster",
+            cluster,
+            "not be given with --scheduler or --workers (it has its own)",
+        )
     say = progress or (lambda line: None)
     options = {
         "scheduler": scheduler,
         "workers": workers,
         "bar": bar,
         "run_function": run_function,
+        "cluster": cluster,
     }
     tasks = expand(spec, limit)
     _check_columns(tasks)
@@ -206,7 +219,8 @@ def _sweep(spec, tasks, store, source_text, say, report, options) -> pd.DataFram
     start = time.perf_counter()
     timing = {"cluster_start_s": 0.0, "runs_s": 0.0, "runs": len(todo)}
     if todo:
-        if options["scheduler"] is None:  # no more workers than runs to do
+        if options["scheduler"] is None and options["cluster"] is None:
+            # no more workers than runs to do
             options = dict(options)
             options["workers"] = process_count(
                 "--workers", options["workers"] or os.cpu_count() or 1, len(todo)
@@ -254,14 +268,19 @@ def _execute(spec, todo, total, store, interrupts, timing, say, options) -> int 
     (they inherit SIGINT blocked, and then ignore it).
     """
     start = time.perf_counter()
-    with sigint_blocked():
-        client = _client(options["scheduler"], options["workers"])
+    kept = options["cluster"]
+    if kept is None:
+        with sigint_blocked():
+            client = _client(options["scheduler"], options["workers"])
+    else:
+        client = kept.client
     timing["cluster_start_s"] = time.perf_counter() - start
     run, stopped = None, False
     try:
         run = _Execution(client, spec, todo, total, store, options, interrupts)
         interrupts.check()  # Ctrl-C while the cluster started
-        say(f"dask: {_describe(client)}")
+        if kept is None:
+            say(f"dask: {_describe(client)}")
         run.execute()
         interrupts.check()
     except KeyboardInterrupt:  # Ctrl-C, or SIGTERM through drake-wmr
@@ -269,9 +288,13 @@ def _execute(spec, todo, total, store, interrupts, timing, say, options) -> int 
         if run is not None:
             run.stop()
     except BaseException:
-        _close(client, timeout=_CLOSE_TIMEOUT)
+        if kept is None:
+            _close(client, timeout=_CLOSE_TIMEOUT)
         raise
-    _close(client, timeout=_CLOSE_TIMEOUT, kill=stopped)
+    if kept is None:
+        _close(client, timeout=_CLOSE_TIMEOUT, kill=stopped)
+    elif stopped:
+        kept.close(kill=True)
     timing["runs_s"] = run.runs_s if run is not None else 0.0
     if not stopped:
         return None
@@ -379,6 +402,68 @@ def _flat_metrics(metrics: dict) -> dict:
     table = metrics_table([record])
     skip = {*table.columns[:9], "finite_time"}  # nested: no flat form
     return {k: v for k, v in table.iloc[0].items() if k not in skip}
+
+
+class SweepCluster:
+    """A dask cluster (or a client of one) kept open across several sweeps.
+
+    :func:`run_sweep` starts and closes its cluster on every call (1.5 to
+    3 s, more on a loaded machine); a caller that runs many small sweeps in
+    turn (:func:`drake_wmr.tune.run_tuning`, one per candidate) keeps one
+    open instead and passes it as ``cluster``. Used as a context manager, it
+    closes on leaving (its own LocalCluster's workers killed if they do not
+    stop within a few seconds).
+
+    Args:
+        scheduler: address of a running dask scheduler; None starts a
+            LocalCluster (:func:`local_cluster`).
+        workers: worker processes of that LocalCluster (default: the number
+            of CPUs), at most :func:`~drake_wmr.limits.max_processes`; not
+            allowed with ``scheduler``.
+    """
+
+    def __init__(self, scheduler: str | None = None, workers: int | None = None):
+        if workers is not None:
+            require(
+                isinstance(workers, int) and workers >= 1,
+                "--workers",
+                workers,
+                "be at least 1",
+            )
+            process_count("--workers", workers, 1)  # refused above the maximum
+            require(
+                scheduler is None,
+                "--workers",
+                workers,
+                "not be given with --scheduler (the cluster has its own workers)",
+            )
+        start = time.perf_counter()
+        with sigint_blocked():
+            self.client = _client(scheduler, workers)
+        #: Time to start or reach the cluster [s].
+        self.start_s = time.perf_counter() - start
+        self.closed = False
+
+    def describe(self) -> str:
+        """``N workers, T threads at ADDRESS``."""
+        return _describe(self.client)
+
+    def close(self, *, kill: bool = False) -> None:
+        """Close the client and its own cluster (once; ``kill``: at once).
+
+        Args:
+            kill: kill the own cluster's workers before closing (an
+                interrupt: their runs are cancelled anyway).
+        """
+        if not self.closed:
+            self.closed = True
+            _close(self.client, timeout=_CLOSE_TIMEOUT, kill=kill)
+
+    def __enter__(self) -> "SweepCluster":
+        return self
+
+    def __exit__(self, kind, error, traceback) -> None:
+        self.close(kill=kind is not None and issubclass(kind, KeyboardInterrupt))
 
 
 def _client(scheduler: str | None, workers: int | None):
@@ -712,6 +797,7 @@ def _tally(table: pd.DataFrame) -> str:
 __all__ = [
     "ROW_COLUMNS",
     "TIMING_COLUMNS",
+    "SweepCluster",
     "SweepInterrupted",
     "execute_run",
     "local_cluster",

@@ -402,7 +402,7 @@ def load_sweep_spec(source: str) -> tuple[SweepSpec, str]:
     path = spec_path(source)
     text = read_input(path, "sweep", source)
     check_unique_keys(text, path)
-    text = _values_as_text(text, path)
+    text = values_as_text(text, path)
     check_types(text, path, SweepSpec, name="sweep")
     try:
         spec = yaml_load_typed(
@@ -451,12 +451,25 @@ def validated_spec(spec: SweepSpec) -> SweepSpec:
     if not isinstance(spec, SweepSpec):
         fail("sweep", spec, "be a SweepSpec")
     validate_tree(spec, "sweep")
-    for name, part in spec.parts.items():
-        validate_tree(part, f"sweep.parts.{name}")
-        validate_tree(part.monte_carlo, f"sweep.parts.{name}.monte_carlo")
-        for index, axis in enumerate(part.grid):
-            validate_tree(axis, f"sweep.parts.{name}.grid[{index}]")
+    validate_parts(spec.parts, "sweep.parts")
     return spec
+
+
+def validate_parts(parts: dict, where: str) -> None:
+    """Validate every part, axis and Monte Carlo study of ``parts``.
+
+    Args:
+        parts: part name -> :class:`SweepPart`.
+        where: the dotted path of ``parts`` in the messages (``sweep.parts``).
+    """
+    for name, part in parts.items():
+        require_word(where, name)
+        if not isinstance(part, SweepPart):
+            fail(f"{where}.{name}", part, "be a SweepPart")
+        validate_tree(part, f"{where}.{name}")
+        validate_tree(part.monte_carlo, f"{where}.{name}.monte_carlo")
+        for index, axis in enumerate(part.grid):
+            validate_tree(axis, f"{where}.{name}.grid[{index}]")
 
 
 def base_scenario(spec: SweepSpec) -> Scenario:
@@ -478,16 +491,28 @@ def base_scenario(spec: SweepSpec) -> Scenario:
             controller_entry(base, name)
         except ConfigError as error:
             raise ConfigError(f"sweep.{error}") from None
-    for name, part in spec.parts.items():
+    check_parts_fit(base, spec.parts, "sweep.parts")
+    return base
+
+
+def check_parts_fit(base: Scenario, parts: dict, where: str) -> None:
+    """Try each grid value and each end of each Monte Carlo range on ``base``:
+    a bad one is a ConfigError naming its place (``where.NAME.grid[0].values[2]``).
+
+    Args:
+        base: the scenario the parts vary.
+        parts: part name -> :class:`SweepPart`.
+        where: the dotted path of ``parts`` in the messages.
+    """
+    for name, part in parts.items():
         for a, axis in enumerate(part.grid):
             for v, value in enumerate(axis.values):
-                where = f"sweep.parts.{name}.grid[{a}].values[{v}]"
-                _try(base, [f"{axis.path}={yaml_text(value)}"], where)
+                here = f"{where}.{name}.grid[{a}].values[{v}]"
+                _try(base, [f"{axis.path}={yaml_text(value)}"], here)
         for path, distribution in part.monte_carlo.parameters.items():
-            where = f"sweep.parts.{name}.monte_carlo.parameters.{path}"
+            here = f"{where}.{name}.monte_carlo.parameters.{path}"
             for end in range_ends(distribution):  # the range fits the field
-                _try(base, [f"{path}={yaml_text(end)}"], where)
-    return base
+                _try(base, [f"{path}={yaml_text(end)}"], here)
 
 
 def expand(spec: SweepSpec, limit: int | None = None) -> list[RunTask]:
@@ -650,6 +675,8 @@ def _loader_schema(cls, name: str, types: dict):
 # The loader's schemas: each grid value as its YAML text (read path by path).
 _LoadedAxis = _loader_schema(GridAxis, "_LoadedAxis", {"values": list[str]})
 _LoadedPart = _loader_schema(SweepPart, "_LoadedPart", {"grid": list[_LoadedAxis]})
+#: The loader's schema of a part (grid values as YAML text; :func:`as_parts`).
+PART_SCHEMA = _LoadedPart
 _LoadedSpec = _loader_schema(
     SweepSpec, "_LoadedSpec", {"parts": dict[str, _LoadedPart]}
 )
@@ -660,8 +687,19 @@ def _as_spec(loaded: _LoadedSpec) -> SweepSpec:
     spec = SweepSpec.__new__(SweepSpec)
     for f in dataclasses.fields(_LoadedSpec):
         setattr(spec, f.name, getattr(loaded, f.name))
+    spec.parts = as_parts(loaded.parts)
+    return spec
+
+
+def as_parts(loaded: dict) -> dict:
+    """The :class:`SweepPart` of each part read with the loader's schema
+    (``_LoadedPart``: grid values as YAML text); validated after, with paths.
+
+    Args:
+        loaded: part name -> loaded part.
+    """
     parts = {}
-    for name, loaded_part in loaded.parts.items():
+    for name, loaded_part in loaded.items():
         part = SweepPart.__new__(SweepPart)
         part.monte_carlo = loaded_part.monte_carlo
         part.grid = []
@@ -672,8 +710,7 @@ def _as_spec(loaded: _LoadedSpec) -> SweepSpec:
             axis.values = [_Yaml(text) for text in loaded_axis.values]
             part.grid.append(axis)
         parts[name] = part
-    spec.parts = parts
-    return spec
+    return parts
 
 
 class _Yaml(str):
@@ -683,20 +720,36 @@ class _Yaml(str):
         return str(self)
 
 
-def _values_as_text(text: str, source: str) -> str:
+def values_as_text(
+    text: str, source: str, holders: tuple = ((),), what: str = "sweep"
+) -> str:
     """``text`` with each grid value turned into a string holding its YAML.
 
     Grid values take the type of the field their path names, which the spec's
     schema cannot know: they are read later, path by path.
+
+    Args:
+        text: the spec's YAML.
+        source: how messages name it.
+        holders: the key paths from the root to each mapping that holds a
+            ``parts`` key (``()``: the root; a tuning spec's
+            ``("training",)`` and ``("validation",)``).
+        what: the spec's kind, for the message when the root is no mapping.
     """
     try:
         root = yaml.compose(text, Loader=yaml.SafeLoader)
     except yaml.YAMLError as error:
         raise ConfigError(f"{source}: not valid YAML: {error}") from None
     if not isinstance(root, MappingNode):
-        raise ConfigError(f"{source} must hold a mapping of sweep keys")
+        raise ConfigError(f"{source} must hold a mapping of {what} keys")
     done = set()  # a list shared through an alias is turned once
-    for key, parts in root.value:
+    mappings = []
+    for holder in holders:
+        nodes = [root]
+        for key in holder:
+            nodes = [v for node in nodes for v in _entries(node, key)]
+        mappings.extend(node for node in nodes if isinstance(node, MappingNode))
+    for key, parts in (item for mapping in mappings for item in mapping.value):
         if key.value != "parts" or not isinstance(parts, MappingNode):
             continue
         for _, part in parts.value:
@@ -803,6 +856,7 @@ def _scalar_or_json(value):
 
 __all__ = [
     "ARRAY_CHOICES",
+    "PART_SCHEMA",
     "BUILT_IN_SPECS",
     "Distribution",
     "GridAxis",
@@ -810,8 +864,10 @@ __all__ = [
     "RunTask",
     "SweepPart",
     "SweepSpec",
+    "as_parts",
     "base_scenario",
     "check_distribution",
+    "check_parts_fit",
     "range_ends",
     "count_runs",
     "expand",
@@ -820,6 +876,8 @@ __all__ = [
     "run_wall_time_limit",
     "sample_seed",
     "spec_path",
+    "validate_parts",
     "validated_spec",
+    "values_as_text",
     "yaml_text",
 ]

@@ -124,34 +124,8 @@ class ResultStore:
         :attr:`quarantined`). Within one process, a second lock of the same
         directory is refused too.
         """
-        path = os.path.join(self.out, ".lock")
-        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o666)
-        try:
-            try:
-                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-            except BlockingIOError:
-                holder = _pid_in(fd)
-                fail(
-                    "--out",
-                    self.given,
-                    "not be in use by another sweep (process "
-                    f"{holder or '(starting)'} is writing into {self.out} and holds "
-                    f"{path}; wait for it to end, or choose another --out)",
-                )
-            left = _pid_in(fd)
-            if left:  # released only by an end that was not clean
-                self.quarantined.append(
-                    f"store: took over the lock of {self.out} left by process {left}, "
-                    "which is no longer running"
-                )
-            os.ftruncate(fd, 0)
-            os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
-            try:
-                yield self
-            finally:
-                os.ftruncate(fd, 0)  # released cleanly: nothing to take over
-        finally:
-            os.close(fd)  # releases the flock
+        with directory_lock(self.out, self.given, self.quarantined, "sweep"):
+            yield self
 
     def read(self) -> pd.DataFrame:
         """Every stored row, one per ``run_id`` (empty if there are none)."""
@@ -219,10 +193,51 @@ class ResultStore:
         )
 
 
+@contextlib.contextmanager
+def directory_lock(out: str, given: str, notes: list, what: str):
+    """Hold ``out/.lock`` inside (see :meth:`ResultStore.lock`).
+
+    Args:
+        out: the directory (absolute).
+        given: how the user named it (the message's ``--out`` value).
+        notes: a line is appended when the lock of a killed process is taken
+            over.
+        what: what writes into it, for the message ("sweep", "tuning").
+    """
+    path = os.path.join(out, ".lock")
+    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o666)
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = _pid_in(fd)
+            fail(
+                "--out",
+                given,
+                f"not be in use by another {what} (process "
+                f"{holder or '(starting)'} is writing into {out} and holds "
+                f"{path}; wait for it to end, or choose another --out)",
+            )
+        left = _pid_in(fd)
+        if left:  # released only by an end that was not clean
+            notes.append(
+                f"store: took over the lock of {out} left by process {left}, "
+                "which is no longer running"
+            )
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
+        try:
+            yield
+        finally:
+            os.ftruncate(fd, 0)  # released cleanly: nothing to take over
+    finally:
+        os.close(fd)  # releases the flock
+
+
 def _pid_in(fd: int) -> str:
     """The pid written in a lock file (empty if none)."""
     text = os.pread(fd, 32, 0).decode("ascii", errors="replace").strip()
     return text if text.isdigit() else ""
 
 
-__all__ = ["FORMATS", "ResultStore"]
+__all__ = ["FORMATS", "ResultStore", "directory_lock"]

@@ -94,6 +94,7 @@ LAZY_IMPORTS = {
         "drake_wmr.sweep",
         "drake_wmr.sweep_bench",
         "drake_wmr.systems.validation",
+        "drake_wmr.tune",
         "drake_wmr.watch",
     )
 }
