@@ -136,7 +136,11 @@ class TunedParameter:
         )
 
     def to_unit(self, value: float) -> float:
-        """The unit coordinate u in [0, 1] of ``value`` (module docstring)."""
+        """The unit coordinate u in [0, 1] of ``value`` (module docstring).
+
+        Args:
+            value: a tuned value within [min, max].
+        """
         if self.scale == "log":
             return (math.log(value) - math.log(self.min)) / (
                 math.log(self.max) - math.log(self.min)
@@ -144,7 +148,11 @@ class TunedParameter:
         return (value - self.min) / (self.max - self.min)
 
     def from_unit(self, u: float) -> float:
-        """The value of unit coordinate ``u`` (clipped to [0, 1])."""
+        """The value of unit coordinate ``u`` (clipped to [0, 1]).
+
+        Args:
+            u: the unit coordinate.
+        """
         u = min(max(float(u), 0.0), 1.0)
         if self.scale == "log":
             return math.exp(
@@ -385,14 +393,22 @@ class Problem:
         ]
 
     def values(self, units) -> list[float]:
-        """The tuned values of unit coordinates ``units``."""
+        """The tuned values of unit coordinates ``units``.
+
+        Args:
+            units: one unit coordinate per dimension.
+        """
         return [
             d.parameter.from_unit(u)
             for d, u in zip(self.dimensions, units, strict=True)
         ]
 
     def units(self, values) -> list[float]:
-        """The unit coordinates of tuned ``values``."""
+        """The unit coordinates of tuned ``values``.
+
+        Args:
+            values: one tuned value per dimension.
+        """
         return [
             d.parameter.to_unit(v) for d, v in zip(self.dimensions, values, strict=True)
         ]
