@@ -512,7 +512,23 @@ def _cmd_show(args) -> int:
     if args.plant:
         scenario = scenario.with_plant(args.plant)
     print(dump_scenario(scenario), end="")
+    _feasibility_lines([scenario], [scenario.plant_name])
     return 0
+
+
+def _feasibility_lines(scenarios, plants) -> None:
+    """One line on stderr for each scenario and plant whose reference exceeds
+    the torque limit or the friction circle (or that the governor slows)."""
+    from drake_wmr.feasibility import check_reference
+
+    said = set()
+    for scenario in scenarios:
+        for plant in plants:
+            line = check_reference(scenario.with_plant(plant)).line()
+            if line is not None and (scenario.name, line) not in said:
+                said.add((scenario.name, line))
+                where = f"{scenario.name} on the {plant} plant"
+                print(f"drake-wmr: {where}: {line}", file=sys.stderr, flush=True)
 
 
 def _study(scenarios, plants, args) -> int:
@@ -527,6 +543,7 @@ def _study(scenarios, plants, args) -> int:
         for s in scenarios
     )
     jobs = process_count("--jobs", args.jobs, runs)
+    _feasibility_lines(scenarios, plants)
     study = run_study(
         scenarios,
         plants,

@@ -160,7 +160,7 @@ def add_fused_loop(
         f"{name}_step",
         FusedTrackingStep(
             kernel,
-            scenario.trajectory,
+            scenario.reference(),
             scenario.kinematic_gains(),
             nominal.B,
             scenario.wheel_torque_limit(),

@@ -4,6 +4,7 @@ tables, the finite-time table, the ablation and the estimates."""
 import os
 
 from drake_wmr.claims import CLAIM_RULE, CLAIM_TEXT
+from drake_wmr.feasibility import check_reference
 from drake_wmr.results import atomic_write
 from drake_wmr.runs import RunSummary, fmt, max_of, mean_of
 from drake_wmr.scenario import describe_scenario
@@ -80,7 +81,9 @@ def write_report(runs, verdicts, scenarios, out, wall, ablations=(), note=None) 
             group = [r for r in runs if (r.scenario, r.plant) == (scenario, plant)]
             lines += [f"### {scenario} on the {plant} plant", ""]
             if scenario in studied:  # from the resolved values of this plant
-                lines += [describe_scenario(studied[scenario].with_plant(plant)), ""]
+                on_plant = studied[scenario].with_plant(plant)
+                lines += [describe_scenario(on_plant), ""]
+                lines += [check_reference(on_plant).sentence(), ""]
             lines += [summary_table(group, markdown=True), ""]
             if any(r.metrics.get("finite_time") and r.status == "ok" for r in group):
                 lines += [finite_time_table(group, explain=not explained), ""]

@@ -61,8 +61,9 @@ from drake_wmr.robot import (
     read_nominal_model,
 )
 from drake_wmr.status import TrackingCriteria
-from drake_wmr.systems.actuation import TorqueLimitConfig
+from drake_wmr.systems.actuation import TorqueLimitConfig, inverse_input_matrix
 from drake_wmr.systems.disturbances import Disturbance, NoDisturbance
+from drake_wmr.systems.governor import GovernedTrajectory, TrajectoryGovernor
 from drake_wmr.systems.kinematics import KinematicGains
 from drake_wmr.systems.sensors import EncoderConfig, Odometry, SensorNoiseConfig
 from drake_wmr.systems.trajectories import CircleTrajectory, Trajectory
@@ -224,6 +225,10 @@ class Scenario:
     nominal: NominalModelConfig = field(default_factory=NominalModelConfig)
     # Reference trajectory (!CircleTrajectory, !FigureEightTrajectory, ...).
     trajectory: Trajectory = field(default_factory=CircleTrajectory)
+    # Time scaling of the reference so that its nominal demand stays within
+    # the torque limit and the friction circle (drake_wmr.systems.governor;
+    # off by default).
+    trajectory_governor: TrajectoryGovernor = field(default_factory=TrajectoryGovernor)
     # Robot state at t = 0.
     initial: InitialState = field(default_factory=InitialState)
     # Kinematic law, eq. (16) (every controller's): gains k1, k2, k3 and the
@@ -454,6 +459,36 @@ class Scenario:
             return limit.limit
         return limit.wheel_limit(self.assumed_traction())
 
+    def nominal_demand(self) -> tuple:
+        """The arguments of the reference's :class:`~drake_wmr.systems.kernels.
+        governor.NominalDemand`: M̄0 and B̄⁻¹ (row-major), the nominal r and
+        mass, g = 9.81 m/s², :meth:`assumed_friction` and
+        :meth:`wheel_torque_limit` (0: none)."""
+        nominal = read_nominal_model(self.nominal.urdf)
+        limit = self.wheel_torque_limit()
+        return (
+            tuple(float(x) for x in nominal.M0.ravel()),
+            inverse_input_matrix(nominal.B),
+            nominal.geometry.wheel_radius,
+            nominal.geometry.mass,
+            9.81,
+            self.assumed_friction(),
+            0.0 if limit is None else limit,
+        )
+
+    def reference(self):
+        """The reference the loops run: ``trajectory``, through the governor
+        (a :class:`~drake_wmr.systems.governor.GovernedTrajectory`) when
+        ``trajectory_governor.enabled``."""
+        if not self.trajectory_governor.enabled:
+            return self.trajectory
+        return GovernedTrajectory(
+            self.trajectory,
+            self.trajectory_governor,
+            self.nominal_demand(),
+            self.control_period,
+        )
+
     def kinematic_gains(self) -> KinematicGains:
         """The kinematic law this scenario runs: ``kinematic`` with ``bounded``
         decided (None: the bounded law when the motors are limited) and the
@@ -652,9 +687,18 @@ def scenario_path(source: str) -> str:
 def load_scenario(source: str, overrides=()) -> Scenario:
     """A built-in scenario by name (``paper``, ``field``) or a YAML file path.
 
-    Keys missing from the file keep their defaults (the paper's values);
-    unknown keys and tags are an error. A ``controllers`` or ``ablation``
-    map in the file replaces the default one (it is not merged).
+    Keys missing from the file keep their defaults (the paper's values), or
+    the values of the scenario its first key ``base:`` names (a built-in
+    name, or a file path relative to this file): ``base: field`` then the
+    fields to change. Over a base, a nested part is merged field by field
+    (``robot: {com_offset: 0.0}`` keeps the base's ``mass_scale``; a tagged
+    part of the base's own type too, ``plant: !ContactPlant {friction:
+    0.3}`` keeps its ``multibody``), a tagged part of another type replaces
+    it (that type's defaults and the given fields), lists and scalars are
+    replaced. Unknown keys and tags are an error, and so is an unknown base
+    or a chain of bases that comes back to a file. A ``controllers`` or
+    ``ablation`` map in the file replaces the default (or base's) one (it is
+    not merged).
 
     Args:
         source: a built-in name or a YAML file path.
@@ -666,22 +710,7 @@ def load_scenario(source: str, overrides=()) -> Scenario:
     """
     overrides = list(overrides)
     path = scenario_path(source)
-    text = read_input(path, "scenario", source)
-    # pydrake's loader keeps the last of duplicate keys without a word.
-    check_unique_keys(text, path)
-    check_types(text, path, Scenario)
-    try:
-        scenario = yaml_load_typed(
-            schema=Scenario,
-            filename=path,
-            defaults=Scenario(),
-            retain_map_defaults=False,
-        )
-    except ConfigError:
-        raise
-    except (RuntimeError, KeyError, TypeError, ValueError, AssertionError) as error:
-        raise ConfigError(f"scenario file {path}: {error}") from None
-    scenario = apply_overrides(validated(scenario), overrides)
+    scenario = apply_overrides(validated(_load_file(path, source, ())), overrides)
     changed = [
         str(o).strip()
         for o in overrides
@@ -692,6 +721,88 @@ def load_scenario(source: str, overrides=()) -> Scenario:
         note = f"Set on top of {os.path.basename(path)}: {'; '.join(changed)}."
         scenario.description = f"{words} {note}" if words else note
     return scenario
+
+
+#: How many ``base:`` files may chain (a file on a file on ... a built-in).
+MAX_BASE_DEPTH = 8
+
+
+def _load_file(path: str, source: str, chain: tuple) -> Scenario:
+    """The scenario of the YAML file ``path`` over its ``base:`` (or the defaults).
+
+    Args:
+        path: the file.
+        source: how the user named it (for messages).
+        chain: the files already being loaded below this one (their bases).
+    """
+    text = read_input(path, "scenario", source)
+    # pydrake's loader keeps the last of duplicate keys without a word.
+    check_unique_keys(text, path)
+    text, base = _split_base(text, path)
+    # A file of only ``base:`` is its base.
+    empty = base is not None and all(
+        not line.strip() or line.lstrip().startswith("#") for line in text.splitlines()
+    )
+    if not empty:
+        check_types(text, path, Scenario)
+    defaults = Scenario()
+    if base is not None:
+        real = os.path.realpath(path)
+        if real in chain:
+            _bad_base(path, base, "not come back to a file of its own chain of bases")
+        if len(chain) >= MAX_BASE_DEPTH:
+            _bad_base(path, base, f"chain at most {MAX_BASE_DEPTH} files")
+        written = base
+        if base not in BUILT_IN and not os.path.isabs(base):
+            base = os.path.join(os.path.dirname(path), base)
+        if base not in BUILT_IN and not os.path.isfile(base):
+            _bad_base(
+                path,
+                written,
+                f"be one of {', '.join(BUILT_IN)} or an existing YAML file",
+            )
+        defaults = _load_file(scenario_path(base), base, (*chain, real))
+    if empty:
+        return defaults
+    try:
+        return yaml_load_typed(
+            schema=Scenario,
+            data=text,
+            defaults=defaults,
+            retain_map_defaults=False,
+        )
+    except ConfigError:
+        raise
+    except (RuntimeError, KeyError, TypeError, ValueError, AssertionError) as error:
+        raise ConfigError(f"scenario file {path}: {error}") from None
+
+
+def _split_base(text: str, path: str) -> tuple[str, str | None]:
+    """(``text`` without its top-level ``base:`` line, the base's name or None).
+
+    The line is blanked, not removed, so the loader's line numbers stay the
+    file's. ``base`` must be a plain string on one line.
+    """
+    lines = text.splitlines(keepends=True)
+    for index, line in enumerate(lines):
+        key, colon, rest = line.partition(":")
+        if key != "base" or not colon:
+            continue
+        value = rest.split(" #", 1)[0].strip().strip("'\"")
+        if not value or value.startswith(("[", "{", "!", "&", "*", "|", ">")):
+            _bad_base(
+                f"{path} line {index + 1}",
+                rest.strip(),
+                "name a built-in scenario or a YAML file, on its line",
+            )
+        lines[index] = "\n" if line.endswith("\n") else ""
+        return "".join(lines), value
+    return text, None
+
+
+def _bad_base(path: str, base: str, rule: str) -> None:
+    """Raise the one-line error of a bad ``base:`` in the scenario file ``path``."""
+    raise ConfigError(f"scenario file {path}: base must {rule}, got base={base!r}")
 
 
 def _ordinal(n: int) -> str:
@@ -724,7 +835,9 @@ def describe_scenario(scenario: Scenario) -> str:
         _limit_text(scenario),
         _kinematic_text(scenario.kinematic_gains()),
         f"Reference {_part(scenario.trajectory)} from q(0) = "
-        f"{_value(scenario.initial.q)}, V(0) = {_value(scenario.initial.V)}.",
+        f"{_value(scenario.initial.q)}, V(0) = {_value(scenario.initial.V)}"
+        + _governor_text(scenario.trajectory_governor)
+        + ".",
         "No disturbance."
         if isinstance(scenario.disturbance, NoDisturbance)
         else f"Disturbance {_part(scenario.disturbance)}.",
@@ -734,6 +847,16 @@ def describe_scenario(scenario: Scenario) -> str:
         f"{scenario.duration:g} s per run, {scenario.logging()}.",
     ]
     return " ".join(sentences)
+
+
+def _governor_text(governor: TrajectoryGovernor) -> str:
+    if not governor.enabled:
+        return ""
+    return (
+        f", run by the reference governor (ṡ kept so that the nominal demand "
+        f"stays within {governor.margin:g} of the limits, recovering at most at "
+        f"{governor.recovery:g} ṡ² per second)"
+    )
 
 
 def _plant_text(scenario: Scenario) -> str:

@@ -28,6 +28,7 @@ from pydrake.systems.framework import DiagramBuilder, EventStatus
 
 from drake_wmr.controllers import ControllerEntry, controller_metadata
 from drake_wmr.fast_loop import build_fused_diagram, fused_kernel
+from drake_wmr.feasibility import check_reference
 from drake_wmr.results import SIGNALS, SimulationResult
 from drake_wmr.robot import Robot, add_robot, read_nominal_model
 from drake_wmr.scenario import (
@@ -137,7 +138,7 @@ def add_tracking_loop(
                 limit=scenario.wheel_torque_limit(),
                 traction_margin=None,
             ),
-            reference=scenario.trajectory,
+            reference=scenario.reference(),
         ),
     )
     q, V = robot.q, robot.V
@@ -725,6 +726,7 @@ def _collect(scenario, loop, log, context, failure):
         "saturation_mode": limit.mode,
         "M0": np.asarray(loop.robot.M0).tolist(),
         "B": np.asarray(loop.robot.B).tolist(),
+        "feasibility": check_reference(scenario).as_dict(),
     }
     traction = loop.robot.traction_limit()
     if traction is not None:

@@ -20,6 +20,7 @@ from drake_wmr.systems.disturbances import (
     SinusoidDisturbance,
     StepDisturbance,
 )
+from drake_wmr.systems.governor import GovernedTrajectory, TrajectoryGovernor
 from drake_wmr.systems.ideal_plant import IdealPlantParameters, IdealWmrPlant
 from drake_wmr.systems.kinematics import KinematicGains, KinematicLaw
 from drake_wmr.systems.robot_state import RobotStateReader
@@ -51,6 +52,7 @@ __all__ = [
     "ConstantDisturbance",
     "DisturbanceSource",
     "FigureEightTrajectory",
+    "GovernedTrajectory",
     "IdealPlantParameters",
     "IdealWmrPlant",
     "KinematicGains",
@@ -67,6 +69,7 @@ __all__ = [
     "TerminalSlidingModeController",
     "TorqueLimitConfig",
     "TrackingController",
+    "TrajectoryGovernor",
     "TrajectoryShape",
     "TsmcGains",
     "WaypointTrajectory",

@@ -31,6 +31,7 @@ def evaluate(seed: int = 7) -> dict[str, np.ndarray]:
         actuation,
         disturbance,
         fast_terminal,
+        governor,
         kinematics,
         observer,
         plant,
@@ -263,6 +264,44 @@ def evaluate(seed: int = 7) -> dict[str, np.ndarray]:
     python_shape = reference.PythonReference(shapes["circle"])
     for t in rng.uniform(-10, 10, 20).tolist():
         record("reference/python", [t, *sum(python_shape.evaluate(t), ())])
+
+    # The nominal demand (with and without a torque limit, with and without
+    # the s̈ reserve) and the governed reference: a figure eight it slows,
+    # recovers and slows again (the memo stepped forward, and restarted by an
+    # earlier time), and a circle it never slows (the reference unchanged).
+    for limit in (0.0, 1.7):
+        demand = governor.NominalDemand(
+            (10.5, 0.1, 0.1, 5.03), (0.025, 0.1, 0.025, -0.1), 0.05, 10.0, 9.81,
+            0.6, limit,
+        )  # fmt: skip
+        for v, w, v_dot, w_dot, accel in zip(
+            scaled(N // 4), scaled(N // 4), scaled(N // 4), scaled(N // 4),
+            [0.0, 0.5] * (N // 8), strict=True,
+        ):  # fmt: skip
+            torques = demand.wheel_torques(v_dot, w_dot)
+            use = demand.friction_use(torques[0], v, w)
+            ratio = demand.ratio(v, w, v_dot, w_dot, accel)
+            record(
+                f"governor/demand/{limit}",
+                [v, w, v_dot, w_dot, accel, *torques, use, ratio],
+            )
+    demand = governor.NominalDemand(
+        (10.5, 0.0, 0.0, 5.03), (0.025, 0.1, 0.025, -0.1), 0.05, 10.0, 9.81, 1.0, 1.7
+    )
+    governed = {
+        "figure_eight": FigureEightTrajectory([0.0, 0.0], 2.5, 9.0, 0.0),
+        "circle": CircleTrajectory(v=1.0, w=0.5),
+    }
+    for name, shape in governed.items():
+        kernel = governor.GovernedReference(shape.kernel(), demand, 1e-3, 0.8, 0.5)
+        times = [k * 1e-3 for k in range(0, 12000, 7)] + [-0.5, 3.0005, 0.25]
+        for t in times:
+            (x, y, theta), (v, w), (v_dot, w_dot) = kernel.evaluate(t)
+            tau, rate, lowest = kernel.state(t) if t >= 0.0 else (t, 1.0, 1.0)
+            record(
+                f"governor/{name}",
+                [t, x, y, theta, v, w, v_dot, w_dot, tau, rate, lowest],
+            )
 
     # The disturbances: every profile, before and after its start.
     profiles = {

@@ -100,3 +100,38 @@ def test_every_controller_entry_has_a_docs_entry(cls):
         text = handle.read()
     assert f"### `!{cls.__name__}`" in text, f"!{cls.__name__} missing from docs"
     assert cls.__doc__ and cls.label and cls.color.startswith("#")
+
+
+def _yaml_scenario_block():
+    blocks, current = [], None
+    with open(README, encoding="utf-8") as handle:
+        for line in handle:
+            if current is None and line.strip() == "```yaml":
+                current = []
+            elif current is not None and line.strip() == "```":
+                blocks.append("".join(current))
+                current = None
+            elif current is not None:
+                current.append(line)
+    (block,) = [b for b in blocks if b.startswith("base: ") and "name: mine" in b]
+    return block
+
+
+@pytest.mark.parametrize("controller", ["TSMC", "BEL-TSMC"])
+def test_readme_scenario_yaml_tracks_as_written(controller, tmp_path):
+    # Copied as it is, on the plant it names (the contact plant), each of its
+    # controllers tracks: status ok over the scenario's own run length.
+    from drake_wmr.feasibility import check_reference
+    from drake_wmr.scenario import load_scenario
+    from drake_wmr.simulation import simulate
+
+    path = tmp_path / "mine.yaml"
+    path.write_text(_yaml_scenario_block(), encoding="utf-8")
+    scenario = load_scenario(str(path))
+    assert scenario.plant_name == "contact" and list(scenario.controllers) == [
+        "TSMC",
+        "BEL-TSMC",
+    ]
+    assert check_reference(scenario).feasible
+    result = simulate(scenario, controller, raise_on_failure=False)
+    assert result.status == "ok", result.reason

@@ -81,6 +81,13 @@ def test_the_cases_reach_every_branch(both_forms):
     assert {0.0, 0.7} == set(v_dot)
     v = here["reference/line_ramp"][:, 4]
     assert {0.0, 2.0} < set(v)
+    # The governor: slows the figure eight (ṡ < 1, recovering to 1 somewhere
+    # after its lowest), never the circle (its own samples).
+    rate = here["governor/figure_eight"][:, 9]
+    assert rate.min() < 0.9 and (rate == 1.0).any()
+    assert np.all(here["governor/circle"][:, 9] == 1.0)
+    ratio = here["governor/demand/1.7"][:, 8]
+    assert (ratio > 1.0).any() and (ratio < 1.0).any()
     # The step and the sinusoid: off before their start, on after.
     for name in ("step", "sinusoid"):
         t, F = here[f"disturbance/{name}"][:, :2].T

@@ -85,6 +85,7 @@ LAZY_IMPORTS = {
     for imported in (
         "drake_wmr.bench",
         "drake_wmr.claims",
+        "drake_wmr.feasibility",
         "drake_wmr.limits",
         "drake_wmr.report",
         "drake_wmr.scenario",

@@ -342,3 +342,63 @@ def test_the_words_of_the_built_in_scenarios_leave_the_numbers_out():
     for name in BUILT_IN:
         words = load_scenario(name).description.replace("section 5", "")
         assert not re.search(r"(?<![A-Za-z_])\d", words), (name, words)
+
+
+def test_a_scenario_file_starts_from_its_base(tmp_path):
+    (tmp_path / "mine.yaml").write_text(
+        "base: field   # the built-in\n"
+        "name: mine\n"
+        "robot: {com_offset: 0.0}\n"
+        "plant: !ContactPlant {multibody: {penetration_allowance: 0.002}}\n"
+        "initial: {q: [0.2, 0.2, 0.7]}\n"
+        "controllers:\n"
+        "  TSMC: !Tsmc {rho: [6.0, 6.0]}\n"
+    )
+    (tmp_path / "on_mine.yaml").write_text(
+        "base: mine.yaml\nduration: 3.0\nplant: !ContactPlant {friction: 0.5}\n"
+    )
+    field = load_scenario("field")
+    mine = load_scenario(str(tmp_path / "on_mine.yaml"))
+    assert (mine.name, mine.duration) == ("mine", 3.0)
+    # A nested part merges field by field: the base's mass_scale stays.
+    assert mine.robot.com_offset == 0.0
+    assert mine.robot.mass_scale == field.robot.mass_scale == 1.1
+    assert mine.initial.q == [0.2, 0.2, 0.7] and mine.initial.V == field.initial.V
+    # A tagged part of the base's type merges too; a map is replaced.
+    assert mine.plant.friction == 0.5
+    assert mine.plant.multibody.penetration_allowance == 0.002
+    assert (
+        list(mine.controllers) == ["TSMC"] and not mine.controllers["TSMC"].anti_windup
+    )
+    # Everything else is the base's.
+    assert mine.torque_limit == field.torque_limit
+    assert mine.ablation == field.ablation
+
+
+def test_a_tagged_part_of_another_type_replaces_the_base_one(tmp_path):
+    (tmp_path / "ideal.yaml").write_text("base: field\nplant: !IdealPlant {}\n")
+    assert load_scenario(str(tmp_path / "ideal.yaml")).plant_name == "ideal"
+    (tmp_path / "only.yaml").write_text("base: paper\n")
+    assert dump_scenario(load_scenario(str(tmp_path / "only.yaml"))) == dump_scenario(
+        load_scenario("paper")
+    )
+
+
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        (
+            "base: nope\n",
+            "base must be one of paper, field, learning, field_sensed "
+            "or an existing YAML file, got base='nope'",
+        ),
+        ("base: loop.yaml\n", "base must not come back to a file of its own chain"),
+        ("base: [field]\n", "base must name a built-in scenario or a YAML file"),
+    ],
+)
+def test_a_bad_base_is_one_line_naming_it(tmp_path, text, message):
+    path = tmp_path / "loop.yaml"
+    path.write_text(text)
+    with pytest.raises(ConfigError) as error:
+        load_scenario(str(path))
+    assert message in str(error.value) and "\n" not in str(error.value)
