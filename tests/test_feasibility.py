@@ -147,3 +147,25 @@ def test_bad_governor_settings_are_named(setting, rule):
         match=rf"trajectory_governor\.{rule}".replace("(", r"\(").replace(")", r"\)"),
     ):
         load_scenario("field", [setting])
+
+
+def test_the_governor_slows_a_hard_ramp_and_restores_the_rate_after_it():
+    # 8 m/s² asks 2.1 N m of a 1.72 N m limit while it ramps (0.5 s of its
+    # own time); cruising at 4 m/s asks nothing, so ṡ climbs back to 1.
+    field = load_scenario("field")
+    scenario = dataclasses.replace(
+        field,
+        trajectory=LineTrajectory([0.0, 0.0, 0.0], speed=4.0, acceleration=8.0),
+        initial=dataclasses.replace(field.initial, q=[0.1, 0.1, 0.0]),
+        trajectory_governor=TrajectoryGovernor(enabled=True),
+    )
+    check = check_reference(scenario)
+    assert not check.ungoverned.torque_ok and check.torque_ok
+    kernel = scenario.reference().kernel()
+    tau, rate, lowest = kernel.state(0.3)
+    assert rate < 1.0 and tau < 0.3
+    tau, rate, lowest = kernel.state(scenario.duration)
+    assert rate == 1.0 and lowest < 1.0
+    # Back at ṡ = 1 the reference runs at its own speed, late by t − τ.
+    _, (v, _), (v_dot, _) = kernel.evaluate(scenario.duration)
+    assert (v, v_dot) == (4.0, 0.0) and tau < scenario.duration
