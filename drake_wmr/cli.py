@@ -516,7 +516,7 @@ def _cmd_show(args) -> int:
     return 0
 
 
-def _feasibility_lines(scenarios, plants) -> None:
+def _feasibility_lines(scenarios, plants, duration=None) -> None:
     """One line on stderr for each scenario and plant whose reference exceeds
     the torque limit or the friction circle (or that the governor slows)."""
     from drake_wmr.feasibility import check_reference
@@ -524,7 +524,7 @@ def _feasibility_lines(scenarios, plants) -> None:
     said = set()
     for scenario in scenarios:
         for plant in plants:
-            line = check_reference(scenario.with_plant(plant)).line()
+            line = check_reference(scenario.with_plant(plant), duration).line()
             if line is not None and (scenario.name, line) not in said:
                 said.add((scenario.name, line))
                 where = f"{scenario.name} on the {plant} plant"
@@ -543,7 +543,7 @@ def _study(scenarios, plants, args) -> int:
         for s in scenarios
     )
     jobs = process_count("--jobs", args.jobs, runs)
-    _feasibility_lines(scenarios, plants)
+    _feasibility_lines(scenarios, plants, args.duration)
     study = run_study(
         scenarios,
         plants,

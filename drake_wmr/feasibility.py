@@ -123,25 +123,29 @@ class Feasibility:
         return data
 
 
-def check_reference(scenario, governed: bool | None = None) -> Feasibility:
+def check_reference(
+    scenario, duration: float | None = None, governed: bool | None = None
+) -> Feasibility:
     """The nominal demand of ``scenario``'s reference over its run (module docstring).
 
     Args:
         scenario: the scenario, on the plant it runs on (the floor μ and the
             torque limit the controllers are told depend on it).
+        duration: the run's length [s] (default ``scenario.duration``).
         governed: check the governed reference (default: as the scenario
             says, ``trajectory_governor.enabled``); the ungoverned one is
             checked beside it.
     """
     if governed is None:
         governed = scenario.trajectory_governor.enabled
+    duration = scenario.duration if duration is None else float(duration)
     demand_args = scenario.nominal_demand()
     demand = NominalDemand(*demand_args)
     h = scenario.control_period
-    samples = int(math.floor(scenario.duration / h + 1e-9)) + 1
+    samples = int(math.floor(duration / h + 1e-9)) + 1
     own = _scan(reference_kernel(scenario.trajectory), demand, h, samples)
     limit = demand_args[6] or None
-    ungoverned = Feasibility(limit, demand.mu, *own, scenario.duration)
+    ungoverned = Feasibility(limit, demand.mu, *own, duration)
     if not governed:
         return ungoverned
     shape = dataclasses.replace(
@@ -152,9 +156,9 @@ def check_reference(scenario, governed: bool | None = None) -> Feasibility:
     ).reference()
     kernel = shape.kernel()
     peaks = _scan(kernel, demand, h, samples)
-    final_time, _, min_rate = kernel.state(scenario.duration)
+    final_time, _, min_rate = kernel.state(duration)
     return Feasibility(
-        limit, demand.mu, *peaks, scenario.duration, True, final_time, min_rate,
+        limit, demand.mu, *peaks, duration, True, final_time, min_rate,
         ungoverned,
     )  # fmt: skip
 

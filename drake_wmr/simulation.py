@@ -603,6 +603,7 @@ def simulate(
     wall = time.perf_counter() - wall_start
     result = _collect(scenario, loop, log, context, failure)
     result.metadata["wall_time_s"] = wall
+    result.metadata["feasibility"] = check_reference(scenario, duration).as_dict()
     result.metadata["structure"] = structure
     if structure == "fused":
         result.metadata["fused_step"] = loop.step.implementation
@@ -726,7 +727,6 @@ def _collect(scenario, loop, log, context, failure):
         "saturation_mode": limit.mode,
         "M0": np.asarray(loop.robot.M0).tolist(),
         "B": np.asarray(loop.robot.B).tolist(),
-        "feasibility": check_reference(scenario).as_dict(),
     }
     traction = loop.robot.traction_limit()
     if traction is not None:

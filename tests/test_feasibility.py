@@ -76,6 +76,27 @@ def test_show_and_run_print_the_warning_on_one_line(capsys, tmp_path):
     assert "needs 2 N·m at t = 0.992 s, limit 1.72 N·m" in err[0]
 
 
+def test_run_prints_the_warning_for_the_run_it_makes(capsys, tmp_path):
+    # The figure eight's 2 N m is at t = 0.992 s: a 1 s run reaches it, a
+    # 0.5 s run does not (and says nothing).
+    for duration, warned in (("1.0", True), ("0.5", False)):
+        argv = ["run", "field", "--set", EIGHT, "--plant", "ideal"]
+        argv += ["--controller", "SMC", "--duration", duration, "--no-replay"]
+        argv += ["--no-ablation", "--out", str(tmp_path / duration)]
+        assert cli.main(argv) == 0
+        lines = [
+            line
+            for line in capsys.readouterr().err.splitlines()
+            if "the reference" in line
+        ]
+        assert lines == (
+            ["drake-wmr: field on the ideal plant: the reference needs 2 N·m at "
+             "t = 0.992 s, limit 1.72 N·m"]
+            if warned
+            else []
+        )  # fmt: skip
+
+
 def test_the_governor_keeps_the_figure_eight_within_the_limit():
     scenario = load_scenario("field", [EIGHT, "trajectory_governor.enabled=true"])
     check = check_reference(scenario)
