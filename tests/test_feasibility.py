@@ -137,16 +137,20 @@ def test_on_a_feasible_reference_the_governor_changes_nothing(plant):
         assert np.array_equal(off.signals[name], on.signals[name]), name
 
 
-def test_the_governed_reference_is_the_same_in_both_loops():
+@pytest.mark.parametrize("plant", ["ideal", "contact"])
+def test_the_governed_reference_is_the_same_in_both_loops(plant):
     scenario = load_scenario(
         "field", [*SLIPPERY, EIGHT, "trajectory_governor.enabled=true"]
-    ).with_plant("ideal")
+    ).with_plant(plant)
     fused = simulate(scenario, "TSMC", duration=1.5, raise_on_failure=False)
     modular = simulate(
         scenario, "TSMC", duration=1.5, raise_on_failure=False, structure="modular"
     )
     q_r = np.asarray(fused.signals["q_r"])
     assert np.array_equal(q_r, np.asarray(modular.signals["q_r"]))
+    if plant == "contact":  # the whole run, as without the governor
+        for name in SIGNALS:
+            assert np.array_equal(fused.signals[name], modular.signals[name]), name
     # It ran slowed: the reference is behind the ungoverned one at the end.
     own = FigureEightTrajectory([0.0, 0.0], 2.5, 9.0, 0.0).evaluate(1.5)[0]
     assert not np.allclose(q_r[-1], own)
