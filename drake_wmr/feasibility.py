@@ -93,9 +93,8 @@ class Feasibility:
                 f"(τ = {self.final_time:.4g} s at t = {self.duration:g} s): it "
                 f"needs {self.peak_torque:.3g} N·m and uses "
                 f"{self.peak_friction:.3g} μg"
+                + ("" if self.feasible else ", still beyond the limits")
             )
-        elif self.governed:
-            text += "the governor is on and has not slowed it"
         return text.removesuffix("; ")
 
     def sentence(self) -> str:
