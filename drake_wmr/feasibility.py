@@ -23,7 +23,7 @@ the governor slowed it.
 import dataclasses
 import math
 
-from drake_wmr.systems.kernels.governor import NominalDemand
+from drake_wmr.systems.kernels.governor import NominalDemand, demand_peaks
 from drake_wmr.systems.trajectories import reference_kernel
 
 
@@ -142,7 +142,7 @@ def check_reference(
     demand = NominalDemand(*demand_args)
     h = scenario.control_period
     samples = int(math.floor(duration / h + 1e-9)) + 1
-    own = _scan(reference_kernel(scenario.trajectory), demand, h, samples)
+    own = demand_peaks(reference_kernel(scenario.trajectory), demand, h, samples)
     limit = demand_args[6] or None
     ungoverned = Feasibility(limit, demand.mu, *own, duration)
     if not governed:
@@ -154,29 +154,12 @@ def check_reference(
         ),
     ).reference()
     kernel = shape.kernel()
-    peaks = _scan(kernel, demand, h, samples)
+    peaks = demand_peaks(kernel, demand, h, samples)
     final_time, _, min_rate = kernel.state(duration)
     return Feasibility(
         limit, demand.mu, *peaks, duration, True, final_time, min_rate,
         ungoverned,
     )  # fmt: skip
-
-
-def _scan(kernel, demand: NominalDemand, h: float, samples: int):
-    """(peak torque, its time, peak friction use, its time) at t = k h."""
-    peak_torque = peak_friction = -1.0
-    torque_time = friction_time = 0.0
-    for k in range(samples):
-        t = k * h
-        _, (v, w), (v_dot, w_dot) = kernel.evaluate(t)
-        t0, t1 = demand.wheel_torques(v_dot, w_dot)
-        torque = max(abs(t0), abs(t1))
-        use = max(demand.friction_use(t0, v, w), demand.friction_use(t1, v, w))
-        if torque > peak_torque:
-            peak_torque, torque_time = torque, t
-        if use > peak_friction:
-            peak_friction, friction_time = use, t
-    return peak_torque, torque_time, peak_friction, friction_time
 
 
 __all__ = ["Feasibility", "check_reference"]

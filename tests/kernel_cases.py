@@ -303,6 +303,14 @@ def evaluate(seed: int = 7) -> dict[str, np.ndarray]:
                 [t, x, y, theta, v, w, v_dot, w_dot, tau, rate, lowest],
             )
 
+        record(
+            f"governor/peaks/{name}", governor.demand_peaks(kernel, demand, 1e-3, 9000)
+        )
+        record(
+            f"governor/peaks/{name}/own",
+            governor.demand_peaks(shape.kernel(), demand, 1e-3, 9000),
+        )
+
     # The disturbances: every profile, before and after its start.
     profiles = {
         "none": NoDisturbance(),

@@ -17,3 +17,7 @@ cdef class GovernedReference(ReferenceKernel):
     cpdef void advance(self, Py_ssize_t k) except *
     cpdef tuple state(self, double t)
     cdef double time_at(self, double t, Py_ssize_t k) noexcept
+
+cpdef (double, double, double, double) demand_peaks(ReferenceKernel reference,
+                                                    NominalDemand demand, double h,
+                                                    Py_ssize_t samples)

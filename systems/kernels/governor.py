@@ -257,4 +257,43 @@ class GovernedReference(ReferenceKernel):
         return (t - k * self.h) * self.rate + (k * self.h - self.lag)
 
 
-__all__ = ["GovernedReference", "NominalDemand"]
+def demand_peaks(reference, demand, h, samples):
+    """The peaks of ``demand`` along ``reference`` at t = k h, k < ``samples``.
+
+    Args:
+        reference: a ReferenceKernel (a governed one included).
+        demand: a :class:`NominalDemand`.
+        h: the sample period [s].
+        samples: how many samples, from t = 0.
+
+    Returns:
+        (max_i |τ_i| [N m], its first time [s], max_i u_i [μ g], its first
+        time [s]); (−1, 0, −1, 0) for no samples.
+    """
+    if cython.compiled:
+        out = cython.declare(cython.double[7])
+    else:
+        out = [0.0] * 7
+    peak_torque = -1.0
+    peak_use = -1.0
+    torque_time = 0.0
+    use_time = 0.0
+    for k in range(samples):
+        t = k * h
+        reference.sample(t, out)
+        t0, t1 = demand.wheel_torques(out[5], out[6])
+        torque = fabs(t0) if fabs(t0) > fabs(t1) else fabs(t1)
+        use = demand.friction_use(t0, out[3], out[4])
+        other = demand.friction_use(t1, out[3], out[4])
+        if other > use:
+            use = other
+        if torque > peak_torque:
+            peak_torque = torque
+            torque_time = t
+        if use > peak_use:
+            peak_use = use
+            use_time = t
+    return peak_torque, torque_time, peak_use, use_time
+
+
+__all__ = ["GovernedReference", "NominalDemand", "demand_peaks"]
