@@ -520,11 +520,14 @@ def _feasibility_lines(scenarios, plants, duration=None) -> None:
     """One line on stderr for each scenario and plant whose reference exceeds
     the torque limit or the friction circle (or that the governor slows)."""
     from drake_wmr.feasibility import check_reference
+    from drake_wmr.scenario import validated
 
     said = set()
     for scenario in scenarios:
+        if duration is not None:  # checked as the study checks it
+            scenario = validated(dataclasses.replace(scenario, duration=duration))
         for plant in plants:
-            line = check_reference(scenario.with_plant(plant), duration).line()
+            line = check_reference(scenario.with_plant(plant)).line()
             if line is not None and (scenario.name, line) not in said:
                 said.add((scenario.name, line))
                 where = f"{scenario.name} on the {plant} plant"
