@@ -28,6 +28,7 @@ from pydrake.systems.framework import DiagramBuilder, EventStatus
 
 from drake_wmr.controllers import ControllerEntry, controller_metadata
 from drake_wmr.fast_loop import build_fused_diagram, fused_kernel
+from drake_wmr.feasibility import check_reference
 from drake_wmr.results import SIGNALS, SimulationResult
 from drake_wmr.robot import Robot, add_robot, read_nominal_model
 from drake_wmr.scenario import (
@@ -137,7 +138,7 @@ def add_tracking_loop(
                 limit=scenario.wheel_torque_limit(),
                 traction_margin=None,
             ),
-            reference=scenario.trajectory,
+            reference=scenario.reference(),
         ),
     )
     q, V = robot.q, robot.V
@@ -602,6 +603,7 @@ def simulate(
     wall = time.perf_counter() - wall_start
     result = _collect(scenario, loop, log, context, failure)
     result.metadata["wall_time_s"] = wall
+    result.metadata["feasibility"] = check_reference(scenario, duration).as_dict()
     result.metadata["structure"] = structure
     if structure == "fused":
         result.metadata["fused_step"] = loop.step.implementation
