@@ -171,7 +171,9 @@ def add_fused_loop(
             control_period=h,
             noise=_noise(scenario),
             delay=scenario.sensor_delay,
-            encoder=scenario.odometry(),
+            encoder=scenario.raw_odometry(),
+            estimator=scenario.estimator_design(),
+            gyro=scenario.gyro_table(),
         ),
     )
     hold = builder.AddNamedSystem(f"{name}_hold", ZeroOrderHold(h, step.size))

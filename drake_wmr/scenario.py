@@ -63,6 +63,13 @@ from drake_wmr.robot import (
 from drake_wmr.status import TrackingCriteria
 from drake_wmr.systems.actuation import TorqueLimitConfig
 from drake_wmr.systems.disturbances import Disturbance, NoDisturbance
+from drake_wmr.systems.estimator import (
+    EstimatorConfig,
+    EstimatorDesign,
+    GyroConfig,
+    GyroTable,
+    design_estimator,
+)
 from drake_wmr.systems.kinematics import KinematicGains
 from drake_wmr.systems.sensors import EncoderConfig, Odometry, SensorNoiseConfig
 from drake_wmr.systems.trajectories import CircleTrajectory, Trajectory
@@ -245,6 +252,12 @@ class Scenario:
     # Wheel encoders as the source of the V the controllers read (default
     # off: the true V); before the delay and the noise.
     encoders: EncoderConfig = field(default_factory=EncoderConfig)
+    # The state estimator on the encoders (with encoders on): a Kalman
+    # filter by default (filter: kalman), or the raw count differences
+    # (filter: none). README "State estimation".
+    estimator: EstimatorConfig = field(default_factory=EstimatorConfig)
+    # A yaw-rate gyro fused by the estimator (default off: enabled false).
+    gyro: GyroConfig = field(default_factory=GyroConfig)
     # Run length [s].
     duration: float = 10.0
     # Logging period [s]; None (the default): every control sample, or, for
@@ -354,6 +367,14 @@ class Scenario:
                         where=f"entry {index}",
                     )
         check_simulator_config("simulator", self.simulator)
+        if self.gyro.enabled:
+            require(
+                self.encoders.active() and self.estimator.active(),
+                "gyro.enabled",
+                self.gyro.enabled,
+                "need encoders (encoders.counts_per_revolution > 0) and "
+                "estimator.filter: kalman, which fuses the gyro",
+            )
 
     @property
     def logged_period(self) -> float:
@@ -409,6 +430,27 @@ class Scenario:
             geometry.wheel_radius,
             geometry.half_axle,
         )
+
+    def raw_odometry(self) -> Odometry | None:
+        """The encoders' parameters when the controllers read their raw count
+        differences (``estimator.filter: none``), else None."""
+        return None if self.estimator.active() else self.odometry()
+
+    def estimator_design(self) -> EstimatorDesign | None:
+        """The state estimator's gains (encoders on, ``estimator.filter:
+        kalman``), or None; the position fix's σ is ``sensor_noise.q``."""
+        odometry = self.odometry()
+        if odometry is None or not self.estimator.active():
+            return None
+        return design_estimator(
+            self.estimator, odometry, self.gyro, self.sensor_noise.q
+        )
+
+    def gyro_table(self) -> GyroTable | None:
+        """The gyro's seeded errors (gyro enabled), or None."""
+        if not self.gyro.enabled:
+            return None
+        return GyroTable(self.gyro, self.random_seed, self.control_period)
 
     def assumed_friction(self) -> float:
         """μ̂, the floor's friction the controllers assume: ``torque_limit.friction``
@@ -823,9 +865,16 @@ def _sensor_text(scenario: Scenario) -> str:
             f"Gaussian noise of σ = {_value(noise.q)} on q and {_value(noise.V)} on V"
         )
     if scenario.encoders.active():
-        reads.append(
-            f"V from {scenario.encoders.counts_per_revolution}-count wheel encoders"
-        )
+        counts = scenario.encoders.counts_per_revolution
+        if scenario.estimator.active():
+            gyro = " and a gyro" if scenario.gyro.enabled else ""
+            reads.append(
+                f"q and V estimated by a Kalman filter on {counts}-count wheel "
+                f"encoders{gyro} (jerk density "
+                f"{scenario.estimator.jerk_density:g} m²/s⁵)"
+            )
+        else:
+            reads.append(f"V from {counts}-count wheel encoders (raw differences)")
     if scenario.sensor_delay:
         delay = scenario.sensor_delay * scenario.control_period * 1e3
         reads.append(f"a {scenario.sensor_delay}-sample ({delay:g} ms) delay")

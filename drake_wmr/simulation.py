@@ -39,6 +39,7 @@ from drake_wmr.scenario import (
 )
 from drake_wmr.signal_log import SignalLog
 from drake_wmr.status import tracking_status
+from drake_wmr.systems.estimator import Gyro, StateEstimator
 from drake_wmr.systems.robot_state import wheel_angle_indices
 from drake_wmr.systems.sensors import (
     EncoderOdometry,
@@ -141,7 +142,15 @@ def add_tracking_loop(
         ),
     )
     q, V = robot.q, robot.V
-    encoder = scenario.odometry()
+    noise = None
+    if scenario.sensor_noise.active():
+        noise = NoiseTable(
+            scenario.sensor_noise, scenario.random_seed, scenario.control_period
+        )
+    encoder = scenario.raw_odometry()
+    design = scenario.estimator_design()
+    if design is not None:  # q̂, V̂ from the encoders (+ gyro, + the fix)
+        q, V = _add_estimator(builder, scenario, robot, design, noise, name)
     if encoder is not None:  # V from the wheel encoders
         if robot.plant_name == "contact":  # the wheel joints' angles
             mb = robot.plant
@@ -174,20 +183,13 @@ def add_tracking_loop(
         builder.Connect(q, delay.GetInputPort("q"))
         builder.Connect(V, delay.GetInputPort("V"))
         q, V = delay.GetOutputPort("q"), delay.GetOutputPort("V")
-    if scenario.sensor_noise.active():  # what the controller reads
-        sensor = builder.AddNamedSystem(
-            f"{name}_sensor",
-            MeasurementNoise(
-                NoiseTable(
-                    scenario.sensor_noise,
-                    scenario.random_seed,
-                    scenario.control_period,
-                )
-            ),
-        )
+    if noise is not None:  # what the controller reads
+        sensor = builder.AddNamedSystem(f"{name}_sensor", MeasurementNoise(noise))
         builder.Connect(q, sensor.GetInputPort("q"))
         builder.Connect(V, sensor.GetInputPort("V"))
-        q, V = sensor.GetOutputPort("q"), sensor.GetOutputPort("V")
+        if design is None:  # with the estimator, the pose noise is the fix's
+            q = sensor.GetOutputPort("q")
+        V = sensor.GetOutputPort("V")
     builder.Connect(q, tracking.get_q_input_port())
     builder.Connect(V, tracking.get_V_input_port())
     builder.Connect(tracking.get_wheel_torque_output_port(), robot.wheel_torque)
@@ -197,6 +199,43 @@ def add_tracking_loop(
         if signal in outputs:
             signals[signal] = tracking.GetOutputPort(signal)
     return TrackingLoop(robot, tracking, scenario, signals, entry_name, entry)
+
+
+def _add_estimator(builder, scenario, robot, design, noise, name):
+    """Add ``<name>_estimator`` (and ``<name>_gyro``, ``<name>_fix``): the
+    :class:`~drake_wmr.systems.estimator.StateEstimator` on the wheels, the
+    gyro and the position fix (the true q plus the pose noise); its q̂, V̂."""
+    initial = scenario.initial
+    if robot.plant_name == "contact":  # the wheel joints' angles
+        mb = robot.plant
+        wheels = [mb.GetJointByName(j, robot.model_instance) for j in WHEEL_JOINTS]
+        system = StateEstimator(
+            design,
+            initial.q,
+            initial.V,
+            mb.num_multibody_states(),
+            wheel_angle_indices(wheels),
+        )
+    else:
+        system = StateEstimator(design, initial.q, initial.V)
+    estimator = builder.AddNamedSystem(f"{name}_estimator", system)
+    builder.Connect(robot.V, estimator.GetInputPort("V"))
+    if estimator.HasInputPort("plant_state"):
+        builder.Connect(
+            robot.plant.get_state_output_port(), estimator.GetInputPort("plant_state")
+        )
+    fix = robot.q
+    if noise is not None:
+        sensor = builder.AddNamedSystem(f"{name}_fix", MeasurementNoise(noise))
+        builder.Connect(robot.q, sensor.GetInputPort("q"))
+        builder.Connect(robot.V, sensor.GetInputPort("V"))
+        fix = sensor.GetOutputPort("q")
+    builder.Connect(fix, estimator.GetInputPort("q"))
+    if design.gyro:
+        gyro = builder.AddNamedSystem(f"{name}_gyro", Gyro(scenario.gyro_table()))
+        builder.Connect(robot.V, gyro.GetInputPort("V"))
+        builder.Connect(gyro.GetOutputPort("yaw_rate"), estimator.GetInputPort("gyro"))
+    return estimator.GetOutputPort("q"), estimator.GetOutputPort("V")
 
 
 def build_tracking_diagram(scenario: Scenario, controller: str, meshcat=None):

@@ -45,7 +45,11 @@ The ``step`` vector is laid out in named sections (:attr:`FusedTrackingStep.layo
 yaw torque, f_x, f_y on the chassis), ``plant_state`` (contact: the heading
 branch, 1; ideal: [x, y, θ, v, w] at the next sample, 5), ``sensor_buffer``
 (the delay line, 5 per sample of delay), ``encoder`` (the wheel encoders'
-readings, wheel angles and the last true V, 6, with encoders),
+readings, wheel angles and the last true V, 6, with encoders and no
+estimator), ``estimator`` (the state estimator's state, 20, with it:
+:data:`~drake_wmr.systems.estimator.ESTIMATOR_STATE`; the raw per-wheel rim
+speeds at ``rim_speed_R``/``rim_speed_L``, the estimated [v, w] at
+``v``/``w``, the gyro's last reading at ``gyro_yaw_rate``),
 ``controller`` (the kernel's state) and then one section per logged signal
 (:data:`LOGGED`).
 
@@ -69,6 +73,13 @@ from pydrake.systems.framework import LeafSystem
 from drake_wmr.systems import kernels
 from drake_wmr.systems.actuation import inverse_input_matrix
 from drake_wmr.systems.disturbances import disturbance_kernel
+from drake_wmr.systems.estimator import SIZE as ESTIMATOR_SIZE
+from drake_wmr.systems.estimator import (
+    EstimatorDesign,
+    GyroTable,
+    estimator_kernel,
+    initial_estimate,
+)
 from drake_wmr.systems.ideal_plant import IdealDynamics
 from drake_wmr.systems.kernels import loop
 from drake_wmr.systems.kernels.actuation import TorqueMapKernel
@@ -167,6 +178,13 @@ class FusedTrackingStep(LeafSystem):
             as the velocity source (before the delay and the noise), or None
             for the true V. On the contact plant ``plant.wheel_angles`` says
             where the wheel angles are.
+        estimator: the state estimator's
+            :class:`~drake_wmr.systems.estimator.EstimatorDesign` on the
+            encoders (its own; ``encoder`` is then None), or None. The
+            controller reads its q̂ and V̂ (then the delay, then the V noise;
+            the pose noise is the position fix's).
+        gyro: the gyro's :class:`~drake_wmr.systems.estimator.GyroTable`
+            (with an estimator that fuses a gyro), or None.
     """
 
     def __init__(
@@ -185,6 +203,8 @@ class FusedTrackingStep(LeafSystem):
         noise=None,
         delay: int = 0,
         encoder: Odometry | None = None,
+        estimator: EstimatorDesign | None = None,
+        gyro: GyroTable | None = None,
     ):
         super().__init__()
         require_positive("control_period", control_period)
@@ -194,12 +214,19 @@ class FusedTrackingStep(LeafSystem):
             kernel = PythonKernel(kernel, control_period)
         if not isinstance(plant, (ContactReadout, IdealDynamics)):
             fail("plant", plant, "be a ContactReadout or an IdealDynamics")
-        if encoder is not None and isinstance(plant, ContactReadout):
+        if encoder is not None and estimator is not None:
+            fail("encoder", encoder, "be None with an estimator (it has its own)")
+        if (gyro is not None) != (estimator is not None and estimator.gyro):
+            fail("gyro", gyro, "be given exactly when the estimator fuses a gyro")
+        sensed = encoder if estimator is None else estimator.odometry
+        if sensed is not None and isinstance(plant, ContactReadout):
             if plant.wheel_angles is None:
                 fail("plant", plant, "give wheel_angles with the encoders")
         self.kernel = kernel
         #: the encoders' Odometry parameters, or None (true V).
         self.encoder = encoder
+        #: the estimator's design, or None.
+        self.estimator = estimator
         self.contact = isinstance(plant, ContactReadout)
         sizes = [
             ("plant_torque", 2),
@@ -207,6 +234,7 @@ class FusedTrackingStep(LeafSystem):
             ("plant_state", 1 if self.contact else 5),
             ("sensor_buffer", 5 * int(delay)),
             ("encoder", 0 if encoder is None else ODOMETRY_SIZE),
+            ("estimator", 0 if estimator is None else ESTIMATOR_SIZE),
             ("controller", int(kernel.size)),
             *LOGGED,
         ]
@@ -250,6 +278,7 @@ class FusedTrackingStep(LeafSystem):
             readout,
             ideal,
             None if encoder is None else OdometryKernel(encoder),
+            None if estimator is None else estimator_kernel(estimator),
             viscous_friction,
             control_period,
             noise is not None,
@@ -258,6 +287,7 @@ class FusedTrackingStep(LeafSystem):
         form, reason = kernels.implementation(
             fused, fused.controller, getattr(kernel, "tsmc", None), fused.reference,
             fused.disturbance, fused.law, fused.torques, fused.ideal, fused.odometry,
+            fused.estimator,
         )  # fmt: skip
         if python_kernel:
             form = "python"
@@ -268,7 +298,7 @@ class FusedTrackingStep(LeafSystem):
         self.implementation = form
         #: Why the interpreted form runs ("" when compiled).
         self.implementation_reason = reason
-        calc = _make_calc(self, noise)
+        calc = _make_calc(self, noise, gyro)
         self.step_output = self.DeclareVectorOutputPort("step", self.size, calc)
 
     def get_held_input_port(self):
@@ -304,11 +334,18 @@ class FusedTrackingStep(LeafSystem):
             if initial is None:
                 fail("initial", initial, "be the state at t = 0 with the encoders")
             held[encoder] = initial_odometry(initial[3:5], self.encoder)
+        section = self.layout["estimator"]
+        if section.stop > section.start:
+            if initial is None:
+                fail("initial", initial, "be the state at t = 0 with an estimator")
+            held[section] = initial_estimate(
+                initial[0:3], initial[3:5], self.estimator.odometry
+            )
         held[self.layout["controller"]] = self.kernel.initial_state()
         return held
 
 
-def _make_calc(system, noise):
+def _make_calc(system, noise, gyro):
     """The ``step`` callback: the noise of the instant (Python), then the
     composed kernels (the ideal plant's state is in ``held``)."""
     eval_held = system.held_input.Eval
@@ -317,16 +354,17 @@ def _make_calc(system, noise):
     step = system.fused.step
     compiled = loop.COMPILED  # the compiled step takes arrays, the .py lists
     offsets = (lambda t: (0.0,) * 5) if noise is None else noise.offsets
+    gyro_error = (lambda t: 0.0) if gyro is None else gyro.error
 
     def calc(context, output):
         t = context.get_time()
         held = eval_held(context)
         x = eval_plant(context) if contact else held
         if compiled:
-            step(t, held, x, output.get_mutable_value(), *offsets(t))
+            step(t, held, x, output.get_mutable_value(), *offsets(t), gyro_error(t))
         else:
             out = [0.0] * system.size
-            step(t, held.tolist(), x.tolist(), out, *offsets(t))
+            step(t, held.tolist(), x.tolist(), out, *offsets(t), gyro_error(t))
             output.get_mutable_value()[:] = out
 
     return calc

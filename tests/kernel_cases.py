@@ -238,6 +238,47 @@ def evaluate(seed: int = 7) -> dict[str, np.ndarray]:
             ],
         )
 
+    # The estimator: without and with a gyro (every phase of a 3-sample
+    # period), an exact, a partial and no position fix, given or integrated
+    # angles.
+    from drake_wmr.systems.estimator import (
+        SIZE,
+        EstimatorConfig,
+        GyroConfig,
+        design_estimator,
+        estimator_kernel,
+    )
+
+    wheels = Odometry(4096, 1e-3, 0.05, 0.25)
+    designs = [
+        design_estimator(EstimatorConfig(), wheels, GyroConfig(), [0.0, 0.0, 0.0]),
+        design_estimator(
+            EstimatorConfig(jerk_density=50.0),
+            wheels,
+            GyroConfig(enabled=True),
+            [0.001, 0.001, 0.002],
+        ),
+        design_estimator(
+            EstimatorConfig(position_fix=False),
+            wheels,
+            GyroConfig(enabled=True, period=3),
+            [0.001, 0.0, 0.0],
+        ),
+    ]
+    for design in designs:
+        kernel = estimator_kernel(design)
+        for _ in range(N // 2):
+            held = np.ascontiguousarray(rng.normal(size=SIZE) * 10.0)
+            held[0:2] = np.floor(held[0:2] * 100)
+            held[16] = float(rng.integers(0, design.phases))
+            new = np.zeros(SIZE)
+            integrate = bool(rng.random() < 0.5)
+            estimate = kernel.sample(
+                held, 0, integrate, *rng.normal(size=2) * 5, *rng.normal(size=2),
+                *rng.normal(size=4), new, 0,
+            )  # fmt: skip
+            record("estimator", [*estimate, *new])
+
     # The references: every shape; the spline open (before its start, along
     # it, after its end) and closed (laps either way); a Python shape.
     shapes = {

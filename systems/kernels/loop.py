@@ -11,8 +11,9 @@ and the sensor noise of the instant (drawn in Python before it), writing the
    (and, on the ideal plant, at the RK3 stages t + h/2 and t + h),
 1. the robot's readout (:func:`~drake_wmr.systems.kernels.plant.planar_state`,
    or the ideal plant's state held in ``held``),
-2. the sensors: encoders (:class:`~.sensors.OdometryKernel`), the delay line
-   (:func:`~.sensors.delayed`), the noise,
+2. the sensors: encoders (:class:`~.sensors.OdometryKernel`) or the state
+   estimator on them (:class:`~.estimator.EstimatorKernel`: encoders, gyro,
+   position fix), the delay line (:func:`~.sensors.delayed`), the noise,
 3. the kinematic law and its derivative
    (:class:`~drake_wmr.systems.kernels.kinematics.KinematicLawKernel`),
 4. the torque map of the held τ̄ (:class:`~.actuation.TorqueMapKernel`),
@@ -51,14 +52,16 @@ class FusedStep:
             ``(quaternion, velocity, right, left, angle_R, angle_L, r, R)``, or
             None for the ideal plant.
         ideal: the ideal plant's kernel (None on the contact plant).
-        odometry: the encoders' kernel, or None (true V).
+        odometry: the encoders' kernel, or None (true V, or the estimator).
+        estimator: the state estimator's kernel, or None (then the
+            controller reads the true state, or the encoders' raw V).
         drag: (b_v, b_w) of the contact plant's chassis drag.
         h: the sample period [s].
         noisy: whether ``noise`` is added to what the controller reads.
     """
 
     def __init__(self, controller, reference, disturbance, law, torques, layout,
-                 readout, ideal, odometry, drag, h, noisy):  # fmt: skip
+                 readout, ideal, odometry, estimator, drag, h, noisy):  # fmt: skip
         self.controller = controller
         self.reference = reference
         self.disturbance = disturbance
@@ -72,6 +75,9 @@ class FusedStep:
         self.ideal = ideal
         self.odometry = odometry
         self.has_encoder = odometry is not None
+        self.estimator = estimator
+        self.has_estimator = estimator is not None
+        self.estimator_at = layout["estimator"].start
         self.drag_v, self.drag_w = (float(b) for b in drag)
         self.h = float(h)
         self.noisy = bool(noisy)
@@ -83,7 +89,7 @@ class FusedStep:
         self.c1 = layout["controller"].stop
         self.log_at = layout["q"].start
 
-    def step(self, t, held, plant, out, n0, n1, n2, n3, n4):
+    def step(self, t, held, plant, out, n0, n1, n2, n3, n4, g):
         """One sample (module docstring) from ``held`` into ``out``.
 
         Args:
@@ -92,7 +98,10 @@ class FusedStep:
             plant: the contact plant's state (ignored on the ideal plant).
             out: the step vector to write (every entry is written).
             n0, n1, n2, n3, n4: the noise added to [x, y, θ, v, w] as read
-                (if ``noisy``).
+                (if ``noisy``; with the estimator, n0-n2 are the position
+                fix's, added to the true pose it reads).
+            g: the gyro's error (its reading is the true w plus g; used by
+                the estimator with a gyro).
         """
         if cython.compiled:
             ref = cython.declare(cython.double[7])
@@ -122,13 +131,19 @@ class FusedStep:
         q2 = theta
         v_c = v
         w_c = w
-        if self.has_encoder:
+        if self.has_encoder or self.has_estimator:
             if self.contact:
                 angle_R = plant[self.angle_R]
                 angle_L = plant[self.angle_L]
             else:
                 angle_R = 0.0
                 angle_L = 0.0
+        if self.has_estimator:
+            q0, q1, q2, v_c, w_c = self.estimator.sample(
+                held, self.estimator_at, not self.contact, angle_R, angle_L, v, w,
+                w + g, px + n0, py + n1, theta + n2, out, self.estimator_at,
+            )  # fmt: skip
+        elif self.has_encoder:
             v_c, w_c = self.odometry.sample(
                 held, self.encoder_at, not self.contact, angle_R, angle_L, v, w,
                 out, self.encoder_at,
@@ -139,9 +154,10 @@ class FusedStep:
                 self.buffer_at,
             )  # fmt: skip
         if self.noisy:
-            q0 = q0 + n0
-            q1 = q1 + n1
-            q2 = q2 + n2
+            if not self.has_estimator:  # else the fix's noise
+                q0 = q0 + n0
+                q1 = q1 + n1
+                q2 = q2 + n2
             v_c = v_c + n3
             w_c = w_c + n4
         e_q = pose_error((ref[0], ref[1], ref[2]), (q0, q1, q2))
