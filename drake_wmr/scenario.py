@@ -869,9 +869,9 @@ def _sensor_text(scenario: Scenario) -> str:
         if scenario.estimator.active():
             gyro = " and a gyro" if scenario.gyro.enabled else ""
             reads.append(
-                f"q and V estimated by a Kalman filter on {counts}-count wheel "
-                f"encoders{gyro} (jerk density "
-                f"{scenario.estimator.jerk_density:g} m²/s⁵)"
+                f"V from {counts}-count wheel encoders{gyro} through a Kalman "
+                f"filter (jerk density {scenario.estimator.jerk_density:g} m²/s⁵), "
+                "the pose dead-reckoned and corrected by the position fix"
             )
         else:
             reads.append(f"V from {counts}-count wheel encoders (raw differences)")
