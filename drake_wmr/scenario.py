@@ -443,7 +443,11 @@ class Scenario:
         if odometry is None or not self.estimator.active():
             return None
         return design_estimator(
-            self.estimator, odometry, self.gyro, self.sensor_noise.q
+            self.estimator,
+            odometry,
+            self.gyro,
+            self.sensor_noise.q,
+            self.sensor_delay,
         )
 
     def gyro_table(self) -> GyroTable | None:

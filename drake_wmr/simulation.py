@@ -39,7 +39,7 @@ from drake_wmr.scenario import (
 )
 from drake_wmr.signal_log import SignalLog
 from drake_wmr.status import tracking_status
-from drake_wmr.systems.estimator import Gyro, StateEstimator
+from drake_wmr.systems.estimator import DelayPrediction, Gyro, StateEstimator
 from drake_wmr.systems.robot_state import wheel_angle_indices
 from drake_wmr.systems.sensors import (
     EncoderOdometry,
@@ -183,6 +183,11 @@ def add_tracking_loop(
         builder.Connect(q, delay.GetInputPort("q"))
         builder.Connect(V, delay.GetInputPort("V"))
         q, V = delay.GetOutputPort("q"), delay.GetOutputPort("V")
+        if design is not None and design.lead > 0:  # predicted over the delay
+            ahead = builder.AddNamedSystem(f"{name}_ahead", DelayPrediction(design))
+            builder.Connect(q, ahead.GetInputPort("q"))
+            builder.Connect(V, ahead.GetInputPort("V"))
+            q = ahead.GetOutputPort("q")
     if noise is not None:  # what the controller reads
         sensor = builder.AddNamedSystem(f"{name}_sensor", MeasurementNoise(noise))
         builder.Connect(q, sensor.GetInputPort("q"))

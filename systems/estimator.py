@@ -106,6 +106,9 @@ class EstimatorConfig:
     # Correct the dead-reckoned pose with the position fix (the true pose
     # plus sensor_noise.q); false: dead reckoning alone.
     position_fix: bool = True
+    # With a sensor_delay, predict the delayed pose over the delay with the
+    # delayed [v̂, ŵ] (the robot knows its latency); false: read it late.
+    predict_delay: bool = True
 
     def __post_init__(self):
         self.validate()
@@ -114,12 +117,9 @@ class EstimatorConfig:
         require_choice("filter", self.filter, FILTERS)
         require_positive("jerk_density", self.jerk_density)
         require_positive("bias_walk", self.bias_walk)
-        require(
-            isinstance(self.position_fix, bool),
-            "position_fix",
-            self.position_fix,
-            "be true or false",
-        )
+        for name in ("position_fix", "predict_delay"):
+            value = getattr(self, name)
+            require(isinstance(value, bool), name, value, "be true or false")
 
     def active(self) -> bool:
         """Whether the Kalman filter runs (with encoders on)."""
@@ -316,13 +316,18 @@ class EstimatorDesign(NamedTuple):
     gyro: bool
     fix_gain: float
     heading_gain: float
+    lead: float
     travel_covariance: np.ndarray
     yaw_covariance: np.ndarray
     V_sigma: tuple
 
 
 def design_estimator(
-    config: EstimatorConfig, odometry: Odometry, gyro: GyroConfig, pose_sigma
+    config: EstimatorConfig,
+    odometry: Odometry,
+    gyro: GyroConfig,
+    pose_sigma,
+    delay: int = 0,
 ) -> EstimatorDesign:
     """The gains of the estimator (module docstring).
 
@@ -331,6 +336,8 @@ def design_estimator(
         odometry: the encoders' parameters (counts, h, nominal r, R).
         gyro: the :class:`GyroConfig` (fused if enabled).
         pose_sigma: σ_q of the position fix [m, m, rad] (``sensor_noise.q``).
+        delay: the sensor delay in samples (predicted over if
+            ``config.predict_delay``).
     """
     config.validate()
     n, h, r, R = odometry
@@ -385,6 +392,7 @@ def design_estimator(
         bool(gyro.enabled),
         fix,
         heading,
+        delay * h if config.predict_delay else 0.0,
         travel,
         yaw_cov,
         (sigma_v, sigma_w),
@@ -405,6 +413,7 @@ def estimator_kernel(design: EstimatorDesign):
         design.gyro,
         design.fix_gain,
         design.heading_gain,
+        design.lead,
     )
 
 
@@ -453,6 +462,30 @@ def estimate(kernel, held, q_fix, V, angles=None, gyro=0.0):
         float(gyro), float(q_fix[0]), float(q_fix[1]), float(q_fix[2]), new, 0,
     )  # fmt: skip
     return (x, y, theta), (v, w), new.tolist()
+
+
+class DelayPrediction(LeafSystem):
+    """The delayed estimate's pose predicted over the delay (``predict_delay``).
+
+    Input ports: q (3), V (2), as read through the delay. Output port: q (3),
+    :meth:`~.kernels.estimator.EstimatorKernel.ahead` of them.
+
+    Args:
+        design: the :class:`EstimatorDesign` (its ``lead`` is the delay [s]).
+    """
+
+    def __init__(self, design: EstimatorDesign):
+        super().__init__()
+        kernel = estimator_kernel(design)
+        q_in = self.DeclareVectorInputPort("q", 3)
+        V_in = self.DeclareVectorInputPort("V", 2)
+
+        def calc(context, output):
+            x, y, theta = (float(c) for c in q_in.Eval(context))
+            v, w = (float(c) for c in V_in.Eval(context))
+            output.get_mutable_value()[:] = kernel.ahead(x, y, theta, v, w)
+
+        self.DeclareVectorOutputPort("q", 3, calc)
 
 
 class Gyro(LeafSystem):
@@ -558,6 +591,7 @@ class StateEstimator(LeafSystem):
 
 
 __all__ = [
+    "DelayPrediction",
     "ESTIMATOR_STATE",
     "EstimatorConfig",
     "EstimatorDesign",

@@ -263,6 +263,7 @@ def evaluate(seed: int = 7) -> dict[str, np.ndarray]:
             wheels,
             GyroConfig(enabled=True, period=3),
             [0.001, 0.0, 0.0],
+            delay=2,
         ),
     ]
     for design in designs:
@@ -277,7 +278,8 @@ def evaluate(seed: int = 7) -> dict[str, np.ndarray]:
                 held, 0, integrate, *rng.normal(size=2) * 5, *rng.normal(size=2),
                 *rng.normal(size=4), new, 0,
             )  # fmt: skip
-            record("estimator", [*estimate, *new])
+            ahead = kernel.ahead(*rng.normal(size=5))
+            record("estimator", [*estimate, *new, *ahead])
 
     # The references: every shape; the spline open (before its start, along
     # it, after its end) and closed (laps either way); a Python shape.

@@ -268,3 +268,17 @@ def test_a_gyro_without_the_kalman_filter_is_refused():
         load_scenario(
             "field", [*ENCODERS, "estimator.filter=none", "gyro.enabled=true"]
         )
+
+
+def test_the_delayed_pose_is_predicted_over_the_delay():
+    design = design_estimator(EstimatorConfig(), WHEELS, GyroConfig(), [0] * 3, 2)
+    assert design.lead == pytest.approx(2e-3)
+    kernel = estimator_kernel(design)
+    x, y, theta = kernel.ahead(1.0, 2.0, 0.5, 0.4, 0.2)
+    assert x == pytest.approx(1.0 + 2e-3 * 0.4 * math.cos(0.5 + 1e-3 * 0.2), rel=1e-15)
+    assert y == pytest.approx(2.0 + 2e-3 * 0.4 * math.sin(0.5 + 1e-3 * 0.2), rel=1e-15)
+    assert theta == pytest.approx(0.5 + 2e-3 * 0.2, rel=1e-15)
+    late = design_estimator(
+        EstimatorConfig(predict_delay=False), WHEELS, GyroConfig(), [0] * 3, 2
+    )
+    assert estimator_kernel(late).ahead(1.0, 2.0, 0.5, 0.4, 0.2) == (1.0, 2.0, 0.5)

@@ -60,10 +60,12 @@ class EstimatorKernel:
         fix_gain: the position fix's gain on x and y (1: the fix itself;
             0: dead reckoning alone).
         heading_gain: the same on θ.
+        lead: the sensor delay the controllers read the estimate with [s]
+            (:meth:`ahead` predicts over it; 0: no prediction).
     """
 
     def __init__(self, odometry, travel_gain, yaw_gains, phases, gyro, fix_gain,
-                 heading_gain):  # fmt: skip
+                 heading_gain, lead=0.0):  # fmt: skip
         self.odometry = odometry
         self.h = odometry.h
         self.r = odometry.r
@@ -75,6 +77,23 @@ class EstimatorKernel:
         self.gyro = bool(gyro)
         self.fix_gain = float(fix_gain)
         self.heading_gain = float(heading_gain)
+        self.lead = float(lead)
+
+    def ahead(self, x, y, theta, v, w):
+        """The delayed pose predicted over the delay ``lead`` = D at its [v, w].
+
+        x + D v cos(θ + D w/2), y + D v sin(θ + D w/2), θ + D w (the pose
+        unchanged when D = 0).
+
+        Args:
+            x, y, theta: the pose read, D late [m, m, rad].
+            v, w: the velocity read with it [m/s, rad/s].
+        """
+        D = self.lead
+        if D == 0.0:
+            return x, y, theta
+        heading = theta + 0.5 * D * w
+        return x + D * v * cos(heading), y + D * v * sin(heading), theta + D * w
 
     def sample(self, held, at, integrate, angle_R, angle_L, v, w, gyro, fix_x,
                fix_y, fix_theta, out, out_at):  # fmt: skip

@@ -153,6 +153,8 @@ class FusedStep:
                 held, self.buffer_at, self.buffer_size, q0, q1, q2, v_c, w_c, out,
                 self.buffer_at,
             )  # fmt: skip
+        if self.has_estimator:  # the robot knows its latency: predict over it
+            q0, q1, q2 = self.estimator.ahead(q0, q1, q2, v_c, w_c)
         if self.noisy:
             if not self.has_estimator:  # else the fix's noise
                 q0 = q0 + n0
