@@ -39,7 +39,13 @@ from drake_wmr.scenario import (
 )
 from drake_wmr.signal_log import SignalLog
 from drake_wmr.status import tracking_status
-from drake_wmr.systems.estimator import DelayPrediction, Gyro, StateEstimator
+from drake_wmr.systems.estimator import SIZE as ESTIMATOR_SIZE
+from drake_wmr.systems.estimator import (
+    DelayPrediction,
+    Gyro,
+    StateEstimator,
+    estimate_errors,
+)
 from drake_wmr.systems.robot_state import wheel_angle_indices
 from drake_wmr.systems.sensors import (
     EncoderOdometry,
@@ -87,6 +93,8 @@ class TrackingLoop:
     signals: dict
     name: str
     entry: ControllerEntry
+    #: the :class:`~drake_wmr.systems.estimator.StateEstimator`, or None.
+    estimator: object = None
 
     def set_initial_state(self, root_context) -> None:
         """Put the robot at the scenario's q(0), V(0).
@@ -149,8 +157,10 @@ def add_tracking_loop(
         )
     encoder = scenario.raw_odometry()
     design = scenario.estimator_design()
+    estimator = None
     if design is not None:  # q̂, V̂ from the encoders (+ gyro, + the fix)
-        q, V = _add_estimator(builder, scenario, robot, design, noise, name)
+        estimator = _add_estimator(builder, scenario, robot, design, noise, name)
+        q, V = estimator.GetOutputPort("q"), estimator.GetOutputPort("V")
     if encoder is not None:  # V from the wheel encoders
         if robot.plant_name == "contact":  # the wheel joints' angles
             mb = robot.plant
@@ -203,13 +213,15 @@ def add_tracking_loop(
     for signal in SIGNALS:
         if signal in outputs:
             signals[signal] = tracking.GetOutputPort(signal)
-    return TrackingLoop(robot, tracking, scenario, signals, entry_name, entry)
+    return TrackingLoop(
+        robot, tracking, scenario, signals, entry_name, entry, estimator
+    )
 
 
 def _add_estimator(builder, scenario, robot, design, noise, name):
     """Add ``<name>_estimator`` (and ``<name>_gyro``, ``<name>_fix``): the
     :class:`~drake_wmr.systems.estimator.StateEstimator` on the wheels, the
-    gyro and the position fix (the true q plus the pose noise); its q̂, V̂."""
+    gyro and the position fix (the true q plus the pose noise); the estimator."""
     initial = scenario.initial
     if robot.plant_name == "contact":  # the wheel joints' angles
         mb = robot.plant
@@ -240,7 +252,7 @@ def _add_estimator(builder, scenario, robot, design, noise, name):
         gyro = builder.AddNamedSystem(f"{name}_gyro", Gyro(scenario.gyro_table()))
         builder.Connect(robot.V, gyro.GetInputPort("V"))
         builder.Connect(gyro.GetOutputPort("yaw_rate"), estimator.GetInputPort("gyro"))
-    return estimator.GetOutputPort("q"), estimator.GetOutputPort("V")
+    return estimator
 
 
 def build_tracking_diagram(scenario: Scenario, controller: str, meshcat=None):
@@ -647,6 +659,9 @@ def simulate(
     result = _collect(scenario, loop, log, context, failure)
     result.metadata["wall_time_s"] = wall
     result.metadata["structure"] = structure
+    state = _estimator_state(loop, context)
+    if state is not None:  # the RMS errors of the estimate, over the run
+        result.metadata["estimate_rms_error"] = estimate_errors(state)
     if structure == "fused":
         result.metadata["fused_step"] = loop.step.implementation
         result.metadata["fused_step_reason"] = loop.step.implementation_reason
@@ -662,6 +677,21 @@ def simulate(
 
 
 STRUCTURES = ("fused", "modular")
+
+
+def _estimator_state(loop, context):
+    """The estimator's state now (either structure), or None without one."""
+    estimator = getattr(loop, "estimator", None)
+    if estimator is not None:  # modular
+        own = estimator.GetMyContextFromRoot(context)
+        return own.get_discrete_state_vector().get_value()[:ESTIMATOR_SIZE]
+    step = getattr(loop, "step", None)
+    section = getattr(step, "layout", {}).get("estimator")
+    if section is None or section.stop == section.start:
+        return None
+    held = loop.hold.GetMyContextFromRoot(context).get_discrete_state_vector()
+    return held.get_value()[section]
+
 
 #: What the wall-time monitor returns at almost every step (made once).
 _DID_NOTHING = EventStatus.DidNothing()

@@ -78,6 +78,8 @@ ESTIMATOR_STATE = (
     "count_R", "count_L", "angle_R", "angle_L", "v_true", "w_true",
     "s", "v", "a", "psi", "w", "w_dot", "gyro_bias", "x", "y", "theta",
     "gyro_phase", "gyro_yaw_rate", "rim_speed_R", "rim_speed_L",
+    "samples", "sum_sq_error_v", "sum_sq_error_w", "sum_sq_raw_error_v",
+    "sum_sq_raw_error_w",
 )  # fmt: skip
 SIZE = len(ESTIMATOR_STATE)
 
@@ -438,7 +440,36 @@ def initial_estimate(q0, V0, odometry: Odometry) -> list[float]:
         -h * w, w, 0.0, 0.0,
         x - h * v * math.cos(theta), y - h * v * math.sin(theta), theta - h * w,
         0.0, w, v + R * w, v - R * w,
+        0.0, 0.0, 0.0, 0.0, 0.0,
     ]  # fmt: skip
+
+
+def estimate_errors(state) -> dict:
+    """The RMS errors of the estimate and of the raw differences over a run.
+
+    Args:
+        state: the estimator's state at the end of the run
+            (:data:`ESTIMATOR_STATE`, whose sums cover every sample).
+
+    Returns:
+        ``{"samples", "v_m_s", "w_rad_s", "raw_v_m_s", "raw_w_rad_s"}``: the
+        number of samples and the RMS of v̂ − v, ŵ − w and of the raw count
+        differences' v and w minus the true ones.
+    """
+    at = ESTIMATOR_STATE.index
+    n = float(state[at("samples")])
+    if n <= 0:
+        return {"samples": 0}
+    rms = {
+        key: math.sqrt(float(state[at(name)]) / n)
+        for key, name in (
+            ("v_m_s", "sum_sq_error_v"),
+            ("w_rad_s", "sum_sq_error_w"),
+            ("raw_v_m_s", "sum_sq_raw_error_v"),
+            ("raw_w_rad_s", "sum_sq_raw_error_w"),
+        )
+    }
+    return {"samples": int(n), **rms}
 
 
 def estimate(kernel, held, q_fix, V, angles=None, gyro=0.0):
@@ -605,6 +636,7 @@ __all__ = [
     "constant_acceleration_model",
     "design_estimator",
     "estimate",
+    "estimate_errors",
     "estimator_kernel",
     "initial_estimate",
     "periodic_gains",

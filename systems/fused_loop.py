@@ -46,7 +46,7 @@ yaw torque, f_x, f_y on the chassis), ``plant_state`` (contact: the heading
 branch, 1; ideal: [x, y, θ, v, w] at the next sample, 5), ``sensor_buffer``
 (the delay line, 5 per sample of delay), ``encoder`` (the wheel encoders'
 readings, wheel angles and the last true V, 6, with encoders and no
-estimator), ``estimator`` (the state estimator's state, 20, with it:
+estimator), ``estimator`` (the state estimator's state, 25, with it:
 :data:`~drake_wmr.systems.estimator.ESTIMATOR_STATE`; the raw per-wheel rim
 speeds at ``rim_speed_R``/``rim_speed_L``, the estimated [v, w] at
 ``v``/``w``, the gyro's last reading at ``gyro_yaw_rate``),

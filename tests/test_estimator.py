@@ -208,6 +208,12 @@ def test_the_estimator_with_a_gyro_and_a_fix_is_equal_in_both_structures(plant):
         scenario, "BEL-TSMC", duration=0.5, raise_on_failure=False, structure="modular"
     )
     assert fused.metadata["fused_step"] == kernels.implementation()[0]
+    errors = fused.metadata["estimate_rms_error"]
+    assert errors["samples"] == 500  # t = 0 to 0.499 s
+    if plant == "contact":
+        assert errors == modular.metadata["estimate_rms_error"]
+    assert errors["v_m_s"] < errors["raw_v_m_s"] / 2
+    assert errors["w_rad_s"] < errors["raw_w_rad_s"] / 2
     for name in SIGNALS:
         a, b = modular.signals[name], fused.signals[name]
         if plant == "contact":
@@ -232,7 +238,7 @@ def test_the_state_names_are_where_the_kernel_writes():
         estimator_kernel(design), held, [0.0, 0.0, 0.0], [0.5, 0.4], gyro=0.45
     )
     at = ESTIMATOR_STATE.index
-    assert len(new) == SIZE == len(ESTIMATOR_STATE)
+    assert len(new) == SIZE == len(ESTIMATOR_STATE) == 25
     assert (new[at("v")], new[at("w")]) == V
     assert (new[at("x")], new[at("y")], new[at("theta")]) == q
     assert new[at("gyro_yaw_rate")] == 0.45 and new[at("gyro_phase")] == 0.0

@@ -1,7 +1,7 @@
 from drake_wmr.systems.kernels.sensors cimport OdometryKernel
 
 cdef double PI
-cdef Py_ssize_t ODOMETRY, TRAVEL, YAW, POSE, PHASE, GYRO, RIM, SIZE
+cdef Py_ssize_t ODOMETRY, TRAVEL, YAW, POSE, PHASE, GYRO, RIM, SUMS, SIZE
 
 cdef class EstimatorKernel:
     cdef public OdometryKernel odometry

@@ -24,7 +24,9 @@ State (:data:`SIZE` doubles from an offset; the names are
 (:data:`ODOMETRY`), travel [s, v, a] (:data:`TRAVEL`), yaw [ψ, w, ẇ, b]
 (:data:`YAW`), pose [x, y, θ] (:data:`POSE`), the gyro's phase
 (:data:`PHASE`), its last reading (:data:`GYRO`) and the two wheels' raw rim
-speeds, count differences over one period (:data:`RIM`).
+speeds, count differences over one period (:data:`RIM`), then the sums of
+the run so far (:data:`SUMS`): the samples and the squared errors of v̂, ŵ
+and of the raw differences' v, w against the true V.
 """
 
 import array
@@ -43,7 +45,8 @@ POSE = cython.declare(cython.Py_ssize_t, 13)
 PHASE = cython.declare(cython.Py_ssize_t, 16)
 GYRO = cython.declare(cython.Py_ssize_t, 17)
 RIM = cython.declare(cython.Py_ssize_t, 18)
-SIZE = cython.declare(cython.Py_ssize_t, 20)
+SUMS = cython.declare(cython.Py_ssize_t, 20)
+SIZE = cython.declare(cython.Py_ssize_t, 25)
 
 
 class EstimatorKernel:
@@ -118,7 +121,9 @@ class EstimatorKernel:
         """
         h = self.h
         r = self.r
-        self.odometry.sample(held, at, integrate, angle_R, angle_L, v, w, out, out_at)
+        v_raw, w_raw = self.odometry.sample(
+            held, at, integrate, angle_R, angle_L, v, w, out, out_at
+        )
         count_R = out[out_at]
         count_L = out[out_at + 1]
         travel = r * self.count
@@ -182,8 +187,15 @@ class EstimatorKernel:
         out[o] = x
         out[o + 1] = y
         out[o + 2] = theta
+        i = at + SUMS
+        o = out_at + SUMS
+        out[o] = held[i] + 1.0
+        out[o + 1] = held[i + 1] + (v_new - v) * (v_new - v)
+        out[o + 2] = held[i + 2] + (w_new - w) * (w_new - w)
+        out[o + 3] = held[i + 3] + (v_raw - v) * (v_raw - v)
+        out[o + 4] = held[i + 4] + (w_raw - w) * (w_raw - w)
         return x, y, theta, v_new, w_new
 
 
-__all__ = ["GYRO", "ODOMETRY", "PHASE", "POSE", "RIM", "SIZE", "TRAVEL", "YAW",
+__all__ = ["GYRO", "ODOMETRY", "PHASE", "POSE", "RIM", "SIZE", "SUMS", "TRAVEL", "YAW",
            "EstimatorKernel"]  # fmt: skip
