@@ -52,7 +52,12 @@ def test_the_scalar_fix_gain_is_the_hand_solved_one():
         prior = (Q + math.sqrt(Q * Q + 4 * Q * R)) / 2
         expected = prior / (prior + R)
         assert random_walk_fix_gain(Q, R) == pytest.approx(expected, rel=1e-9)
-    # Q = 4, R = 1: P⁻ = 2 + 2√2, K = (2 + 2√2)/(3 + 2√2) = 2(√2 − 1)... by hand:
+    # The covariances, through the general LTI path (Drake's DARE).
+    K, prior, post = steady_state_filter([[1.0]], [[1.0]], [[4.0]], [[1.0]])
+    assert prior[0, 0] == pytest.approx(2 + 2 * math.sqrt(2), rel=1e-12)
+    assert post[0, 0] == pytest.approx(prior[0, 0] / (prior[0, 0] + 1), rel=1e-12)
+    assert K[0, 0] == pytest.approx(post[0, 0], rel=1e-12)  # K = P⁺ / R, R = 1
+    # Q = 4, R = 1: P⁻ = 2 + 2√2 solves P² − 4P − 4 = 0, K = P⁻ / (P⁻ + 1):
     assert random_walk_fix_gain(4.0, 1.0) == pytest.approx(
         (2 + 2 * math.sqrt(2)) / (3 + 2 * math.sqrt(2)), rel=1e-12
     )
@@ -255,6 +260,7 @@ def test_the_state_names_are_where_the_kernel_writes():
         ("estimator.filter=kalmann", "estimator.filter must be one of"),
         ("estimator.jerk_density=-1", "estimator.jerk_density must be"),
         ("estimator.bias_walk=0", "estimator.bias_walk must be"),
+        ("estimator.predict_delay=2", "estimator.predict_delay"),
         ("gyro.period=0", "gyro.period must be a whole number"),
         ("gyro.period=2.5", "gyro.period"),
         ("gyro.noise=-0.1", "gyro.noise must be"),
