@@ -40,6 +40,13 @@ from drake_wmr.scenario import (
 )
 from drake_wmr.signal_log import SignalLog
 from drake_wmr.status import tracking_status
+from drake_wmr.systems.estimator import SIZE as ESTIMATOR_SIZE
+from drake_wmr.systems.estimator import (
+    DelayPrediction,
+    Gyro,
+    StateEstimator,
+    estimate_errors,
+)
 from drake_wmr.systems.robot_state import wheel_angle_indices
 from drake_wmr.systems.sensors import (
     EncoderOdometry,
@@ -87,6 +94,8 @@ class TrackingLoop:
     signals: dict
     name: str
     entry: ControllerEntry
+    #: the :class:`~drake_wmr.systems.estimator.StateEstimator`, or None.
+    estimator: object = None
 
     def set_initial_state(self, root_context) -> None:
         """Put the robot at the scenario's q(0), V(0).
@@ -142,7 +151,17 @@ def add_tracking_loop(
         ),
     )
     q, V = robot.q, robot.V
-    encoder = scenario.odometry()
+    noise = None
+    if scenario.sensor_noise.active():
+        noise = NoiseTable(
+            scenario.sensor_noise, scenario.random_seed, scenario.control_period
+        )
+    encoder = scenario.raw_odometry()
+    design = scenario.estimator_design()
+    estimator = None
+    if design is not None:  # q̂, V̂ from the encoders (+ gyro, + the fix)
+        estimator = _add_estimator(builder, scenario, robot, design, noise, name)
+        q, V = estimator.GetOutputPort("q"), estimator.GetOutputPort("V")
     if encoder is not None:  # V from the wheel encoders
         if robot.plant_name == "contact":  # the wheel joints' angles
             mb = robot.plant
@@ -175,20 +194,18 @@ def add_tracking_loop(
         builder.Connect(q, delay.GetInputPort("q"))
         builder.Connect(V, delay.GetInputPort("V"))
         q, V = delay.GetOutputPort("q"), delay.GetOutputPort("V")
-    if scenario.sensor_noise.active():  # what the controller reads
-        sensor = builder.AddNamedSystem(
-            f"{name}_sensor",
-            MeasurementNoise(
-                NoiseTable(
-                    scenario.sensor_noise,
-                    scenario.random_seed,
-                    scenario.control_period,
-                )
-            ),
-        )
+        if design is not None and design.lead > 0:  # predicted over the delay
+            ahead = builder.AddNamedSystem(f"{name}_ahead", DelayPrediction(design))
+            builder.Connect(q, ahead.GetInputPort("q"))
+            builder.Connect(V, ahead.GetInputPort("V"))
+            q = ahead.GetOutputPort("q")
+    if noise is not None:  # what the controller reads
+        sensor = builder.AddNamedSystem(f"{name}_sensor", MeasurementNoise(noise))
         builder.Connect(q, sensor.GetInputPort("q"))
         builder.Connect(V, sensor.GetInputPort("V"))
-        q, V = sensor.GetOutputPort("q"), sensor.GetOutputPort("V")
+        if design is None:  # with the estimator, the pose noise is the fix's
+            q = sensor.GetOutputPort("q")
+        V = sensor.GetOutputPort("V")
     builder.Connect(q, tracking.get_q_input_port())
     builder.Connect(V, tracking.get_V_input_port())
     builder.Connect(tracking.get_wheel_torque_output_port(), robot.wheel_torque)
@@ -197,7 +214,46 @@ def add_tracking_loop(
     for signal in SIGNALS:
         if signal in outputs:
             signals[signal] = tracking.GetOutputPort(signal)
-    return TrackingLoop(robot, tracking, scenario, signals, entry_name, entry)
+    return TrackingLoop(
+        robot, tracking, scenario, signals, entry_name, entry, estimator
+    )
+
+
+def _add_estimator(builder, scenario, robot, design, noise, name):
+    """Add ``<name>_estimator`` (and ``<name>_gyro``, ``<name>_fix``): the
+    :class:`~drake_wmr.systems.estimator.StateEstimator` on the wheels, the
+    gyro and the position fix (the true q plus the pose noise); the estimator."""
+    initial = scenario.initial
+    if robot.plant_name == "contact":  # the wheel joints' angles
+        mb = robot.plant
+        wheels = [mb.GetJointByName(j, robot.model_instance) for j in WHEEL_JOINTS]
+        system = StateEstimator(
+            design,
+            initial.q,
+            initial.V,
+            mb.num_multibody_states(),
+            wheel_angle_indices(wheels),
+        )
+    else:
+        system = StateEstimator(design, initial.q, initial.V)
+    estimator = builder.AddNamedSystem(f"{name}_estimator", system)
+    builder.Connect(robot.V, estimator.GetInputPort("V"))
+    if estimator.HasInputPort("plant_state"):
+        builder.Connect(
+            robot.plant.get_state_output_port(), estimator.GetInputPort("plant_state")
+        )
+    fix = robot.q
+    if noise is not None:
+        sensor = builder.AddNamedSystem(f"{name}_fix", MeasurementNoise(noise))
+        builder.Connect(robot.q, sensor.GetInputPort("q"))
+        builder.Connect(robot.V, sensor.GetInputPort("V"))
+        fix = sensor.GetOutputPort("q")
+    builder.Connect(fix, estimator.GetInputPort("q"))
+    if design.gyro:
+        gyro = builder.AddNamedSystem(f"{name}_gyro", Gyro(scenario.gyro_table()))
+        builder.Connect(robot.V, gyro.GetInputPort("V"))
+        builder.Connect(gyro.GetOutputPort("yaw_rate"), estimator.GetInputPort("gyro"))
+    return estimator
 
 
 def build_tracking_diagram(scenario: Scenario, controller: str, meshcat=None):
@@ -605,6 +661,9 @@ def simulate(
     result.metadata["wall_time_s"] = wall
     result.metadata["feasibility"] = check_reference(scenario, duration).as_dict()
     result.metadata["structure"] = structure
+    state = _estimator_state(loop, context)
+    if state is not None:  # the RMS errors of the estimate, over the run
+        result.metadata["estimate_rms_error"] = estimate_errors(state)
     if structure == "fused":
         result.metadata["fused_step"] = loop.step.implementation
         result.metadata["fused_step_reason"] = loop.step.implementation_reason
@@ -620,6 +679,21 @@ def simulate(
 
 
 STRUCTURES = ("fused", "modular")
+
+
+def _estimator_state(loop, context):
+    """The estimator's state now (either structure), or None without one."""
+    estimator = getattr(loop, "estimator", None)
+    if estimator is not None:  # modular
+        own = estimator.GetMyContextFromRoot(context)
+        return own.get_discrete_state_vector().get_value()[:ESTIMATOR_SIZE]
+    step = getattr(loop, "step", None)
+    section = getattr(step, "layout", {}).get("estimator")
+    if section is None or section.stop == section.start:
+        return None
+    held = loop.hold.GetMyContextFromRoot(context).get_discrete_state_vector()
+    return held.get_value()[section]
+
 
 #: What the wall-time monitor returns at almost every step (made once).
 _DID_NOTHING = EventStatus.DidNothing()
