@@ -36,11 +36,13 @@ from drake_wmr.robot import (
 )
 from drake_wmr.scenario import Scenario, controller_entry, validated
 from drake_wmr.signal_log import SignalLog
+from drake_wmr.systems.actuation import inverse_input_matrix
 from drake_wmr.systems.disturbances import NoDisturbance
 from drake_wmr.systems.fused_loop import LOGGED, ContactReadout, FusedTrackingStep
 from drake_wmr.systems.ideal_plant import ideal_dynamics
 from drake_wmr.systems.robot_state import state_indices, wheel_angle_indices
 from drake_wmr.systems.sensors import NoiseTable
+from drake_wmr.systems.sliding_mode import fit_switching
 from drake_wmr.systems.validation import fail
 from drake_wmr.wmr_plant import BASE_LINK, WHEEL_JOINTS
 
@@ -129,6 +131,9 @@ def add_fused_loop(
             "build a system with a kernel() for the fused loop (use "
             "structure='modular' for this entry)",
         )
+    switching = scenario.switching_limit()
+    if switching is not None:
+        fit_switching(kernel, inverse_input_matrix(nominal.B), switching)
     disturbance = scenario.disturbance
     drag = tuple(float(b) for b in scenario.robot.viscous_friction)
     if isinstance(scenario.plant, IdealPlant):
@@ -172,6 +177,7 @@ def add_fused_loop(
             noise=_noise(scenario),
             delay=scenario.sensor_delay,
             encoder=scenario.odometry(),
+            traction=scenario.traction_kernel(),
         ),
     )
     hold = builder.AddNamedSystem(f"{name}_hold", ZeroOrderHold(h, step.size))

@@ -120,9 +120,14 @@ def compute_metrics(
           wheel torque over the steady part; ``cutoff_hz``.
         - ``time_saturated_s``: :func:`time_in_saturation` of "any column of
           ``saturated`` set".
-        - ``peak_slip_m_s``: :func:`peak_wheel_slip` per wheel;
+        - ``peak_slip_m_s``: :func:`peak_wheel_slip` per wheel, over the
+          whole run (the transient included);
           ``slip_onset_s``: first time any wheel's |slip| exceeds
           ``slip_threshold`` (``None`` if never or if slip is absent);
+          ``time_slipping_s``: seconds of the whole run with any wheel's
+          |slip| above ``slip_threshold`` (held to the next sample, as
+          :func:`time_in_saturation`); ``peak_side_slip_m_s``:
+          :func:`peak_side_slip` of the chassis over the whole run;
           ``slip_threshold_m_s``.
         - ``bel_rms_approx_error``: RMS of ||EC - MO|| (N and N·m combined,
           as the paper's norm) over the steady part;
@@ -181,6 +186,8 @@ def compute_metrics(
         "time_saturated_s": None,
         "peak_slip_m_s": None,
         "slip_onset_s": None,
+        "time_slipping_s": None,
+        "peak_side_slip_m_s": None,
         "slip_threshold_m_s": slip_threshold,
         "bel_rms_approx_error": None,
         "bel_rms_approx_error_full": None,
@@ -199,6 +206,10 @@ def compute_metrics(
         metrics["peak_slip_m_s"] = peak_wheel_slip(slip)
         largest = np.abs(_as_2d(slip)).max(axis=1, initial=0.0)
         metrics["slip_onset_s"] = first_time_above(t, largest, slip_threshold)
+        metrics["time_slipping_s"] = time_in_saturation(
+            t, (largest > slip_threshold).astype(float)
+        )
+        metrics["peak_side_slip_m_s"] = peak_side_slip(t, signals["q"])
     ec, mo = signals.get("ec"), signals.get("mo")
     if ec is not None and mo is not None:
         norm, metrics["bel_rms_approx_error_full"] = approximation_error(t, ec, mo)
@@ -321,6 +332,35 @@ def peak_wheel_slip(slip: Any) -> float | list[float]:
             signal), or (N,) for one wheel.
     """
     return peak_abs(slip)
+
+
+def peak_side_slip(t: Any, q: Any) -> float:
+    """Largest |lateral velocity| of the chassis, m/s (0 for fewer than two samples).
+
+    The chassis's velocity across its heading, from the logged pose by
+    differences between consecutive samples k, k+1:
+
+        u_k = −sin θ̄ (x_{k+1} − x_k)/Δt + cos θ̄ (y_{k+1} − y_k)/Δt,
+        θ̄ = (θ_k + θ_{k+1})/2,
+
+    exact for motion along a circular arc between the samples and O(Δt²)
+    otherwise. A robot whose wheels roll without sliding sideways has
+    u = 0; on the contact plant u is its side-slip.
+
+    Args:
+        t: time base (N,), s.
+        q: poses (N, >=3) [x m, y m, θ rad].
+    """
+    t = _time("t", t)
+    q = _float_array("q", q)
+    if t.size < 2:
+        return 0.0
+    dt = np.diff(t)
+    heading = 0.5 * (q[1:, 2] + q[:-1, 2])
+    across = (
+        -np.sin(heading) * np.diff(q[:, 0]) + np.cos(heading) * np.diff(q[:, 1])
+    ) / dt
+    return float(np.max(np.abs(across)))
 
 
 def first_time_above(t: Any, x: Any, threshold: float) -> float | None:

@@ -71,6 +71,8 @@ def run_metrics(result, entry, criteria: TrackingCriteria) -> dict:
     if not result.metadata.get("measures_slip", True):  # rolling is enforced
         metrics["peak_slip_m_s"] = None
         metrics["slip_onset_s"] = None
+        metrics["time_slipping_s"] = None
+        metrics["peak_side_slip_m_s"] = None
     if not result.metadata.get("learner"):  # no MO, EC: no BEL metrics
         metrics["bel_rms_approx_error"] = None
         metrics["bel_rms_approx_error_full"] = None

@@ -65,6 +65,7 @@ from drake_wmr.systems.actuation import TorqueLimitConfig
 from drake_wmr.systems.disturbances import Disturbance, NoDisturbance
 from drake_wmr.systems.kinematics import KinematicGains
 from drake_wmr.systems.sensors import EncoderConfig, Odometry, SensorNoiseConfig
+from drake_wmr.systems.traction import TractionControlConfig
 from drake_wmr.systems.trajectories import CircleTrajectory, Trajectory
 from drake_wmr.systems.validation import (
     ConfigError,
@@ -245,6 +246,11 @@ class Scenario:
     # Wheel encoders as the source of the V the controllers read (default
     # off: the true V); before the delay and the noise.
     encoders: EncoderConfig = field(default_factory=EncoderConfig)
+    # Traction control: a slipping wheel's torque limit lowered while it
+    # slips, restored after (default off; docs/systems.md, "Traction control").
+    traction_control: TractionControlConfig = field(
+        default_factory=TractionControlConfig
+    )
     # Run length [s].
     duration: float = 10.0
     # Logging period [s]; None (the default): every control sample, or, for
@@ -342,6 +348,22 @@ class Scenario:
         )
         if self.torque_limit.friction is not None:
             require_friction("torque_limit.friction", self.torque_limit.friction)
+        if self.torque_limit.switching_share is not None:
+            require(
+                self.wheel_torque_limit() is not None,
+                "torque_limit.switching_share",
+                self.torque_limit.switching_share,
+                "have a torque limit to be a share of",
+            )
+        if self.traction_control.enabled:
+            require(
+                self.torque_limit.limit is not None
+                or self.torque_limit.traction_margin is not None,
+                "traction_control.enabled",
+                self.traction_control.enabled,
+                "have a torque limit to lower (torque_limit.limit or "
+                "torque_limit.traction_margin)",
+            )
         magnitude = getattr(self.disturbance, "magnitude", None)
         if isinstance(magnitude, (list, tuple)):
             for index, value in enumerate(magnitude):
@@ -453,6 +475,27 @@ class Scenario:
         if limit.traction_margin is None:
             return limit.limit
         return limit.wheel_limit(self.assumed_traction())
+
+    def switching_limit(self) -> float | None:
+        """The wheel torque the switching term may ask for:
+        ``torque_limit.switching_share`` × :meth:`wheel_torque_limit` [N m],
+        or None (no share, or no limit)."""
+        share = self.torque_limit.switching_share
+        limit = self.wheel_torque_limit()
+        if share is None or limit is None:
+            return None
+        return share * limit
+
+    def traction_kernel(self):
+        """Traction control's kernel (:mod:`drake_wmr.systems.traction`) with
+        the nominal half axle and :meth:`assumed_friction`, or None when
+        ``traction_control`` is off."""
+        if not self.traction_control.enabled:
+            return None
+        geometry = read_nominal_model(self.nominal.urdf).geometry
+        return self.traction_control.kernel(
+            self.control_period, geometry.half_axle, self.assumed_friction()
+        )
 
     def kinematic_gains(self) -> KinematicGains:
         """The kinematic law this scenario runs: ``kinematic`` with ``bounded``
@@ -797,7 +840,23 @@ def _limit_text(scenario: Scenario) -> str:
             f"{scenario.assumed_traction():.3g} N m): at most "
             f"{scenario.wheel_torque_limit():.3g} N m"
         )
-    return text + "."
+    text += "."
+    if scenario.switching_limit() is not None:
+        text += (
+            f" The sliding-mode feedback fitted to {limit.switching_share:g} of "
+            f"the limit ({scenario.switching_limit():.3g} N m per wheel)."
+        )
+    control = scenario.traction_control
+    if control.enabled:
+        text += (
+            f" Traction control: a wheel slipping by more than "
+            f"{control.slip_speed:g} m/s or accelerating faster than "
+            f"{control.acceleration_margin:g} μ̂ g has its limit multiplied by "
+            f"{control.drop:g} at each slipping sample, down to {control.floor:g} of "
+            f"it, held "
+            f"{control.hold_time:g} s, restored at {control.recovery_rate:g} /s."
+        )
+    return text
 
 
 def _kinematic_text(gains: KinematicGains) -> str:

@@ -39,6 +39,8 @@ from drake_wmr.scenario import (
 )
 from drake_wmr.signal_log import SignalLog
 from drake_wmr.status import tracking_status
+from drake_wmr.systems.actuation import inverse_input_matrix
+from drake_wmr.systems.kernels.traction import rim_speeds
 from drake_wmr.systems.robot_state import wheel_angle_indices
 from drake_wmr.systems.sensors import (
     EncoderOdometry,
@@ -46,7 +48,9 @@ from drake_wmr.systems.sensors import (
     NoiseTable,
     SensorDelay,
 )
+from drake_wmr.systems.sliding_mode import fit_switching
 from drake_wmr.systems.tracking import TrackingController
+from drake_wmr.systems.traction import RimSpeed, TractionControl
 from drake_wmr.systems.validation import fail, require_choice
 from drake_wmr.wmr_plant import WHEEL_JOINTS
 
@@ -126,10 +130,14 @@ def add_tracking_loop(
         nominal=read_nominal_model(scenario.nominal.urdf),
         disturbance=scenario.disturbance,
     )
+    system = entry.build(robot.M0, control_period=scenario.control_period)
+    switching = scenario.switching_limit()
+    if switching is not None and hasattr(system, "kernel"):
+        fit_switching(system.kernel(), inverse_input_matrix(robot.B), switching)
     tracking = builder.AddNamedSystem(
         f"{name}_controller",
         TrackingController(
-            entry.build(robot.M0, control_period=scenario.control_period),
+            system,
             robot.B,
             kinematic=scenario.kinematic_gains(),
             torque_limit=dataclasses.replace(
@@ -138,8 +146,10 @@ def add_tracking_loop(
                 traction_margin=None,
             ),
             reference=scenario.trajectory,
+            per_wheel_limit=scenario.traction_control.enabled,
         ),
     )
+    wheel_V = robot.V  # the velocity the wheels' readings give
     q, V = robot.q, robot.V
     encoder = scenario.odometry()
     if encoder is not None:  # V from the wheel encoders
@@ -161,6 +171,7 @@ def add_tracking_loop(
                 mb.get_state_output_port(), odometry.GetInputPort("plant_state")
             )
         V = odometry.GetOutputPort("V")
+        wheel_V = V
     if scenario.sensor_delay:  # the controller reads q, V late
         delay = builder.AddNamedSystem(
             f"{name}_sensor_delay",
@@ -188,6 +199,27 @@ def add_tracking_loop(
         builder.Connect(q, sensor.GetInputPort("q"))
         builder.Connect(V, sensor.GetInputPort("V"))
         q, V = sensor.GetOutputPort("q"), sensor.GetOutputPort("V")
+    traction = scenario.traction_kernel()
+    if traction is not None:  # rim speeds against the V the controllers read
+        rim = builder.AddNamedSystem(
+            f"{name}_rim_speed", RimSpeed(traction.half_axle, encoder is None)
+        )
+        builder.Connect(wheel_V, rim.GetInputPort("V"))
+        if encoder is None:
+            builder.Connect(robot.wheel_slip, rim.GetInputPort("wheel_slip"))
+        v0, w0 = (float(x) for x in scenario.initial.V)
+        control = builder.AddNamedSystem(
+            f"{name}_traction_control",
+            TractionControl(traction, rim_speeds(v0, w0, 0.0, 0.0, traction.half_axle)),
+        )
+        builder.Connect(
+            rim.GetOutputPort("rim_speed"), control.GetInputPort("rim_speed")
+        )
+        builder.Connect(V, control.GetInputPort("V"))
+        builder.Connect(
+            control.GetOutputPort("wheel_limit_factor"),
+            tracking.GetInputPort("wheel_limit_factor"),
+        )
     builder.Connect(q, tracking.get_q_input_port())
     builder.Connect(V, tracking.get_V_input_port())
     builder.Connect(tracking.get_wheel_torque_output_port(), robot.wheel_torque)
@@ -723,6 +755,8 @@ def _collect(scenario, loop, log, context, failure):
         "torque_limit": scenario.wheel_torque_limit(),
         "motor_limit": limit.limit,
         "saturation_mode": limit.mode,
+        "traction_control": scenario.traction_control.enabled,
+        "switching_limit_Nm": scenario.switching_limit(),
         "M0": np.asarray(loop.robot.M0).tolist(),
         "B": np.asarray(loop.robot.B).tolist(),
     }

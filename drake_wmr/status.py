@@ -2,11 +2,16 @@
 
 ``ok``
     tracked: within the scenario's position band from some time on, to the
-    end, with no failure, not pinned at the torque limit and not slipping.
+    end, with no failure, not pinned at the torque limit, not slipping, and
+    its wheels never slipped faster than the transient threshold.
 ``not_converged``
     finished without failure but did not track: it never came within the
     band, or left it again, or was held at the torque limit for most of the
-    steady part, or its wheels slipped for much of it.
+    steady part, or its wheels slipped for much of it, or at any instant of
+    the run (the transient included) a wheel slipped by more than
+    ``transient_slip_threshold`` (0.5 m/s by default), whatever the steady
+    state: a wheel spinning at that speed over the floor is a robot out of
+    control for that while, even if it settles afterwards.
 ``failed``
     stopped by the failure monitor (non-finite values, runaway, tipped over,
     left the floor); the reason is the monitor's message.
@@ -37,6 +42,9 @@ class TrackingCriteria:
     slip_threshold: float = 0.05
     # Steady part slipping for more than this share: not tracking.
     max_slipping_share: float = 0.2
+    # |wheel slip| above this at any sample of the run, transient included,
+    # is not tracking whatever the steady state [m/s].
+    transient_slip_threshold: float = 0.5
 
     def __post_init__(self):
         self.validate()
@@ -46,6 +54,7 @@ class TrackingCriteria:
         require_in_open_interval("max_saturated_share", self.max_saturated_share, 0, 1)
         require_positive("slip_threshold", self.slip_threshold)
         require_in_open_interval("max_slipping_share", self.max_slipping_share, 0, 1)
+        require_positive("transient_slip_threshold", self.transient_slip_threshold)
 
 
 def tracking_status(
@@ -54,7 +63,9 @@ def tracking_status(
     """(``"ok"`` or ``"not_converged"``, reason) of a run that finished.
 
     The steady part starts at the settling time into ``criteria.band``, or
-    at half the run if the robot never settled.
+    at half the run if the robot never settled. The transient rule reads
+    every sample: a run whose largest |wheel slip| anywhere passes
+    ``criteria.transient_slip_threshold`` is ``not_converged``.
 
     Args:
         t: sample times (N,) [s].
@@ -78,6 +89,15 @@ def tracking_status(
     slip = np.abs(np.asarray(wheel_slip, dtype=float)).reshape(len(t), -1).max(axis=1)
     slipping_share = _share(t, steady, slip > criteria.slip_threshold)
     problems = []
+    peak = int(np.argmax(slip)) if len(slip) else 0
+    if len(slip) and slip[peak] > criteria.transient_slip_threshold:
+        above = slip > criteria.transient_slip_threshold
+        problems.append(
+            f"a wheel slipped by {slip[peak]:.3g} m/s at t = {t[peak]:.2f} s "
+            f"(above the transient threshold of "
+            f"{criteria.transient_slip_threshold:g} m/s from "
+            f"t = {t[int(np.argmax(above))]:.2f} s)"
+        )
     if saturated_share > criteria.max_saturated_share:
         problems.append(f"held at the torque limit for {saturated_share:.0%} {where}")
     if slipping_share > criteria.max_slipping_share:

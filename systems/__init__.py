@@ -31,6 +31,7 @@ from drake_wmr.systems.sliding_mode import (
 )
 from drake_wmr.systems.spline import SplineCurve
 from drake_wmr.systems.tracking import TrackingController
+from drake_wmr.systems.traction import RimSpeed, TractionControl, TractionControlConfig
 from drake_wmr.systems.trajectories import (
     CircleTrajectory,
     FigureEightTrajectory,
@@ -58,6 +59,7 @@ __all__ = [
     "LineTrajectory",
     "NoDisturbance",
     "ReferenceTrajectory",
+    "RimSpeed",
     "RobotStateReader",
     "SinusoidDisturbance",
     "SlidingModeController",
@@ -67,6 +69,8 @@ __all__ = [
     "TerminalSlidingModeController",
     "TorqueLimitConfig",
     "TrackingController",
+    "TractionControl",
+    "TractionControlConfig",
     "TrajectoryShape",
     "TsmcGains",
     "WaypointTrajectory",

@@ -44,6 +44,10 @@ class TorqueLimitConfig:
     # The floor's μ the controllers assume; None: the contact plant's μ (the
     # floor the robot was commissioned on), 1.0 on the ideal plant.
     friction: float | None = None
+    # Chatter that fits the traction: the sliding-mode switching term alone
+    # asks a wheel for at most this share of the applied limit (scaled by one
+    # factor, drake_wmr.systems.sliding_mode.fit_switching); None: as tuned.
+    switching_share: float | None = None
 
     def __post_init__(self):
         self.validate()
@@ -61,6 +65,13 @@ class TorqueLimitConfig:
             )
         if self.friction is not None:
             require_positive("friction", self.friction)
+        if self.switching_share is not None:
+            require(
+                0.0 < self.switching_share <= 1.0,
+                "switching_share",
+                self.switching_share,
+                "be in (0, 1] (a share of the torque limit; or null: as tuned)",
+            )
 
     def wheel_limit(self, traction: float | None) -> float | None:
         """The per-wheel limit applied: the motor's, and ``traction_margin ×
@@ -189,14 +200,26 @@ class WheelTorqueMap(LeafSystem):
         applied_tau_bar (2): B̄ τ_applied, the generalized force the robot
             actually gets, [N, N·m] (for anti-windup and BEL's EC, eq. 33).
         wheel_torque_demand (2): B̄⁻¹ τ̄ before the limit [τ_R, τ_L], N·m.
+    Input port with ``per_wheel``:
+        wheel_limit_factor (2): [k_R, k_L], each wheel's share of ``limit``
+            (traction control, :mod:`drake_wmr.systems.traction`): the right
+            wheel limited to k_R limit, the left to k_L limit.
     Parameters:
         B: the 2x2 input matrix B̄ (from the plant's nominal model, e.g.
             :func:`input_matrix`), invertible.
         limit: per-wheel torque limit [N·m], None = unlimited.
         mode: "scale" (default, keeps the direction of τ̄) or "clip".
+        per_wheel: whether the ``wheel_limit_factor`` input exists (needs a
+            limit).
     """
 
-    def __init__(self, B, limit: float | None = None, mode: str = "scale"):
+    def __init__(
+        self,
+        B,
+        limit: float | None = None,
+        mode: str = "scale",
+        per_wheel: bool = False,
+    ):
         super().__init__()
         config = TorqueLimitConfig(limit=limit, mode=mode)
         inverse = inverse_input_matrix(B)
@@ -205,12 +228,29 @@ class WheelTorqueMap(LeafSystem):
         self._limit = config.limit
         self._mode = config.mode
         self._tau_bar = self.DeclareVectorInputPort(name="tau_bar", size=2)
+        self._factor = None
+        if per_wheel:
+            require(
+                config.limit is not None,
+                "limit",
+                config.limit,
+                "be set for per-wheel limits (traction control lowers it)",
+            )
+            self._factor = self.DeclareVectorInputPort("wheel_limit_factor", 2)
         wheel_torque, saturated, applied_tau_bar, demand = _make_calcs(
-            B, inverse, config.limit, config.mode, self._tau_bar.Eval
+            B,
+            inverse,
+            config.limit,
+            config.mode,
+            self._tau_bar.Eval,
+            None if self._factor is None else self._factor.Eval,
         )
-        # The outputs are functions of tau_bar alone: declaring just that keeps
-        # a change of time or of another system's state from recomputing them.
+        # The outputs are functions of tau_bar (and the limit factors) alone:
+        # declaring just that keeps a change of time or of another system's
+        # state from recomputing them.
         tau_bar_only = {self._tau_bar.ticket()}
+        if self._factor is not None:
+            tau_bar_only.add(self._factor.ticket())
         self._wheel_torque_out = self.DeclareVectorOutputPort(
             "wheel_torque", 2, wheel_torque, prerequisites_of_calc=tau_bar_only
         )
@@ -230,6 +270,10 @@ class WheelTorqueMap(LeafSystem):
     def get_wheel_torque_output_port(self):
         return self._wheel_torque_out
 
+    def get_wheel_limit_factor_input_port(self):
+        """The per-wheel limit factors (None unless built with ``per_wheel``)."""
+        return self._factor
+
     def get_saturated_output_port(self):
         return self._saturated_out
 
@@ -248,12 +292,21 @@ class WheelTorqueMap(LeafSystem):
         return TorqueLimitConfig(limit=self._limit, mode=self._mode)
 
 
-def _make_calcs(B, inverse, limit, mode, eval_tau_bar):
+def _make_calcs(B, inverse, limit, mode, eval_tau_bar, eval_factor=None):
     """Output callbacks on floats (closures: no LeafSystem attribute lookups)."""
     kernel = _actuation.TorqueMapKernel(tuple(B.ravel()), inverse, limit, mode)
 
-    def mapped(context):
-        return kernel.map(*eval_tau_bar(context).tolist())
+    if eval_factor is None:
+
+        def mapped(context):
+            return kernel.map(*eval_tau_bar(context).tolist())
+
+    else:
+
+        def mapped(context):
+            return kernel.map_limited(
+                *eval_tau_bar(context).tolist(), *eval_factor(context).tolist()
+            )
 
     def wheel_torque(context, output):
         x = output.get_mutable_value()

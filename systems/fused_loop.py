@@ -46,7 +46,8 @@ yaw torque, f_x, f_y on the chassis), ``plant_state`` (contact: the heading
 branch, 1; ideal: [x, y, θ, v, w] at the next sample, 5), ``sensor_buffer``
 (the delay line, 5 per sample of delay), ``encoder`` (the wheel encoders'
 readings, wheel angles and the last true V, 6, with encoders),
-``controller`` (the kernel's state) and then one section per logged signal
+``traction`` (traction control's state, with it on), ``controller`` (the
+kernel's state) and then one section per logged signal
 (:data:`LOGGED`).
 
 Steps 1-7 are the loop's kernels (:mod:`drake_wmr.systems.kernels`),
@@ -76,6 +77,7 @@ from drake_wmr.systems.kernels.controller import ControllerKernel, PythonKernel
 from drake_wmr.systems.kernels.kinematics import KinematicLawKernel
 from drake_wmr.systems.kernels.loop import FusedStep
 from drake_wmr.systems.kernels.sensors import OdometryKernel
+from drake_wmr.systems.kernels.traction import rim_speeds
 from drake_wmr.systems.kinematics import KinematicGains
 from drake_wmr.systems.sensors import ODOMETRY_SIZE, Odometry, initial_odometry
 from drake_wmr.systems.trajectories import reference_kernel
@@ -167,6 +169,9 @@ class FusedTrackingStep(LeafSystem):
             as the velocity source (before the delay and the noise), or None
             for the true V. On the contact plant ``plant.wheel_angles`` says
             where the wheel angles are.
+        traction: traction control's kernel
+            (:class:`~drake_wmr.systems.kernels.traction.TractionControlKernel`,
+            needs a ``torque_limit``), or None.
     """
 
     def __init__(
@@ -185,6 +190,7 @@ class FusedTrackingStep(LeafSystem):
         noise=None,
         delay: int = 0,
         encoder: Odometry | None = None,
+        traction=None,
     ):
         super().__init__()
         require_positive("control_period", control_period)
@@ -197,7 +203,11 @@ class FusedTrackingStep(LeafSystem):
         if encoder is not None and isinstance(plant, ContactReadout):
             if plant.wheel_angles is None:
                 fail("plant", plant, "give wheel_angles with the encoders")
+        if traction is not None and torque_limit is None:
+            fail("traction", traction, "have a torque_limit to lower")
         self.kernel = kernel
+        #: traction control's kernel, or None.
+        self.traction = traction
         #: the encoders' Odometry parameters, or None (true V).
         self.encoder = encoder
         self.contact = isinstance(plant, ContactReadout)
@@ -207,6 +217,7 @@ class FusedTrackingStep(LeafSystem):
             ("plant_state", 1 if self.contact else 5),
             ("sensor_buffer", 5 * int(delay)),
             ("encoder", 0 if encoder is None else ODOMETRY_SIZE),
+            ("traction", 0 if traction is None else int(traction.size)),
             ("controller", int(kernel.size)),
             *LOGGED,
         ]
@@ -253,11 +264,13 @@ class FusedTrackingStep(LeafSystem):
             viscous_friction,
             control_period,
             noise is not None,
+            traction,
         )  # fmt: skip
         fused = self.fused
         form, reason = kernels.implementation(
             fused, fused.controller, getattr(kernel, "tsmc", None), fused.reference,
             fused.disturbance, fused.law, fused.torques, fused.ideal, fused.odometry,
+            fused.traction,
         )  # fmt: skip
         if python_kernel:
             form = "python"
@@ -288,8 +301,8 @@ class FusedTrackingStep(LeafSystem):
             heading_or_state: the initial heading θ(0) [rad] on the contact
                 plant; ``[x, y, θ, v, w]`` at t = 0 on the ideal plant.
             initial: ``[x, y, θ, v, w]`` at t = 0, which a sensor delay gives
-                out until it has samples of its own and the encoders start
-                from (needed with either).
+                out until it has samples of its own, the encoders and traction
+                control start from (needed with any of them).
         """
         held = np.zeros(self.size)
         held[self.layout["plant_state"]] = heading_or_state
@@ -304,6 +317,14 @@ class FusedTrackingStep(LeafSystem):
             if initial is None:
                 fail("initial", initial, "be the state at t = 0 with the encoders")
             held[encoder] = initial_odometry(initial[3:5], self.encoder)
+        traction = self.layout["traction"]
+        if traction.stop > traction.start:
+            if initial is None:
+                fail("initial", initial, "be the state at t = 0 with traction control")
+            rim = rim_speeds(
+                float(initial[3]), float(initial[4]), 0.0, 0.0, self.traction.half_axle
+            )
+            held[traction] = self.traction.initial_state(*rim)
         held[self.layout["controller"]] = self.kernel.initial_state()
         return held
 

@@ -411,6 +411,50 @@ def terminal_sliding_mode_control(e, e_dot, V_d_dot, V, model, gains: TsmcGains)
     return (s0, s1), (f, m)
 
 
+def fit_switching(kernel, B_inverse, limit) -> bool:
+    """Fit a controller kernel's feedback to the torque it may use.
+
+    From then on the kernel's feedback τ̄_fb, the part of its law acting on
+    s and ė, is scaled by one factor while the feedforward stays whole:
+
+        SMC:   τ̄ = M̄0 V̇_d + C̄0 V + κ τ̄_fb,   τ̄_fb = M̄0 l ė + K_r sgn(s)
+        TSMC:  τ̄ = M̄0 V̇_d + C̄0 V + κ τ̄_fb,
+               τ̄_fb = M̄0 (K_p s + (α/β) l e^(α/β−1) ė) + τ̄_s
+               (τ̄_s = ρ sgn(s), eq. 21/30, or eq. 41)
+        BEL-TSMC, DOB-TSMC: their TSMC's τ̄_fb plus the compensation (MO,
+               f̂) added to τ̄, fitted together
+        κ = min(1, limit / max_i |(B̄⁻¹ τ̄_fb)_i|),
+
+    so the feedback alone never asks a wheel for more than ``limit``, and
+    neither the switching term nor the noise the gains amplify (ė of a noisy
+    V, times the singular term's gain) turns into ±limit bang-bang. What it
+    costs: the sliding condition s ṡ < 0 holds only against a lumped
+    uncertainty the feedback can still dominate, |f| < κ ρ per channel for
+    the switching part; in wheel torque, one that needs less than ``limit``
+    per wheel beyond the feedforward (F up to 2 limit / r with both wheels
+    alike, M up to 2 R limit / r turning). A larger uncertainty makes s
+    settle at the boundary where the fitted feedback balances it, not zero.
+
+    Args:
+        kernel: a controller kernel (a sliding-mode one, or one holding its
+            TSMC as ``tsmc``: BEL-TSMC, DOB-TSMC).
+        B_inverse: B̄⁻¹ as four floats, row-major.
+        limit: the wheel torque the switching term may ask for [N m].
+
+    Returns:
+        Whether the kernel has a switching term that was fitted (False for
+        a law without one, e.g. super-twisting, computed torque's PD).
+    """
+    target = kernel
+    if not isinstance(target, _kernel.SlidingModeKernel):
+        target = getattr(kernel, "tsmc", None)
+    if not isinstance(target, (_kernel.SmcKernel, _kernel.TsmcKernel)):
+        return False
+    require_positive("switching_limit", limit)
+    target.fit_switching(B_inverse, limit)
+    return True
+
+
 def terminal_convergence_time(e0, l, alpha, beta):  # noqa: E741
     """Time to reach e = 0 from e0 on the sliding surface, eq. (34)/(40).
 

@@ -33,6 +33,9 @@ class TrackingController(Diagram):
         q (3), V (2): the robot's pose [x, y, θ] and velocity [v, w].
         q_r (3), V_r (2), V_r_dot (2): the reference, only when no
             ``reference`` shape is given (otherwise it is internal).
+        wheel_limit_factor (2): only with ``per_wheel_limit``: each wheel's
+            share of the torque limit (from a
+            :class:`~drake_wmr.systems.traction.TractionControl`).
 
     Output ports:
         wheel_torque (2): [τ_R, τ_L] to the robot [N m], after the limit.
@@ -53,6 +56,8 @@ class TrackingController(Diagram):
         reference: a trajectory shape (``CircleTrajectory()``, ...) for an
             internal :class:`ReferenceTrajectory`, or None to take the
             reference from input ports.
+        per_wheel_limit: whether the torque map takes per-wheel limit
+            factors (input ``wheel_limit_factor``; needs a limit).
     """
 
     def __init__(
@@ -63,6 +68,7 @@ class TrackingController(Diagram):
         kinematic: KinematicGains | None = None,
         torque_limit: TorqueLimitConfig | None = None,
         reference=None,
+        per_wheel_limit: bool = False,
     ):
         super().__init__()
         kinematic = KinematicGains() if kinematic is None else kinematic
@@ -78,8 +84,13 @@ class TrackingController(Diagram):
         builder = DiagramBuilder()
         law = builder.AddNamedSystem("kinematic_law", KinematicLaw(kinematic))
         torque_map = builder.AddNamedSystem(
-            "torque_map", WheelTorqueMap(np.asarray(B), limit.limit, limit.mode)
+            "torque_map",
+            WheelTorqueMap(np.asarray(B), limit.limit, limit.mode, per_wheel_limit),
         )
+        if per_wheel_limit:
+            builder.ExportInput(
+                torque_map.get_wheel_limit_factor_input_port(), "wheel_limit_factor"
+            )
         controller = builder.AddNamedSystem("controller", controller)
 
         builder.Connect(law.GetOutputPort("V_d"), controller.GetInputPort("V_d"))

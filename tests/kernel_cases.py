@@ -38,6 +38,7 @@ def evaluate(seed: int = 7) -> dict[str, np.ndarray]:
         sensors,
         sliding_mode,
         super_twisting,
+        traction,
     )
     from drake_wmr.systems.kernels import bel as bel_kernel
     from drake_wmr.systems.kinematics import KinematicGains
@@ -94,6 +95,24 @@ def evaluate(seed: int = 7) -> dict[str, np.ndarray]:
         controllers.append((f"tsmc/{name}/compensated", compensated))
         smc = sliding_mode.SmcKernel(model, SmcGains(anti_windup=True), period)
         controllers.append((f"smc/{name}", smc))
+        # The feedback fitted to a wheel torque (inside and beyond it).
+        fit = (0.025, 0.1, 0.025, -0.1)
+        for limit in (0.3, 50.0):
+            smc = sliding_mode.SmcKernel(model, SmcGains(), period)
+            smc.fit_switching(fit, limit)
+            controllers.append((f"smc/{name}/fitted/{limit}", smc))
+            for switching in ("sign", "smoothed"):
+                tsmc = sliding_mode.TsmcKernel(
+                    model, TsmcGains(switching=switching), period
+                )
+                tsmc.fit_switching(fit, limit)
+                controllers.append((f"fitted_tsmc/{name}/{switching}/{limit}", tsmc))
+            fitted = sliding_mode.TsmcKernel(model, TsmcGains(), period)
+            fitted.fit_switching(fit, limit)
+            bel = bel_kernel.BelTsmcKernel(
+                fitted, BelConfig(), model.M0, (np.ones(4) * 0.3, np.ones(4) * 0.2)
+            )
+            controllers.append((f"fitted_bel/{name}/{limit}", bel))
         nftsm = fast_terminal.FastTerminalKernel(
             model, FastTerminalGains(anti_windup=True), period
         )
@@ -136,8 +155,8 @@ def evaluate(seed: int = 7) -> dict[str, np.ndarray]:
     for case, kernel in controllers:
         for _ in range(N // 8):
             x = scaled(kernel.size)
-            if case.startswith(("bel", "dob")):  # has a stored sample, or not yet
-                stored = kernel.stored if case.startswith("bel") else 10
+            if case.startswith(("bel", "dob", "fitted_bel")):  # a stored sample?
+                stored = 10 if case.startswith("dob") else kernel.stored
                 x[stored + 4] = float(rng.random() < 0.8)
             u = scaled(11)
             new, logged = kernel.step(
@@ -193,6 +212,41 @@ def evaluate(seed: int = 7) -> dict[str, np.ndarray]:
         for _ in range(N):
             f, m = rng.uniform(-200, 200, 2)
             record(f"torque_map/{limit}/{mode}", torques.map(f, m))
+        if limit is not None:  # per-wheel limits: one, both or no wheel cut
+            for _ in range(N):
+                f, m = rng.uniform(-200, 200, 2)
+                k = rng.choice([0.3, 0.77, 1.0], 2)
+                record(f"torque_map_limited/{mode}", torques.map_limited(f, m, *k))
+                a, b, l0, l1 = rng.uniform(-3, 3, 4)
+                clip = mode == "clip"
+                record(
+                    f"saturate_each/{mode}",
+                    actuation.saturate_each(a, b, abs(l0), abs(l1), clip),
+                )
+
+    # Traction control: slipping by speed, by acceleration, holding,
+    # recovering, at the floor and at 1; the rim speeds.
+    control = traction.TractionControlKernel(
+        1e-3, 0.25, 0.1, 9.81, 4, 0.8, 0.3, 3.0, 0.002
+    )
+    for _ in range(N):
+        held = np.ascontiguousarray(
+            [
+                *rng.choice([0.3, 0.31, 0.999, 1.0, 0.6], 2),
+                *rng.choice([0.0, 1.0, 3.0], 2),
+                *rng.normal(size=8) * 0.02,
+            ]
+        )
+        new = np.zeros(control.size)
+        rim = held[7], held[11]  # the newest, then nudged
+        rim_R = rim[0] + rng.choice([0.0, 0.05, 0.3, -0.2]) * rng.random()
+        rim_L = rim[1] + rng.choice([0.0, 0.05, 0.3, -0.2]) * rng.random()
+        v, w = rng.normal(size=2) * 0.05
+        result = control.sample(held, 0, rim_R, rim_L, v, w, new, 0)
+        record(
+            "traction",
+            [*result, *new, *traction.rim_speeds(*rng.normal(size=5))],
+        )
 
     # The plant side: readout, wrench, ideal dynamics and RK3.
     ideal = IdealDynamics(11.0, 5.5, 0.2, 0.5, 0.1, 0.08, 0.2, 1.1, 0.9)

@@ -55,6 +55,16 @@ def test_the_cases_reach_every_branch(both_forms):
         saturated = here[f"torque_map/1.5/{mode}"][:, 4]
         assert 0 < saturated.sum() < len(saturated)
     assert not here["torque_map/None/scale"][:, 4].any()
+    # Per-wheel limits: inside and beyond them.
+    for mode in ("scale", "clip"):
+        saturated = here[f"torque_map_limited/{mode}"][:, 4]
+        assert 0 < saturated.sum() < len(saturated)
+    # Traction control: wheels slipping and rolling; cut, held and recovering.
+    traction = here["traction"]
+    assert 0 < traction[:, 2].sum() < len(traction)
+    k_R, hold_R = traction[:, 0], traction[:, 6]
+    assert np.any(k_R == 0.3) and np.any(k_R == 1.0)  # at the floor, recovered
+    assert np.any((traction[:, 2] == 0) & (hold_R > 0))  # holding
     # The bounded law: its clips act on some samples and not on others.
     v_d = here["kinematic/True/True"][:, 3]
     assert 0 < np.sum(np.abs(v_d) == 3.0) < len(v_d)

@@ -527,3 +527,41 @@ def test_compute_metrics_on_very_short_runs(n):
 def test_bad_input_names_argument_value_and_rule(call, message):
     with pytest.raises(ValueError, match=message):
         call()
+
+
+def test_side_slip_is_the_velocity_across_the_heading():
+    # Along a circle of radius 2 at 1 rad/s (heading tangent): no side-slip,
+    # exactly, whatever the sample period.
+    t = np.linspace(0.0, 3.0, 301)
+    circle = np.stack([2 * np.sin(t), 2 - 2 * np.cos(t), t], axis=1)
+    assert metrics.peak_side_slip(t, circle) == pytest.approx(0.0, abs=1e-12)
+    # Crabbing: heading 0 while moving in +y at 0.3 m/s and in x at 1 m/s,
+    # then at heading π/2 moving in -x at 0.4 m/s (a lateral 0.4 m/s).
+    crab = np.stack([t, 0.3 * t, np.zeros_like(t)], axis=1)
+    assert metrics.peak_side_slip(t, crab) == pytest.approx(0.3)
+    turned = np.stack([-0.4 * t, np.zeros_like(t), np.full_like(t, np.pi / 2)], 1)
+    assert metrics.peak_side_slip(t, turned) == pytest.approx(0.4)
+
+
+def test_time_slipping_and_side_slip_in_the_metrics():
+    t = np.linspace(0.0, 2.0, 2001)  # 1 ms
+    n = len(t)
+    slip = np.zeros((n, 2))
+    slip[(t >= 0.5) & (t < 0.75), 1] = 0.2  # 250 samples above 0.05 m/s
+    q = np.stack([t, 0.1 * t, np.zeros(n)], axis=1)  # 0.1 m/s sideways
+    run = {
+        "t": t,
+        "q": q,
+        "q_r": q,
+        "e": np.zeros((n, 2)),
+        "s": np.zeros((n, 2)),
+        "wheel_torque": np.zeros((n, 2)),
+        "wheel_slip": slip,
+    }
+    m = metrics.compute_metrics(run, slip_threshold=0.05)
+    assert m["time_slipping_s"] == pytest.approx(0.25)
+    assert m["peak_side_slip_m_s"] == pytest.approx(0.1)
+    assert m["peak_slip_m_s"] == [0.0, 0.2]
+    del run["wheel_slip"]
+    absent = metrics.compute_metrics(run)
+    assert absent["time_slipping_s"] is None and absent["peak_side_slip_m_s"] is None

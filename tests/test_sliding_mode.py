@@ -795,3 +795,34 @@ def test_defaults_are_the_papers_section_5_values():
     assert not tsmc.anti_windup
     smc = SmcGains()
     assert (smc.l, smc.K_r) == ([5.0, 5.0], [60.0, 60.0])
+
+
+def test_fitted_feedback_keeps_the_feedforward_and_scales_the_rest():
+    from drake_wmr.systems.actuation import input_matrix, inverse_input_matrix
+    from drake_wmr.systems.kernels import sliding_mode as kernels
+    from drake_wmr.systems.sliding_mode import fit_switching
+
+    model = nominal_dynamics([[10.5, 0.0], [0.0, 5.03]])
+    B_inverse = inverse_input_matrix(input_matrix(0.05, 0.25))  # r/2, r/(2R)
+    smc = kernels.SmcKernel(model, SmcGains(l=[5.0, 5.0], K_r=[6.0, 6.0]), 1e-3)
+    # ė = (0.1, 0), e = 0, V̇_d = (1, 0): s = (0.1, 0). Unfitted:
+    # F = 10.5 (1 + 5 · 0.1) + 6 = 21.75 N, M = 0.
+    args = ((0.0, 0.0), (0.1, 0.0), (1.0, 0.0), (0.0, 0.0))
+    assert smc.control(*args) == pytest.approx((0.1, 0.0, 21.75, 0.0))
+    assert fit_switching(smc, B_inverse, 0.1)
+    # Feedback 10.5 · 0.5 + 6 = 11.25 N asks 0.025 · 11.25 = 0.28125 N m of
+    # each wheel: scaled to 0.1 N m, 4 N. The feedforward 10.5 N stays.
+    assert smc.control(*args) == pytest.approx((0.1, 0.0, 14.5, 0.0))
+    # A feedback within the limit is left as it is: 0.025 F_fb ≤ 0.5 N m.
+    fit_switching(smc, B_inverse, 0.5)
+    assert smc.control(*args) == pytest.approx((0.1, 0.0, 21.75, 0.0))
+
+
+def test_fit_switching_skips_laws_without_a_switching_term():
+    from drake_wmr.systems.kernels import super_twisting
+    from drake_wmr.systems.sliding_mode import fit_switching
+    from drake_wmr.systems.super_twisting import SuperTwistingGains
+
+    model = nominal_dynamics([[10.5, 0.0], [0.0, 5.03]])
+    sta = super_twisting.SuperTwistingKernel(model, SuperTwistingGains(), 1e-3)
+    assert not fit_switching(sta, (0.025, 0.1, 0.025, -0.1), 0.1)

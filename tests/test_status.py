@@ -80,7 +80,9 @@ def test_a_run_that_never_tracks_says_all_that_went_wrong():
     assert kind == "not_converged"
     assert reason == (
         "never came within the 1 cm band (closest 0.5 m, final 1.5 m); "
-        "held at the torque limit for 100% of the second half; wheels slipping "
+        "a wheel slipped by 2 m/s at t = 0.00 s (above the transient threshold "
+        "of 0.5 m/s from t = 0.00 s); held at the torque limit for 100% of the "
+        "second half; wheels slipping "
         "(|slip| > 0.05 m/s) for 100% of the second half, up to 2 m/s"
     )
 
@@ -96,6 +98,7 @@ def test_the_band_is_the_scenarios():
         ({"band": 0}, "band must be positive"),
         ({"max_saturated_share": 1.5}, "max_saturated_share must lie in (0, 1)"),
         ({"slip_threshold": -1}, "slip_threshold must be positive"),
+        ({"transient_slip_threshold": 0}, "transient_slip_threshold must be positive"),
     ],
 )
 def test_bad_criteria_name_the_field(kwargs, words):
@@ -103,3 +106,40 @@ def test_bad_criteria_name_the_field(kwargs, words):
         ConfigError, match=words.replace("(", r"\(").replace(")", r"\)")
     ):
         validate_tree(TrackingCriteria(**kwargs), "tracking")
+
+
+def test_a_transient_slip_above_the_threshold_is_not_tracking():
+    # Settled at 2.31 s and never slipping in the steady part, but a wheel
+    # spun at 0.8 m/s over the floor for 0.2 s at the start.
+    slip = np.zeros((len(T), 2))
+    slip[(T >= 0.5) & (T < 0.7), 0] = 0.8
+    kind, reason = status(np.exp(-2 * T), slip=slip)
+    assert kind == "not_converged"
+    assert reason == (
+        "within the 1 cm band from t = 2.31 s, but a wheel slipped by 0.8 m/s "
+        "at t = 0.50 s (above the transient threshold of 0.5 m/s from t = 0.50 s)"
+    )
+    # At or below the threshold the transient alone does not count.
+    assert status(np.exp(-2 * T), slip=slip * 0.5 / 0.8)[0] == "ok"
+    assert status(np.exp(-2 * T), slip=slip, transient_slip_threshold=1.0)[0] == "ok"
+
+
+def test_the_transient_rule_on_a_synthetic_result():
+    from drake_wmr.results import make_synthetic_result
+
+    result = make_synthetic_result(duration=4.0, dt=0.001)
+    s = result.signals
+    criteria = TrackingCriteria(band=0.05)
+    assert (
+        tracking_status(
+            result.t, s["q"], s["q_r"], s["saturated"], s["wheel_slip"], criteria
+        )[0]
+        == "ok"
+    )
+    slip = np.zeros((len(result.t), 2))
+    slip[int(0.3 / 0.001), 1] = -0.6  # one sample, the left wheel backwards
+    kind, reason = tracking_status(
+        result.t, s["q"], s["q_r"], s["saturated"], slip, criteria
+    )
+    assert kind == "not_converged"
+    assert "a wheel slipped by 0.6 m/s at t = 0.30 s" in reason

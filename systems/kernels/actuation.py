@@ -42,6 +42,42 @@ def saturate(t0, t1, has_limit, limit, clip):
     )
 
 
+def saturate_each(t0, t1, limit_R, limit_L, clip):
+    """Wheel torques limited to ``|τ_R| <= limit_R``, ``|τ_L| <= limit_L``.
+
+    The per-wheel form of :func:`saturate` (traction control lowers one
+    wheel's limit): ``clip`` clips each wheel to its own limit; otherwise
+    both are scaled by ``k = min(1, min_i limit_i / |τ_i|)``, which keeps
+    τ_R/τ_L. With equal limits this is :func:`saturate` to the last bit.
+
+    Args:
+        t0, t1: the demanded torques [N m].
+        limit_R, limit_L: the limits of the right and left wheel [N m].
+        clip: clip mode (else scale mode).
+
+    Returns:
+        ``(τ_R, τ_L, saturated)``, saturated 1.0 where a limit changed them.
+    """
+    a0 = fabs(t0)
+    a1 = fabs(t1)
+    if a0 <= limit_R and a1 <= limit_L:
+        return t0, t1, 0.0
+    if not clip:
+        k = 1.0
+        if a0 > limit_R:
+            k = limit_R / a0
+        if a1 > limit_L:
+            k1 = limit_L / a1
+            if k1 < k:
+                k = k1
+        return t0 * k, t1 * k, 1.0
+    return (
+        limit_R if t0 > limit_R else (-limit_R if t0 < -limit_R else t0),
+        limit_L if t1 > limit_L else (-limit_L if t1 < -limit_L else t1),
+        1.0,
+    )
+
+
 class TorqueMapKernel:
     """τ̄ → wheel torques, limited (``limit`` None: unlimited).
 
@@ -84,5 +120,32 @@ class TorqueMapKernel:
             self.b10 * t0 + self.b11 * t1,
         )
 
+    def map_limited(self, f, m, factor_R, factor_L):
+        """:meth:`map` with each wheel's limit times its factor (traction control).
 
-__all__ = ["TorqueMapKernel"]
+        Args:
+            f: the generalized force's F [N].
+            m: the generalized force's M [N m].
+            factor_R, factor_L: the right and left wheel's share of the limit
+                (1.0: the limit itself).
+
+        Returns:
+            As :meth:`map`.
+        """
+        d0 = self.i00 * f + self.i01 * m
+        d1 = self.i10 * f + self.i11 * m
+        t0, t1, saturated = saturate_each(
+            d0, d1, factor_R * self.limit, factor_L * self.limit, self.clip
+        )
+        return (
+            d0,
+            d1,
+            t0,
+            t1,
+            saturated,
+            self.b00 * t0 + self.b01 * t1,
+            self.b10 * t0 + self.b11 * t1,
+        )
+
+
+__all__ = ["TorqueMapKernel", "saturate", "saturate_each"]

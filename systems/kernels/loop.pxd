@@ -5,6 +5,7 @@ from drake_wmr.systems.kernels.kinematics cimport KinematicLawKernel
 from drake_wmr.systems.kernels.plant cimport IdealDynamicsKernel
 from drake_wmr.systems.kernels.reference cimport ReferenceKernel
 from drake_wmr.systems.kernels.sensors cimport OdometryKernel
+from drake_wmr.systems.kernels.traction cimport TractionControlKernel
 
 cdef class FusedStep:
     cdef public ControllerKernel controller
@@ -14,9 +15,11 @@ cdef class FusedStep:
     cdef public TorqueMapKernel torques
     cdef public IdealDynamicsKernel ideal
     cdef public OdometryKernel odometry
-    cdef public bint contact, has_encoder, noisy
+    cdef public TractionControlKernel traction
+    cdef public bint contact, has_encoder, noisy, has_traction
     cdef public Py_ssize_t quaternion, velocity, right, left, angle_R, angle_L
     cdef public Py_ssize_t plant_at, buffer_at, buffer_size, encoder_at, c0, c1, log_at
+    cdef public Py_ssize_t traction_at
     cdef public double wheel_r, half_axle, drag_v, drag_w, h
     cpdef void step(self, double t, const double[::1] held, const double[::1] plant,
                     double[::1] out, double n0, double n1, double n2, double n3, double n4)

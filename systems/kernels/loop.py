@@ -15,7 +15,9 @@ and the sensor noise of the instant (drawn in Python before it), writing the
    (:func:`~.sensors.delayed`), the noise,
 3. the kinematic law and its derivative
    (:class:`~drake_wmr.systems.kernels.kinematics.KinematicLawKernel`),
-4. the torque map of the held τ̄ (:class:`~.actuation.TorqueMapKernel`),
+4. traction control (:class:`~.traction.TractionControlKernel`, if on): the
+   wheels' rim speeds against the V read; the torque map of the held τ̄
+   (:class:`~.actuation.TorqueMapKernel`) under the limit factors held,
 5. the controller's sample (any :class:`~.controller.ControllerKernel`),
 6. the chassis wrench (contact plant) or one RK3 step of the ideal plant
    (:class:`~drake_wmr.systems.kernels.plant.IdealDynamicsKernel`).
@@ -31,6 +33,7 @@ from cython.cimports.drake_wmr.systems.kernels.plant import (
     planar_state,
 )
 from cython.cimports.drake_wmr.systems.kernels.sensors import delayed
+from cython.cimports.drake_wmr.systems.kernels.traction import rim_speeds
 
 COMPILED = cython.compiled
 
@@ -45,8 +48,8 @@ class FusedStep:
         law: the kinematic law's kernel.
         torques: the torque map's kernel.
         layout: name -> slice of the step vector (``plant_state``,
-            ``sensor_buffer``, ``encoder``, ``controller``, ``q``: the first
-            logged section).
+            ``sensor_buffer``, ``encoder``, ``traction``, ``controller``,
+            ``q``: the first logged section).
         readout: the contact plant's indices and geometry
             ``(quaternion, velocity, right, left, angle_R, angle_L, r, R)``, or
             None for the ideal plant.
@@ -55,10 +58,11 @@ class FusedStep:
         drag: (b_v, b_w) of the contact plant's chassis drag.
         h: the sample period [s].
         noisy: whether ``noise`` is added to what the controller reads.
+        traction: the traction control's kernel, or None (the limit alone).
     """
 
     def __init__(self, controller, reference, disturbance, law, torques, layout,
-                 readout, ideal, odometry, drag, h, noisy):  # fmt: skip
+                 readout, ideal, odometry, drag, h, noisy, traction=None):  # fmt: skip
         self.controller = controller
         self.reference = reference
         self.disturbance = disturbance
@@ -75,6 +79,9 @@ class FusedStep:
         self.drag_v, self.drag_w = (float(b) for b in drag)
         self.h = float(h)
         self.noisy = bool(noisy)
+        self.traction = traction
+        self.has_traction = traction is not None
+        self.traction_at = layout["traction"].start
         self.plant_at = layout["plant_state"].start
         self.buffer_at = layout["sensor_buffer"].start
         self.buffer_size = layout["sensor_buffer"].stop - self.buffer_at
@@ -122,6 +129,8 @@ class FusedStep:
         q2 = theta
         v_c = v
         w_c = w
+        slip_rim_R = slip_R  # the rim speeds are v ± R w plus these
+        slip_rim_L = slip_L
         if self.has_encoder:
             if self.contact:
                 angle_R = plant[self.angle_R]
@@ -133,6 +142,10 @@ class FusedStep:
                 held, self.encoder_at, not self.contact, angle_R, angle_L, v, w,
                 out, self.encoder_at,
             )  # fmt: skip
+            slip_rim_R = 0.0  # the encoders' reading is per wheel already
+            slip_rim_L = 0.0
+        v_w = v_c  # the velocity the wheels' readings give, before delay/noise
+        w_w = w_c
         if self.buffer_size > 0:
             q0, q1, q2, v_c, w_c = delayed(
                 held, self.buffer_at, self.buffer_size, q0, q1, q2, v_c, w_c, out,
@@ -150,7 +163,23 @@ class FusedStep:
             e_q, (ref[3], ref[4]), (ref[5], ref[6]), (v_c, w_c)
         )
         c0 = self.c0
-        d0, d1, t0, t1, saturated, f_a, m_a = self.torques.map(held[c0], held[c0 + 1])
+        k_R = 1.0
+        k_L = 1.0
+        if self.has_traction:
+            ta = self.traction_at
+            rim_R, rim_L = rim_speeds(
+                v_w, w_w, slip_rim_R, slip_rim_L, self.traction.half_axle
+            )
+            k_R, k_L, _, _ = self.traction.sample(
+                held, ta, rim_R, rim_L, v_c, w_c, out, ta
+            )
+            d0, d1, t0, t1, saturated, f_a, m_a = self.torques.map_limited(
+                held[c0], held[c0 + 1], held[ta], held[ta + 1]
+            )
+        else:
+            d0, d1, t0, t1, saturated, f_a, m_a = self.torques.map(
+                held[c0], held[c0 + 1]
+            )
         self.sample_controller(
             held, out, v_d, w_d, v_d_dot, w_d_dot, v_c, w_c, saturated, f_a, m_a
         )
@@ -181,7 +210,10 @@ class FusedStep:
         else:
             # The continuous plant integrates over the next period with the
             # torque computed now (the hold's new value).
-            nt = self.torques.map(out[c0], out[c0 + 1])
+            if self.has_traction:
+                nt = self.torques.map_limited(out[c0], out[c0 + 1], k_R, k_L)
+            else:
+                nt = self.torques.map(out[c0], out[c0 + 1])
             out[0] = nt[2]
             out[1] = nt[3]
             out[2] = 0.0

@@ -25,7 +25,9 @@ cdef class SlidingModeKernel(ControllerKernel):
     cdef public NominalModel nominal
     cdef public object model, gains
     cdef public double initial_e0, initial_e1
-    cdef public bint anti_windup, compensated
+    cdef public bint anti_windup, compensated, fitted
+    cdef public double j00, j01, j10, j11, switching_limit, mo0, mo1
+    cpdef (double, double) fitted_switching(self, double f_s, double m_s)
     cpdef (double, double, double, double) control(self, (double, double) e, (double, double) e_dot,
                                                    (double, double) V_d_dot, (double, double) V)
     cpdef (double, double, double, double, double, double, double, double) update(
@@ -39,4 +41,5 @@ cdef class SmcKernel(SlidingModeKernel):
 cdef class TsmcKernel(SlidingModeKernel):
     cdef public double l0, l1, K_p0, K_p1, rho0, rho1, alpha, beta, eta, epsilon, term_limit
     cdef public bint terminal, sign
+    cpdef (double, double) singular_term(self, (double, double) e, (double, double) e_dot)
     cpdef (double, double) equivalent_control(self, (double, double) s, (double, double) e, (double, double) e_dot, (double, double) V_d_dot, (double, double) V)

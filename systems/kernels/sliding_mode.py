@@ -228,6 +228,50 @@ class SlidingModeKernel(ControllerKernel):
         self.initial_e0, self.initial_e1 = (float(x) for x in gains.initial_e)
         # Whether the sample adds the input mo to τ̄ (BEL-TSMC's TSMC, eq. 28).
         self.compensated = False
+        # The switching term fitted to the torque limit (fit_switching).
+        self.fitted = False
+        self.j00 = 0.0
+        self.j01 = 0.0
+        self.j10 = 0.0
+        self.j11 = 0.0
+        self.switching_limit = INFINITY
+        self.mo0 = 0.0
+        self.mo1 = 0.0
+
+    def fit_switching(self, B_inverse, limit):
+        """Keep the feedback's wheel torques within ``limit`` from now on.
+
+        The law's feedback τ̄_fb (the part acting on s and ė: the switching
+        term, the gain terms M̄0 l ė of SMC, M̄0 (K_p s + singular term) of
+        TSMC, and a compensation ``mo`` added to τ̄: BEL's MO) is scaled by
+        ``κ = min(1, limit / max_i |(B̄⁻¹ τ̄_fb)_i|)``, one factor for both
+        channels (its direction kept); the feedforward M̄0 V̇_d + C̄0 V is
+        left whole: see :meth:`fitted_switching`.
+
+        Args:
+            B_inverse: B̄⁻¹ as four floats, row-major.
+            limit: the largest wheel torque the switching term may ask for
+                [N m] (> 0).
+        """
+        self.j00, self.j01, self.j10, self.j11 = (float(x) for x in B_inverse)
+        self.switching_limit = float(limit)
+        self.fitted = True
+
+    def fitted_switching(self, f_s, m_s):
+        """The feedback ``(F, M)``, scaled to the limit if fitted.
+
+        Args:
+            f_s, m_s: the feedback τ̄_fb = [F, M] of the law [N, N m].
+        """
+        if not self.fitted:
+            return f_s, m_s
+        t0 = fabs(self.j00 * f_s + self.j01 * m_s)
+        t1 = fabs(self.j10 * f_s + self.j11 * m_s)
+        peak = t0 if t0 > t1 else t1
+        if peak <= self.switching_limit:
+            return f_s, m_s
+        k = self.switching_limit / peak
+        return f_s * k, m_s * k
 
     def initial_state(self) -> list[float]:
         """τ̄ = 0, e = ``gains.initial_e``, ė = 0, s = 0."""
@@ -271,8 +315,13 @@ class SlidingModeKernel(ControllerKernel):
             e1 += self.period * e_dot[1]
         d0 = V_d[0] - V[0]
         d1 = V_d[1] - V[1]
+        # Fitted, the compensation is feedback too: fitted with the rest
+        # (scratch for this call's control, not state).
+        fit_mo = has_mo and self.fitted
+        self.mo0 = mo[0] if fit_mo else 0.0
+        self.mo1 = mo[1] if fit_mo else 0.0
         s0, s1, f, m = self.control((e0, e1), (d0, d1), V_d_dot, V)
-        if has_mo:
+        if has_mo and not fit_mo:
             f += mo[0]
             m += mo[1]
         return e0, e1, d0, d1, s0, s1, f, m
@@ -368,10 +417,20 @@ class SmcKernel(SlidingModeKernel):
         """
         l = (self.l0, self.l1)  # noqa: E741
         s = linear_surface(e, e_dot, l)
+        f_s, m_s = sign_switching(s, (self.K_r0, self.K_r1))
+        if self.fitted:  # feedforward whole, feedback fitted to the limit
+            nominal = self.nominal
+            a0 = l[0] * e_dot[0]
+            a1 = l[1] * e_dot[1]
+            fb0, fb1 = self.fitted_switching(
+                nominal.m00 * a0 + nominal.m01 * a1 + f_s + self.mo0,
+                nominal.m10 * a0 + nominal.m11 * a1 + m_s + self.mo1,
+            )
+            f, m = nominal.force(V_d_dot, V)
+            return s[0], s[1], f + fb0, m + fb1
         f, m = self.nominal.force(
             (V_d_dot[0] + l[0] * e_dot[0], V_d_dot[1] + l[1] * e_dot[1]), V
         )
-        f_s, m_s = sign_switching(s, (self.K_r0, self.K_r1))
         return s[0], s[1], f + f_s, m + m_s
 
 
@@ -415,17 +474,26 @@ class TsmcKernel(SlidingModeKernel):
         Returns:
             τ̄0, pair [N, N·m].
         """
-        l = (self.l0, self.l1)  # noqa: E741
-        if self.terminal:
-            t0, t1 = terminal_singular_term(
-                e, e_dot, l, self.alpha, self.beta, self.epsilon, self.term_limit
-            )
-        else:
-            t0, t1 = nonsingular_term(e_dot, l, self.alpha, self.beta)
+        t0, t1 = self.singular_term(e, e_dot)
         return self.nominal.force(
             (V_d_dot[0] + self.K_p0 * s[0] + t0, V_d_dot[1] + self.K_p1 * s[1] + t1),
             V,
         )
+
+    def singular_term(self, e, e_dot):
+        """The bounded ``(α/β) l e^(α/β−1) ė`` (terminal surface) or the
+        nonsingular ``γ (α/β) ė^(2 − β/α)``, pair [m/s², rad/s²].
+
+        Args:
+            e: integrated velocity error, pair [m, rad].
+            e_dot: its rate ė = V_d − V, pair [m/s, rad/s].
+        """
+        l = (self.l0, self.l1)  # noqa: E741
+        if self.terminal:
+            return terminal_singular_term(
+                e, e_dot, l, self.alpha, self.beta, self.epsilon, self.term_limit
+            )
+        return nonsingular_term(e_dot, l, self.alpha, self.beta)
 
     def control(self, e, e_dot, V_d_dot, V):
         """TSMC's law, ``τ̄ = τ̄0 + τ̄_s``: ``(s0, s1, F, M)``.
@@ -445,13 +513,24 @@ class TsmcKernel(SlidingModeKernel):
             s = terminal_surface(e, e_dot, l, self.alpha, self.beta)
         else:
             s = nonsingular_surface(e, e_dot, l, self.alpha, self.beta)
-        f, m = self.equivalent_control(s, e, e_dot, V_d_dot, V)
         if self.sign:
             f_s, m_s = sign_switching(s, (self.rho0, self.rho1))
         else:
             f_s, m_s = self.nominal.smoothed_switching(
                 s, (self.rho0, self.rho1), self.eta
             )
+        if self.fitted:  # feedforward whole, feedback fitted to the limit
+            nominal = self.nominal
+            t0, t1 = self.singular_term(e, e_dot)
+            a0 = self.K_p0 * s[0] + t0
+            a1 = self.K_p1 * s[1] + t1
+            fb0, fb1 = self.fitted_switching(
+                nominal.m00 * a0 + nominal.m01 * a1 + f_s + self.mo0,
+                nominal.m10 * a0 + nominal.m11 * a1 + m_s + self.mo1,
+            )
+            f, m = nominal.force(V_d_dot, V)
+            return s[0], s[1], f + fb0, m + fb1
+        f, m = self.equivalent_control(s, e, e_dot, V_d_dot, V)
         return s[0], s[1], f + f_s, m + m_s
 
 
