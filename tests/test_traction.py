@@ -131,13 +131,17 @@ def told_the_wrong_floor(traction: bool, floor: float = 0.6):
     return load_scenario("field", overrides)
 
 
-def test_fused_and_modular_loops_agree_with_traction_control():
+@pytest.mark.parametrize("controller", ["SMC", "BEL-TSMC"])
+def test_fused_and_modular_loops_agree_with_traction_control(controller):
     scenario = told_the_wrong_floor(True)
-    fused = simulate(scenario, "TSMC", duration=0.4, raise_on_failure=False)
+    scenario.torque_limit.switching_share = 0.5
+    fused = simulate(scenario, controller, duration=0.4, raise_on_failure=False)
     modular = simulate(
-        scenario, "TSMC", duration=0.4, raise_on_failure=False, structure="modular"
+        scenario, controller, duration=0.4, raise_on_failure=False, structure="modular"
     )
     assert fused.metadata["traction_control"] and fused.status != "failed"
+    assert fused.metadata["switching_limit_Nm"] == pytest.approx(0.5 * 1.71675)
+    assert modular.metadata["structure"] == "modular"
     for name in SIGNALS:
         assert np.array_equal(modular.signals[name], fused.signals[name]), name
 
@@ -154,3 +158,26 @@ def test_told_the_wrong_floor_traction_control_bounds_the_slip():
     assert max(peak_wheel_slip(with_control.signals["wheel_slip"])) < 0.2
     assert without.status == "not_converged"
     assert "above the transient threshold" in without.reason
+
+
+def test_fitted_feedback_ends_the_bang_bang_at_a_low_limit():
+    # μ = 0.3, a 1.3x payload, a slow circle: the traction-aware limit is
+    # 0.515 N m and SMC's switching alone asks (r/2)(6 + 6/R) = 0.75 N m per
+    # wheel, so unfitted the torque sits at the limit; fitted to half of it
+    # the feedback leaves the limit alone once the robot tracks.
+    overrides = [
+        "plant.friction=0.3",
+        "robot.mass_scale=1.3",
+        "trajectory.v=1.0",
+        "trajectory.w=0.5",
+    ]
+    shares = {}
+    for share in ("null", "0.5"):
+        scenario = load_scenario(
+            "field", [*overrides, f"torque_limit.switching_share={share}"]
+        )
+        run = simulate(scenario, "SMC", duration=4.0)
+        late = run.t >= 3.0
+        shares[share] = float(np.mean(run.signals["saturated"][late] > 0.5))
+    assert shares["null"] > 0.9
+    assert shares["0.5"] < 0.2
