@@ -51,8 +51,9 @@ def run_metrics(result, entry, criteria: TrackingCriteria) -> dict:
     surface and the scenario's band, then: a metric that does not apply to
     the run is None (eq. 34 for a controller without a terminal surface,
     slip on the ideal plant, BEL metrics without a learner), plus the
-    traction and motor limits, the peak torque demand, the real-time factor
-    and the RMS of BEL's EC over the steady part.
+    traction and motor limits, traction control's friction estimate, the
+    peak torque demand, the real-time factor and the RMS of BEL's EC over
+    the steady part.
 
     Args:
         result: the :class:`~drake_wmr.results.SimulationResult`.
@@ -78,6 +79,8 @@ def run_metrics(result, entry, criteria: TrackingCriteria) -> dict:
         metrics["bel_rms_approx_error_full"] = None
     metrics["traction_limit_Nm"] = result.metadata.get("traction_limit_Nm")
     metrics["torque_limit_Nm"] = result.metadata.get("torque_limit")
+    # Traction control's estimate of the floor (None when it is off).
+    metrics["friction_estimate"] = result.metadata.get("friction_estimate")
     metrics["peak_torque_demand_Nm"] = max_of(
         peak_abs(result.signals["wheel_torque_demand"])
     )

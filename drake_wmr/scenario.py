@@ -494,7 +494,10 @@ class Scenario:
             return None
         geometry = read_nominal_model(self.nominal.urdf).geometry
         return self.traction_control.kernel(
-            self.control_period, geometry.half_axle, self.assumed_friction()
+            self.control_period,
+            geometry.half_axle,
+            self.assumed_friction(),
+            geometry.mass * 9.81 / 2.0 * geometry.wheel_radius,
         )
 
     def kinematic_gains(self) -> KinematicGains:

@@ -90,6 +90,8 @@ class TrackingLoop:
     signals: dict
     name: str
     entry: ControllerEntry
+    #: The :class:`~drake_wmr.systems.traction.TractionControl` (None when off).
+    traction: TractionControl | None = None
 
     def set_initial_state(self, root_context) -> None:
         """Put the robot at the scenario's q(0), V(0).
@@ -217,6 +219,10 @@ def add_tracking_loop(
         )
         builder.Connect(V, control.GetInputPort("V"))
         builder.Connect(
+            tracking.get_wheel_torque_output_port(),
+            control.GetInputPort("wheel_torque"),
+        )
+        builder.Connect(
             control.GetOutputPort("wheel_limit_factor"),
             tracking.GetInputPort("wheel_limit_factor"),
         )
@@ -228,7 +234,15 @@ def add_tracking_loop(
     for signal in SIGNALS:
         if signal in outputs:
             signals[signal] = tracking.GetOutputPort(signal)
-    return TrackingLoop(robot, tracking, scenario, signals, entry_name, entry)
+    return TrackingLoop(
+        robot,
+        tracking,
+        scenario,
+        signals,
+        entry_name,
+        entry,
+        control if traction is not None else None,
+    )
 
 
 def build_tracking_diagram(scenario: Scenario, controller: str, meshcat=None):
@@ -634,6 +648,7 @@ def simulate(
     wall = time.perf_counter() - wall_start
     result = _collect(scenario, loop, log, context, failure)
     result.metadata["wall_time_s"] = wall
+    result.metadata["friction_estimate"] = friction_estimate(loop, context)
     result.metadata["structure"] = structure
     if structure == "fused":
         result.metadata["fused_step"] = loop.step.implementation
@@ -647,6 +662,28 @@ def simulate(
     if failure is not None and raise_on_failure:
         raise SimulationFailure(result.failure, failure[0], failure[1], result)
     return result
+
+
+def friction_estimate(loop, root_context) -> float | None:
+    """Traction control's μ̂ in ``root_context`` (None when it is off).
+
+    The floor's friction estimated from the slip onsets
+    (:mod:`drake_wmr.systems.traction`): the μ̂ told until a wheel slips.
+
+    Args:
+        loop: a :class:`TrackingLoop` or a fused loop.
+        root_context: the context of the diagram that holds it.
+    """
+    if isinstance(loop, TrackingLoop):
+        if loop.traction is None:
+            return None
+        state = loop.traction.GetMyContextFromRoot(root_context)
+        return float(state.get_discrete_state_vector()[4])
+    section = loop.step.layout["traction"]
+    if section.stop == section.start:
+        return None
+    held = loop.hold.GetMyContextFromRoot(root_context).get_discrete_state_vector()
+    return float(held[section.start + 4])
 
 
 STRUCTURES = ("fused", "modular")
@@ -794,5 +831,6 @@ __all__ = [
     "add_tracking_loop",
     "build_tracking_diagram",
     "controller_entry",
+    "friction_estimate",
     "simulate",
 ]

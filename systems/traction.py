@@ -33,6 +33,18 @@ torque map then limits the wheels to their own limits
 (:func:`~drake_wmr.systems.kernels.actuation.saturate_each`; in scale mode
 one factor for both, which keeps the direction of τ̄).
 
+**Friction estimate.** At a slip onset (a wheel slipping after its hold ran
+out, so at a torque not yet cut) with τ_i the torque it was given since the
+last sample,
+
+    μ̂ ← min(μ̂, |τ_i| / (m̂ g r / 2)),   μ̂(0) = the μ̂ told,
+
+the friction that torque uses under half the nominal weight. It is the
+floor's only as far as the wheel's load is half the nominal weight: a
+heavier robot reads high, a wheel unloaded by the chassis rocking or the
+turn reads low. It is reported (``metadata["friction_estimate"]``, the run's
+last value), not fed back.
+
 Nothing of this needs the true floor: the detector sees the slip itself, so
 it works when the controllers are told a floor of μ̂ = 1 on one of 0.5.
 What it cannot see: with ``encoders`` the controllers' V is the wheels' own
@@ -125,17 +137,25 @@ class TractionControlConfig:
         require_nonnegative("hold_time", self.hold_time)
         require_positive("recovery_rate", self.recovery_rate)
 
-    def kernel(self, control_period: float, half_axle: float, friction: float):
+    def kernel(
+        self,
+        control_period: float,
+        half_axle: float,
+        friction: float,
+        traction_per_friction: float,
+    ):
         """The kernel of these parameters.
 
         Args:
             control_period: the sample period h [s].
             half_axle: R of the nominal model [m].
             friction: μ̂, the floor's friction the controllers are told [-].
+            traction_per_friction: m̂ g r / 2 of the nominal model [N m].
         """
         self.validate()
         require_positive("control_period", control_period)
         require_positive("friction", friction)
+        require_positive("traction_per_friction", traction_per_friction)
         return _traction.TractionControlKernel(
             control_period,
             half_axle,
@@ -146,6 +166,8 @@ class TractionControlConfig:
             self.floor,
             float(round(self.hold_time / control_period)),
             self.recovery_rate * control_period,
+            friction,
+            traction_per_friction,
         )
 
 
@@ -185,10 +207,12 @@ class TractionControl(LeafSystem):
     Input ports:
         rim_speed (2): [r ω_R, r ω_L] as measured [m/s].
         V (2): the chassis velocity the controllers read [m/s, rad/s].
+        wheel_torque (2): the wheel torques applied [N m] (for μ̂).
     Output ports:
         wheel_limit_factor (2): [k_R, k_L], each wheel's share of the torque
             limit (held between samples).
-    State: one discrete group, the kernel's (``4 + 2 window`` doubles),
+        friction_estimate (1): μ̂ from the slip onsets (module docstring).
+    State: one discrete group, the kernel's (``5 + 2 window`` doubles),
     updated every ``control_period`` from t = 0.
 
     Args:
@@ -202,6 +226,7 @@ class TractionControl(LeafSystem):
         self._kernel = kernel
         rim = self.DeclareVectorInputPort("rim_speed", 2)
         V = self.DeclareVectorInputPort("V", 2)
+        torque = self.DeclareVectorInputPort("wheel_torque", 2)
         state = self.DeclareDiscreteState(
             BasicVector(kernel.initial_state(*initial_rim_speed))
         )
@@ -212,7 +237,8 @@ class TractionControl(LeafSystem):
             out = np.zeros(size)
             rim_R, rim_L = rim.Eval(context).tolist()
             v, w = V.Eval(context).tolist()
-            kernel.sample(held, 0, rim_R, rim_L, v, w, out, 0)
+            tau_R, tau_L = torque.Eval(context).tolist()
+            kernel.sample(held, 0, rim_R, rim_L, v, w, tau_R, tau_L, out, 0)
             discrete_state.get_mutable_value()[:] = out
 
         self.DeclarePeriodicDiscreteUpdateEvent(kernel.h, 0.0, update)
@@ -225,6 +251,16 @@ class TractionControl(LeafSystem):
             "wheel_limit_factor",
             2,
             factors,
+            prerequisites_of_calc={self.discrete_state_ticket(state)},
+        )
+
+        def friction(context, output):
+            output.get_mutable_value()[0] = context.get_discrete_state_vector()[4]
+
+        self.DeclareVectorOutputPort(
+            "friction_estimate",
+            1,
+            friction,
             prerequisites_of_calc={self.discrete_state_ticket(state)},
         )
 

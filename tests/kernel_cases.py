@@ -227,22 +227,24 @@ def evaluate(seed: int = 7) -> dict[str, np.ndarray]:
     # Traction control: slipping by speed, by acceleration, holding,
     # recovering, at the floor and at 1; the rim speeds.
     control = traction.TractionControlKernel(
-        1e-3, 0.25, 0.1, 9.81, 4, 0.8, 0.3, 3.0, 0.002
+        1e-3, 0.25, 0.1, 9.81, 4, 0.8, 0.3, 3.0, 0.002, 1.0, 2.4525
     )
     for _ in range(N):
         held = np.ascontiguousarray(
             [
                 *rng.choice([0.3, 0.31, 0.999, 1.0, 0.6], 2),
                 *rng.choice([0.0, 1.0, 3.0], 2),
+                rng.choice([1.0, 0.6]),
                 *rng.normal(size=8) * 0.02,
             ]
         )
         new = np.zeros(control.size)
-        rim = held[7], held[11]  # the newest, then nudged
+        rim = held[8], held[12]  # the newest, then nudged
         rim_R = rim[0] + rng.choice([0.0, 0.05, 0.3, -0.2]) * rng.random()
         rim_L = rim[1] + rng.choice([0.0, 0.05, 0.3, -0.2]) * rng.random()
         v, w = rng.normal(size=2) * 0.05
-        result = control.sample(held, 0, rim_R, rim_L, v, w, new, 0)
+        tau = rng.uniform(-3, 3, 2)
+        result = control.sample(held, 0, rim_R, rim_L, v, w, *tau, new, 0)
         record(
             "traction",
             [*result, *new, *traction.rim_speeds(*rng.normal(size=5))],

@@ -15,13 +15,18 @@ H = 1e-3
 R = 0.25
 
 
+TRACTION = 10.0 * 9.81 / 2 * 0.05  # m̂ g r / 2 of the nominal robot [N m]
+
+
 def kernel(friction=1.0, **fields):
-    return TractionControlConfig(enabled=True, **fields).kernel(H, R, friction)
+    config = TractionControlConfig(enabled=True, **fields)
+    return config.kernel(H, R, friction, TRACTION)
 
 
-def step(k, held, rim_R, rim_L, v, w):
+def step(k, held, rim_R, rim_L, v, w, tau=(0.0, 0.0)):
     out = np.zeros(k.size)
-    result = k.sample(np.ascontiguousarray(held), 0, rim_R, rim_L, v, w, out, 0)
+    held = np.ascontiguousarray(held)
+    result = k.sample(held, 0, rim_R, rim_L, v, w, *tau, out, 0)
     return result, out
 
 
@@ -36,7 +41,7 @@ def test_a_wheel_accelerating_faster_than_mu_g_is_cut_by_drop():
     assert k_R == pytest.approx(0.8) and k_L == 1.0
     assert out[2] == 100.0  # hold 0.1 s = 100 samples
     # The history shifted: the newest rim speeds last.
-    assert out[4 + 19] == 1.25 and out[4 + 39] == 1.0
+    assert out[5 + 19] == 1.25 and out[5 + 39] == 1.0
     # Told a floor of μ̂ = 2 (19.6 m/s² allowed), the same wheel is rolling.
     (k_R, _, slip_R, _), _ = step(kernel(2.0), held, 1.25, 1.0, 1.1, 0.4)
     assert (k_R, slip_R) == (1.0, 0.0)
@@ -83,6 +88,30 @@ def test_recovery_holds_then_rises_at_the_rate():
     assert trace[199] == pytest.approx(0.9)
     assert trace[298] == pytest.approx(0.999)
     assert np.all(trace[300:] == 1.0)
+
+
+def test_the_friction_estimate_takes_the_torque_at_each_slip_onset():
+    k = kernel()
+    held = k.initial_state(0.5, 0.5)
+    assert held[4] == 1.0  # the μ̂ told
+    # v = 0.4, w = -0.4: ground speeds 0.3 and 0.5; the right wheel, 0.2 m/s
+    # over its ground speed, begins to slip at 1.5 N m: μ̂ = 1.5 / 2.4525 = 0.612.
+    _, held = step(k, held, 0.5, 0.5, 0.4, -0.4, (1.5, 0.4))
+    assert held[4] == pytest.approx(1.5 / TRACTION)
+    # Still slipping at the cut torque, or again within the 0.1 s hold: not
+    # an onset, μ̂ kept.
+    _, held = step(k, held, 0.5, 0.5, 0.4, -0.4, (0.9, 0.4))
+    for _ in range(50):
+        _, held = step(k, held, 0.5, 0.5, 0.5, 0.0, (0.9, 0.4))
+    _, held = step(k, held, 0.5, 0.5, 0.4, -0.4, (0.5, 0.4))
+    assert held[4] == pytest.approx(1.5 / TRACTION)
+    # Rolling past the hold, then a new onset at 1.2 N m (the left wheel
+    # too, at 1.3).
+    for _ in range(101):
+        _, held = step(k, held, 0.5, 0.5, 0.5, 0.0, (0.9, 0.4))
+    assert held[2] == 0.0
+    _, held = step(k, held, 0.5, 0.5, 0.3, 0.0, (1.2, -1.3))
+    assert held[4] == pytest.approx(1.2 / TRACTION)
 
 
 def test_per_wheel_limits_scale_both_wheels_by_the_tighter_one():
@@ -140,6 +169,10 @@ def test_fused_and_modular_loops_agree_with_traction_control(controller):
         scenario, controller, duration=0.4, raise_on_failure=False, structure="modular"
     )
     assert fused.metadata["traction_control"] and fused.status != "failed"
+    # The wheels slipped at the start: μ̂ is below the μ̂ = 1 told, the same
+    # in both loops.
+    assert fused.metadata["friction_estimate"] < 1.0
+    assert modular.metadata["friction_estimate"] == fused.metadata["friction_estimate"]
     assert fused.metadata["switching_limit_Nm"] == pytest.approx(0.5 * 1.71675)
     assert modular.metadata["structure"] == "modular"
     for name in SIGNALS:

@@ -167,14 +167,14 @@ class FusedStep:
         k_L = 1.0
         if self.has_traction:
             ta = self.traction_at
+            d0, d1, t0, t1, saturated, f_a, m_a = self.torques.map_limited(
+                held[c0], held[c0 + 1], held[ta], held[ta + 1]
+            )
             rim_R, rim_L = rim_speeds(
                 v_w, w_w, slip_rim_R, slip_rim_L, self.traction.half_axle
             )
             k_R, k_L, _, _ = self.traction.sample(
-                held, ta, rim_R, rim_L, v_c, w_c, out, ta
-            )
-            d0, d1, t0, t1, saturated, f_a, m_a = self.torques.map_limited(
-                held[c0], held[c0 + 1], held[ta], held[ta + 1]
+                held, ta, rim_R, rim_L, v_c, w_c, t0, t1, out, ta
             )
         else:
             d0, d1, t0, t1, saturated, f_a, m_a = self.torques.map(
