@@ -160,15 +160,33 @@ def told_the_wrong_floor(traction: bool, floor: float = 0.6):
     return load_scenario("field", overrides)
 
 
-@pytest.mark.parametrize("controller", ["SMC", "BEL-TSMC"])
-def test_fused_and_modular_loops_agree_with_traction_control(controller):
-    scenario = told_the_wrong_floor(True)
+@pytest.mark.parametrize(
+    "controller, plant, encoders",
+    [
+        ("SMC", "contact", False),
+        ("BEL-TSMC", "contact", False),
+        ("TSMC", "contact", True),
+        ("TSMC", "ideal", False),
+    ],
+)
+def test_fused_and_modular_loops_agree_with_traction_control(
+    controller, plant, encoders
+):
+    scenario = told_the_wrong_floor(True).with_plant(plant)
     scenario.torque_limit.switching_share = 0.5
+    if encoders:  # the rim speeds and V from 4096-count encoders
+        scenario.encoders.counts_per_revolution = 4096
     fused = simulate(scenario, controller, duration=0.4, raise_on_failure=False)
     modular = simulate(
         scenario, controller, duration=0.4, raise_on_failure=False, structure="modular"
     )
     assert fused.metadata["traction_control"] and fused.status != "failed"
+    if plant == "ideal":  # fixed RK3 against Drake's RK3: round-off (as ever)
+        for name in SIGNALS:
+            a, b = modular.signals[name], fused.signals[name]
+            scale = 1.0 + float(np.max(np.abs(a), initial=0.0))
+            assert np.max(np.abs(a - b), initial=0.0) <= 1e-6 * scale, name
+        return
     # The wheels slipped at the start: μ̂ is below the μ̂ = 1 told, the same
     # in both loops.
     assert fused.metadata["friction_estimate"] < 1.0
