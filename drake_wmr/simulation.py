@@ -40,6 +40,7 @@ from drake_wmr.scenario import (
 )
 from drake_wmr.signal_log import SignalLog
 from drake_wmr.status import tracking_status
+from drake_wmr.systems.actuation import inverse_input_matrix
 from drake_wmr.systems.estimator import SIZE as ESTIMATOR_SIZE
 from drake_wmr.systems.estimator import (
     DelayPrediction,
@@ -47,6 +48,7 @@ from drake_wmr.systems.estimator import (
     StateEstimator,
     estimate_errors,
 )
+from drake_wmr.systems.kernels.traction import rim_speeds
 from drake_wmr.systems.robot_state import wheel_angle_indices
 from drake_wmr.systems.sensors import (
     EncoderOdometry,
@@ -54,7 +56,9 @@ from drake_wmr.systems.sensors import (
     NoiseTable,
     SensorDelay,
 )
+from drake_wmr.systems.sliding_mode import fit_switching
 from drake_wmr.systems.tracking import TrackingController
+from drake_wmr.systems.traction import RimSpeed, TractionControl
 from drake_wmr.systems.validation import fail, require_choice
 from drake_wmr.wmr_plant import WHEEL_JOINTS
 
@@ -96,6 +100,8 @@ class TrackingLoop:
     entry: ControllerEntry
     #: the :class:`~drake_wmr.systems.estimator.StateEstimator`, or None.
     estimator: object = None
+    #: The :class:`~drake_wmr.systems.traction.TractionControl` (None when off).
+    traction: TractionControl | None = None
 
     def set_initial_state(self, root_context) -> None:
         """Put the robot at the scenario's q(0), V(0).
@@ -136,10 +142,14 @@ def add_tracking_loop(
         nominal=read_nominal_model(scenario.nominal.urdf),
         disturbance=scenario.disturbance,
     )
+    system = entry.build(robot.M0, control_period=scenario.control_period)
+    switching = scenario.switching_limit()
+    if switching is not None and hasattr(system, "kernel"):
+        fit_switching(system.kernel(), inverse_input_matrix(robot.B), switching)
     tracking = builder.AddNamedSystem(
         f"{name}_controller",
         TrackingController(
-            entry.build(robot.M0, control_period=scenario.control_period),
+            system,
             robot.B,
             kinematic=scenario.kinematic_gains(),
             torque_limit=dataclasses.replace(
@@ -148,8 +158,10 @@ def add_tracking_loop(
                 traction_margin=None,
             ),
             reference=scenario.reference(),
+            per_wheel_limit=scenario.traction_control.enabled,
         ),
     )
+    wheel_V = robot.V  # the velocity the wheels' readings give
     q, V = robot.q, robot.V
     noise = None
     if scenario.sensor_noise.active():
@@ -181,6 +193,7 @@ def add_tracking_loop(
                 mb.get_state_output_port(), odometry.GetInputPort("plant_state")
             )
         V = odometry.GetOutputPort("V")
+        wheel_V = V
     if scenario.sensor_delay:  # the controller reads q, V late
         delay = builder.AddNamedSystem(
             f"{name}_sensor_delay",
@@ -206,6 +219,34 @@ def add_tracking_loop(
         if design is None:  # with the estimator, the pose noise is the fix's
             q = sensor.GetOutputPort("q")
         V = sensor.GetOutputPort("V")
+    traction = scenario.traction_kernel()
+    control = None
+    if traction is not None:  # rim speeds against the V the controllers read
+        v0, w0 = (float(x) for x in scenario.initial.V)
+        control = builder.AddNamedSystem(
+            f"{name}_traction_control",
+            TractionControl(traction, rim_speeds(v0, w0, 0.0, 0.0, traction.half_axle)),
+        )
+        if estimator is not None:  # the encoders' own rim speeds, not V̂
+            rim_speed = estimator.GetOutputPort("wheel_rim_speed")
+        else:
+            rim = builder.AddNamedSystem(
+                f"{name}_rim_speed", RimSpeed(traction.half_axle, encoder is None)
+            )
+            builder.Connect(wheel_V, rim.GetInputPort("V"))
+            if encoder is None:
+                builder.Connect(robot.wheel_slip, rim.GetInputPort("wheel_slip"))
+            rim_speed = rim.GetOutputPort("rim_speed")
+        builder.Connect(rim_speed, control.GetInputPort("rim_speed"))
+        builder.Connect(V, control.GetInputPort("V"))
+        builder.Connect(
+            tracking.get_wheel_torque_output_port(),
+            control.GetInputPort("wheel_torque"),
+        )
+        builder.Connect(
+            control.GetOutputPort("wheel_limit_factor"),
+            tracking.GetInputPort("wheel_limit_factor"),
+        )
     builder.Connect(q, tracking.get_q_input_port())
     builder.Connect(V, tracking.get_V_input_port())
     builder.Connect(tracking.get_wheel_torque_output_port(), robot.wheel_torque)
@@ -215,7 +256,7 @@ def add_tracking_loop(
         if signal in outputs:
             signals[signal] = tracking.GetOutputPort(signal)
     return TrackingLoop(
-        robot, tracking, scenario, signals, entry_name, entry, estimator
+        robot, tracking, scenario, signals, entry_name, entry, estimator, control
     )
 
 
@@ -660,6 +701,7 @@ def simulate(
     result = _collect(scenario, loop, log, context, failure)
     result.metadata["wall_time_s"] = wall
     result.metadata["feasibility"] = check_reference(scenario, duration).as_dict()
+    result.metadata["friction_estimate"] = friction_estimate(loop, context)
     result.metadata["structure"] = structure
     state = _estimator_state(loop, context)
     if state is not None:  # the RMS errors of the estimate, over the run
@@ -676,6 +718,28 @@ def simulate(
     if failure is not None and raise_on_failure:
         raise SimulationFailure(result.failure, failure[0], failure[1], result)
     return result
+
+
+def friction_estimate(loop, root_context) -> float | None:
+    """Traction control's μ̂ in ``root_context`` (None when it is off).
+
+    The floor's friction estimated from the slip onsets
+    (:mod:`drake_wmr.systems.traction`): the μ̂ told until a wheel slips.
+
+    Args:
+        loop: a :class:`TrackingLoop` or a fused loop.
+        root_context: the context of the diagram that holds it.
+    """
+    if isinstance(loop, TrackingLoop):
+        if loop.traction is None:
+            return None
+        state = loop.traction.GetMyContextFromRoot(root_context)
+        return float(state.get_discrete_state_vector()[4])
+    section = loop.step.layout["traction"]
+    if section.stop == section.start:
+        return None
+    held = loop.hold.GetMyContextFromRoot(root_context).get_discrete_state_vector()
+    return float(held[section.start + 4])
 
 
 STRUCTURES = ("fused", "modular")
@@ -799,6 +863,8 @@ def _collect(scenario, loop, log, context, failure):
         "torque_limit": scenario.wheel_torque_limit(),
         "motor_limit": limit.limit,
         "saturation_mode": limit.mode,
+        "traction_control": scenario.traction_control.enabled,
+        "switching_limit_Nm": scenario.switching_limit(),
         "M0": np.asarray(loop.robot.M0).tolist(),
         "B": np.asarray(loop.robot.B).tolist(),
     }
@@ -836,5 +902,6 @@ __all__ = [
     "add_tracking_loop",
     "build_tracking_diagram",
     "controller_entry",
+    "friction_estimate",
     "simulate",
 ]

@@ -32,6 +32,7 @@ from drake_wmr.systems.sliding_mode import (
 )
 from drake_wmr.systems.spline import SplineCurve
 from drake_wmr.systems.tracking import TrackingController
+from drake_wmr.systems.traction import RimSpeed, TractionControl, TractionControlConfig
 from drake_wmr.systems.trajectories import (
     CircleTrajectory,
     FigureEightTrajectory,
@@ -60,6 +61,7 @@ __all__ = [
     "LineTrajectory",
     "NoDisturbance",
     "ReferenceTrajectory",
+    "RimSpeed",
     "RobotStateReader",
     "SinusoidDisturbance",
     "SlidingModeController",
@@ -70,6 +72,8 @@ __all__ = [
     "TorqueLimitConfig",
     "TrackingController",
     "TrajectoryGovernor",
+    "TractionControl",
+    "TractionControlConfig",
     "TrajectoryShape",
     "TsmcGains",
     "WaypointTrajectory",

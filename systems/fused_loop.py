@@ -50,7 +50,8 @@ estimator), ``estimator`` (the state estimator's state, 25, with it:
 :data:`~drake_wmr.systems.estimator.ESTIMATOR_STATE`; the raw per-wheel rim
 speeds at ``rim_speed_R``/``rim_speed_L``, the estimated [v, w] at
 ``v``/``w``, the gyro's last reading at ``gyro_yaw_rate``),
-``controller`` (the kernel's state) and then one section per logged signal
+``traction`` (traction control's state, with it on), ``controller`` (the
+kernel's state) and then one section per logged signal
 (:data:`LOGGED`).
 
 Steps 1-7 are the loop's kernels (:mod:`drake_wmr.systems.kernels`),
@@ -87,6 +88,7 @@ from drake_wmr.systems.kernels.controller import ControllerKernel, PythonKernel
 from drake_wmr.systems.kernels.kinematics import KinematicLawKernel
 from drake_wmr.systems.kernels.loop import FusedStep
 from drake_wmr.systems.kernels.sensors import OdometryKernel
+from drake_wmr.systems.kernels.traction import rim_speeds
 from drake_wmr.systems.kinematics import KinematicGains
 from drake_wmr.systems.sensors import ODOMETRY_SIZE, Odometry, initial_odometry
 from drake_wmr.systems.trajectories import reference_kernel
@@ -185,6 +187,9 @@ class FusedTrackingStep(LeafSystem):
             the pose noise is the position fix's).
         gyro: the gyro's :class:`~drake_wmr.systems.estimator.GyroTable`
             (with an estimator that fuses a gyro), or None.
+        traction: traction control's kernel
+            (:class:`~drake_wmr.systems.kernels.traction.TractionControlKernel`,
+            needs a ``torque_limit``), or None.
     """
 
     def __init__(
@@ -205,6 +210,7 @@ class FusedTrackingStep(LeafSystem):
         encoder: Odometry | None = None,
         estimator: EstimatorDesign | None = None,
         gyro: GyroTable | None = None,
+        traction=None,
     ):
         super().__init__()
         require_positive("control_period", control_period)
@@ -222,7 +228,11 @@ class FusedTrackingStep(LeafSystem):
         if sensed is not None and isinstance(plant, ContactReadout):
             if plant.wheel_angles is None:
                 fail("plant", plant, "give wheel_angles with the encoders")
+        if traction is not None and torque_limit is None:
+            fail("traction", traction, "have a torque_limit to lower")
         self.kernel = kernel
+        #: traction control's kernel, or None.
+        self.traction = traction
         #: the encoders' Odometry parameters, or None (true V).
         self.encoder = encoder
         #: the estimator's design, or None.
@@ -235,6 +245,7 @@ class FusedTrackingStep(LeafSystem):
             ("sensor_buffer", 5 * int(delay)),
             ("encoder", 0 if encoder is None else ODOMETRY_SIZE),
             ("estimator", 0 if estimator is None else ESTIMATOR_SIZE),
+            ("traction", 0 if traction is None else int(traction.size)),
             ("controller", int(kernel.size)),
             *LOGGED,
         ]
@@ -282,12 +293,14 @@ class FusedTrackingStep(LeafSystem):
             viscous_friction,
             control_period,
             noise is not None,
+            traction,
         )  # fmt: skip
         fused = self.fused
         form, reason = kernels.implementation(
             fused, fused.controller, getattr(kernel, "tsmc", None), fused.reference,
             fused.disturbance, fused.law, fused.torques, fused.ideal, fused.odometry,
             fused.estimator,
+            fused.traction,
         )  # fmt: skip
         if python_kernel:
             form = "python"
@@ -318,8 +331,8 @@ class FusedTrackingStep(LeafSystem):
             heading_or_state: the initial heading θ(0) [rad] on the contact
                 plant; ``[x, y, θ, v, w]`` at t = 0 on the ideal plant.
             initial: ``[x, y, θ, v, w]`` at t = 0, which a sensor delay gives
-                out until it has samples of its own and the encoders start
-                from (needed with either).
+                out until it has samples of its own, the encoders and traction
+                control start from (needed with any of them).
         """
         held = np.zeros(self.size)
         held[self.layout["plant_state"]] = heading_or_state
@@ -341,6 +354,14 @@ class FusedTrackingStep(LeafSystem):
             held[section] = initial_estimate(
                 initial[0:3], initial[3:5], self.estimator.odometry
             )
+        traction = self.layout["traction"]
+        if traction.stop > traction.start:
+            if initial is None:
+                fail("initial", initial, "be the state at t = 0 with traction control")
+            rim = rim_speeds(
+                float(initial[3]), float(initial[4]), 0.0, 0.0, self.traction.half_axle
+            )
+            held[traction] = self.traction.initial_state(*rim)
         held[self.layout["controller"]] = self.kernel.initial_state()
         return held
 
