@@ -4,7 +4,10 @@ Each case is the ``field`` scenario (10 kg contact robot, 2 N m motors, the
 bounded kinematic law, the traction-aware wheel limit) with one thing changed:
 the paper's full initial offset or twice it, a μ = 0.5 floor, a payload that
 makes the true mass 0.8x or 1.3x the nominal, a figure-eight or a waypoint
-path, the sensors of ``field_sensed``, or the velocity from wheel encoders.
+path, the sensors of ``field_sensed``, or the velocity from wheel encoders;
+and (issue 21) 4096-count encoders read through the Kalman filter, floors
+the controllers are told wrong with traction control on, and μ = 0.3 with
+the feedback fitted to the traction and the reference governor.
 It prints one Markdown table (status, settle time, peak wheel slip, RMS
 error, torque TV per controller and case) and with ``--out`` writes it and a
 CSV of every metric there (each written to a temporary file, then renamed).
@@ -58,6 +61,10 @@ LOOP = WaypointTrajectory(
 )
 MU_05 = "plant.friction=0.5"
 ENCODERS = "encoders.counts_per_revolution=16384"
+ENCODERS_4096 = "encoders.counts_per_revolution=4096"
+TRACTION = "traction_control.enabled=true"
+#: A floor of mu = 0.3, and the controllers told so.
+MU_03 = ("plant.friction=0.3", "torque_limit.friction=0.3")
 
 #: name -> (what it is, a function making its scenario).
 CASES = {
@@ -72,6 +79,44 @@ CASES = {
     "waypoints": ("closed waypoint loop at 1.5 m/s", on_path(LOOP)),
     "field_sensed": ("sensor noise and a 2 ms delay", on_field(base="field_sensed")),
     "encoders": ("V from 16384-count wheel encoders", on_field(ENCODERS)),
+    # Issue 21: what a real robot senses, and floors it is not told.
+    "encoders_4096": ("4096-count encoders, Kalman filter", on_field(ENCODERS_4096)),
+    "encoders_4096_gyro": (
+        "4096-count encoders, Kalman filter with a gyro",
+        on_field(ENCODERS_4096, "gyro.enabled=true"),
+    ),
+    "sensed_encoders": (
+        "field_sensed with 4096-count encoders for its V noise (Kalman)",
+        on_field(ENCODERS_4096, "sensor_noise.V=[0.0, 0.0]", base="field_sensed"),
+    ),
+    "told_1_on_06": (
+        "told mu = 1.0 on a 0.6 floor, traction control",
+        on_field("plant.friction=0.6", "torque_limit.friction=1.0", TRACTION),
+    ),
+    "told_1_on_05": (
+        "told mu = 1.0 on a 0.5 floor, traction control",
+        on_field("plant.friction=0.5", "torque_limit.friction=1.0", TRACTION),
+    ),
+    "mu03_heavy_sensed": (
+        "mu = 0.3, mass 1.3x, field_sensed's sensors, a feasible slow circle, "
+        "feedback fitted to the traction",
+        on_field(
+            *MU_03,
+            "robot.mass_scale=1.3",
+            "trajectory.v=1.0",
+            "trajectory.w=0.5",
+            "torque_limit.switching_share=0.5",
+            base="field_sensed",
+        ),
+    ),
+    "mu03_governor": (
+        "mu = 0.3 on field's circle, the reference governor and fitted feedback",
+        on_field(
+            *MU_03,
+            "trajectory_governor.enabled=true",
+            "torque_limit.switching_share=0.5",
+        ),
+    ),
 }
 
 
@@ -105,9 +150,22 @@ def run_case(name, duration=None, controllers=CONTROLLERS, overrides=()):
                 "final_error_m": metrics["final_error_m"],
                 "torque_tv_Nm_s": max_of(metrics["tv_rate_Nm_per_s"]),
                 "time_saturated_s": metrics["time_saturated_s"],
+                "steady_at_limit": steady_share(result, metrics["steady_from_s"]),
+                "time_slipping_s": metrics.get("time_slipping_s"),
+                "governor_min_rate": (result.metadata.get("feasibility") or {}).get(
+                    "min_rate"
+                ),
             }
         )
     return rows
+
+
+def steady_share(result, steady_from) -> float | None:
+    """The share of the steady part's samples with the torque limit active."""
+    if steady_from is None or not len(result.t):
+        return None
+    flags = result.signals["saturated"][result.t >= steady_from]
+    return float(flags.mean()) if len(flags) else None
 
 
 def _cell(value, pattern):
@@ -117,7 +175,7 @@ def _cell(value, pattern):
 def markdown(rows) -> str:
     """The targets table, one line per case and controller."""
     header = ("case", "controller", "status", "settle [s]", "peak slip [m/s]")
-    header += ("RMS error [mm]", "TV [N m/s]")
+    header += ("RMS error [mm]", "TV [N m/s]", "at limit (steady)")
     lines = ["| " + " | ".join(header) + " |", "|---" * len(header) + "|"]
     for row in rows:
         rms = row["rms_error_m"]
@@ -126,7 +184,8 @@ def markdown(rows) -> str:
             f"{_cell(row['settle_s'], '{:.2f}')} | "
             f"{_cell(row['peak_slip_m_s'], '{:.3f}')} | "
             f"{_cell(None if rms is None else 1e3 * rms, '{:.2f}')} | "
-            f"{_cell(row['torque_tv_Nm_s'], '{:.1f}')} |"
+            f"{_cell(row['torque_tv_Nm_s'], '{:.1f}')} | "
+            f"{_cell(row['steady_at_limit'], '{:.0%}')} |"
         )
     return "\n".join(lines) + "\n"
 
