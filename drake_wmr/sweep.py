@@ -39,6 +39,7 @@ import os
 import signal
 import time
 from collections.abc import Callable
+from typing import NamedTuple
 
 import dask
 import pandas as pd
@@ -525,7 +526,11 @@ class _Execution:
         self.versions = {
             f"version_{k.replace('-', '_')}": v for k, v in versions().items()
         }
-        self.pending = {}  # future -> (task, attempt)
+        self.pending: dict = {}  # future -> _Submitted
+        self.submitted = 0  # submissions so far
+        self.restarted: set[str] = set()  # workers the sweep restarted
+        self.held: dict = {}  # (worker, key) -> first poll that saw it there
+        self.running: dict = {}  # (worker, key) -> first poll that saw it run
         self.finished = 0  # runs stored by this execution
         self.runs_s = 0.0  # first submission to last stored run [s]
         workers = len(client.scheduler_info().get("workers", {})) or 1
@@ -533,7 +538,6 @@ class _Execution:
 
     def execute(self) -> None:
         queue = iter(self.todo)
-        started: dict[str, float] = {}
         start = time.perf_counter()
         self._fill(queue)
         last_check = start
@@ -555,13 +559,7 @@ class _Execution:
                     )
                 except TimeoutError:  # none finished: look at the running ones
                     done = []
-                for future in done:
-                    task, attempt = self.pending.pop(future)
-                    outcome = _outcome(future, attempt)
-                    if outcome is None:  # its worker died: once more
-                        self._submit(task, attempt + 1)
-                    else:
-                        self._finish(task, outcome, meter, start)
+                self._collect(done, meter, start)
                 self._fill(queue)
                 now = time.perf_counter()
                 if now - last_check < _POLL_PERIOD:
@@ -569,16 +567,11 @@ class _Execution:
                 last_check = now
                 processing = self.client.processing()  # every worker, its runs
                 self.window = 2 * max(len(processing), 1) + 2  # it may grow
-                for worker, key, future in self._running(processing):
-                    started.setdefault(key, now)
-                    task, _ = self.pending[future]
+                for worker, future, since in self._running(processing, now):
+                    task = self.pending[future].task
                     limit = run_wall_time_limit(self.spec, task.scenario)
-                    if now - started[key] > limit:
-                        self.pending.pop(future)
-                        future.cancel()
-                        # Not raising if it comes back late (a loaded machine):
-                        # its runs wait for it, or go to the other workers.
-                        self.client.restart_workers([worker], raise_for_error=False)
+                    if now - since > limit:
+                        self._restart(worker, future)
                         self._finish(task, _timed_out(limit), meter, start)
                         self._fill(queue)
         self.runs_s = time.perf_counter() - start
@@ -597,25 +590,105 @@ class _Execution:
                 return
             self._submit(task, 0)
 
-    def _submit(self, task, attempt) -> None:
+    def _submit(self, task, attempt, spared=0) -> None:
         payload = {
             "scenario": task.scenario,
             "controller": task.controller,
             "keep": "all" if task.keep_arrays else self.keep,
             "run_function": self.run_function,
         }
-        future = self.client.submit(
-            execute_run, payload, key=f"run-{task.run_id}-{attempt}", pure=False
-        )
-        self.pending[future] = (task, attempt)
+        # A key of its own for each submission: dask may still hold the last.
+        key = f"run-{task.run_id}-{attempt}" + (f"-spared{spared}" if spared else "")
+        future = self.client.submit(execute_run, payload, key=key, pure=False)
+        self.submitted += 1
+        self.pending[future] = _Submitted(task, attempt, spared, self.submitted)
 
-    def _running(self, processing: dict):
-        """(worker, key, future) of each submitted run a worker is running."""
-        by_key = {f.key: f for f in self.pending}
-        for worker, keys in processing.items():
-            for key in keys:
-                if key in by_key:
-                    yield worker, key, by_key[key]
+    def _collect(self, done, meter, start) -> None:
+        """Store the runs of the finished futures ``done``, or submit them again.
+
+        A worker that dies takes every run it holds with it: the one it was
+        running and any waiting behind it. Its death counts against one of
+        them only, the one it was running (:meth:`_first`), and against none
+        if the sweep restarted it (to stop a run past its wall-time limit,
+        already a row). The others are spared: submitted again as they were.
+        """
+        died = {}  # worker -> [(key, _Submitted)] of the runs that died with it
+        for future in done:
+            submitted = self.pending.pop(future)
+            outcome = _outcome(future)
+            if isinstance(outcome, _WorkerDied):
+                died.setdefault(outcome.worker, []).append((future.key, submitted))
+            else:
+                self._finish(submitted.task, outcome, meter, start)
+        for worker, runs in died.items():
+            blamed = None if worker in self.restarted else self._first(worker, runs)
+            for key, (task, attempt, spared, _) in runs:
+                if key != blamed:
+                    self._submit(task, attempt, spared + 1)
+                elif attempt == 0:  # once more
+                    self._submit(task, attempt + 1)
+                else:
+                    self._finish(task, _died_twice(), meter, start)
+
+    def _first(self, worker: str, runs: list) -> str:
+        """The key of the run ``worker`` runs first of ``runs`` (key, _Submitted).
+
+        A worker runs one run at a time, and dask may give it more, which
+        wait behind it. The one it runs is the one it has held longest (by
+        the polls that saw it there), and of those it took at once the
+        first submitted: a worker runs its tasks in the order they were
+        submitted.
+        """
+        never = math.inf  # not seen there: it came after the ones seen
+        key, _ = min(
+            runs,
+            key=lambda run: (self.held.get((worker, run[0]), never), run[1].number),
+        )
+        return key
+
+    def _running(self, processing: dict, now: float) -> list:
+        """(worker, future, since) of the run each worker is running.
+
+        The run a worker is running is the one it runs first of ours
+        (:meth:`_first`); ``since`` is the first poll that saw it so. The
+        wall time of the runs waiting behind it has not started.
+
+        Args:
+            processing: :meth:`Client.processing` (worker -> its keys).
+            now: the time of this poll [s].
+        """
+        by_key = {future.key: future for future in self.pending}
+        ours = {
+            worker: [(key, self.pending[by_key[key]]) for key in keys if key in by_key]
+            for worker, keys in processing.items()
+        }
+        self.held = {
+            (worker, key): self.held.get((worker, key), now)
+            for worker, runs in ours.items()
+            for key, _ in runs
+        }
+        running = {}
+        for worker, runs in ours.items():
+            if runs:
+                first = (worker, self._first(worker, runs))
+                running[first] = self.running.get(first, now)
+        self.running = running
+        return [(w, by_key[key], since) for (w, key), since in running.items()]
+
+    def _restart(self, worker: str, future) -> None:
+        """Stop the run of ``future`` on ``worker``: restart the worker.
+
+        The runs waiting behind it on that worker die with it, spared
+        (:meth:`_collect`: the worker is in ``restarted``).
+        """
+        self.pending.pop(future)
+        future.cancel()
+        self.restarted.add(worker)
+        # Not raising if it comes back late (a loaded machine): its runs wait
+        # for it, or go to the other workers. A worker gone since the poll
+        # (dask then raises KeyError) has stopped the run already.
+        with contextlib.suppress(KeyError):
+            self.client.restart_workers([worker], raise_for_error=False)
 
     def _finish(self, task, outcome, meter, start) -> None:
         result = outcome.pop("result", None)
@@ -631,23 +704,53 @@ class _Execution:
         meter.update(1)
 
 
-def _outcome(future, attempt: int) -> dict | None:
-    """The outcome of a finished future; None if its worker died the first time."""
+class _Submitted(NamedTuple):
+    """A run submitted to the cluster, as :class:`_Execution` keeps it."""
+
+    task: RunTask
+    # Deaths of its worker counted against the run so far (0 or 1).
+    attempt: int
+    # Times it was spared: submitted again because its worker died for
+    # another run's sake (see _Execution._collect).
+    spared: int
+    # Submissions of the execution up to this one: their order.
+    number: int
+
+
+class _WorkerDied(NamedTuple):
+    """What :func:`_outcome` gives for a run whose worker died."""
+
+    # The worker's address (None if dask did not say).
+    worker: str | None
+
+
+def _outcome(future) -> dict | _WorkerDied:
+    """The outcome of a finished future, or :class:`_WorkerDied`.
+
+    Args:
+        future: a finished future of :func:`execute_run`.
+    """
     try:
         return future.result()
     except FutureCancelledError as error:
         message = f"the run was cancelled ({error})"
     except Exception as error:  # noqa: BLE001 (a worker that died, or any other)
         if type(error).__name__ == "KilledWorker":
-            if attempt == 0:
-                return None
-            message = (
-                "its worker died twice (the run kills the process it runs in, "
-                "e.g. a crash in native code or running out of memory)"
-            )
-        else:
-            detail = " ".join(str(error).split())
-            message = f"the run raised {type(error).__name__}: {detail}"
+            worker = getattr(error, "last_worker", None)
+            return _WorkerDied(getattr(worker, "address", None))
+        detail = " ".join(str(error).split())
+        message = f"the run raised {type(error).__name__}: {detail}"
+    return _failed(message)
+
+
+def _died_twice() -> dict:
+    return _failed(
+        "its worker died twice (the run kills the process it runs in, e.g. a "
+        "crash in native code or running out of memory)"
+    )
+
+
+def _failed(message: str) -> dict:
     return {
         "status": "failed",
         "reason": message,
@@ -663,14 +766,7 @@ def _timed_out(limit: float) -> dict:
         f"took longer than the wall-time limit of {limit:g} s (stopped; its "
         "worker was restarted)"
     )
-    return {
-        "status": "failed",
-        "reason": message,
-        "failure": message,
-        "failure_time_s": None,
-        "wall_time_s": limit,
-        "metrics": {},
-    }
+    return {**_failed(message), "wall_time_s": limit}
 
 
 def _row(spec: SweepSpec, task: RunTask, outcome: dict, version_columns: dict) -> dict:

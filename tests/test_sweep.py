@@ -185,6 +185,39 @@ def test_runs_that_raise_hang_or_kill_their_worker_become_rows(tmp_path):
     assert outside == []
 
 
+def test_a_run_waiting_behind_a_hung_run_is_not_blamed_for_its_restart(tmp_path):
+    # One worker, two runs: too few for dask to queue them, so it gives both
+    # to the worker, and the die_once run waits behind the hung one. The
+    # restart that stops the hung run kills the waiting run too; that death
+    # is not its own: it dies once by itself, and is then run as alone.
+    marker = tmp_path / "died_once"
+    faults = ["hang", f"die_once:{marker}"]
+    spec = small_spec(
+        controllers=["TSMC"],
+        wall_time_limit=30.0,
+        parts={
+            "faults": SweepPart(
+                grid=[GridAxis(path="description", values=faults, name="fault")]
+            )
+        },
+    )
+    table = run_sweep(
+        spec,
+        str(tmp_path / "out"),
+        workers=1,
+        run_function=sweep_faults.faulty_run,
+        report=False,
+    )
+    rows = {row.fault: row for row in table.itertuples()}
+    assert rows["hang"].reason.startswith("took longer than the wall-time limit")
+    assert marker.exists()
+    once = rows[f"die_once:{marker}"]
+    base = load_scenario("field", [f"duration={DURATION}"])
+    alone = simulate(base, "TSMC", raise_on_failure=False)
+    assert (once.status, once.reason) == (alone.status, alone.reason)
+    assert once.n_samples == len(alone.t)
+
+
 def test_a_sweep_killed_midway_resumes_with_every_run_once(tmp_path, capsys):
     spec_file = tmp_path / "spec.yaml"
     spec_file.write_text(
