@@ -48,7 +48,8 @@ def main(argv=None) -> int:
 
     Returns the exit status: the subcommand's; 2 when no subcommand is given
     (the help is printed) or for a configuration, value or missing-file error
-    (printed to stderr as one line); 1 for any other error (one line; the
+    or a sweep's ``--scheduler`` left without workers (printed to stderr as
+    one line); 1 for any other error (one line; the
     traceback only with ``--debug``); 130 when interrupted (Ctrl-C or
     SIGTERM, after writing what finished). Errors argparse finds in the
     arguments exit with status 2 instead (``SystemExit``).
@@ -570,7 +571,7 @@ def _study(scenarios, plants, args) -> int:
 
 
 def _cmd_sweep(args) -> int:
-    from drake_wmr.sweep import SweepInterrupted, run_sweep
+    from drake_wmr.sweep import NoWorkersLeft, SweepInterrupted, run_sweep
 
     out = args.out
     if out is None:
@@ -591,6 +592,9 @@ def _cmd_sweep(args) -> int:
     except SweepInterrupted as stopped:
         print(f"drake-wmr: {stopped}", file=sys.stderr, flush=True)
         return 130
+    except NoWorkersLeft as stopped:
+        print(f"drake-wmr: error: {stopped}", file=sys.stderr, flush=True)
+        return 2
     print(f"{len(table)} rows in {os.path.abspath(out)}", flush=True)
     return 0
 

@@ -93,6 +93,12 @@ _POLL_PERIOD = 0.5
 # How long closing the client, then the cluster, may take before the
 # workers are killed [s].
 _CLOSE_TIMEOUT = 3.0
+# How long a sweep waits with no worker alive before it starts new ones (on
+# its own LocalCluster) or stops (NoWorkersLeft, on a --scheduler) [s]: as
+# long as dask waits for restarted workers (Client.restart_workers: 4x its 30 s
+# connect timeout), twice the slowest restart seen (60 s, a worker importing
+# Drake beside 8 busy processes on 2 CPUs).
+_NO_WORKER_GRACE = 120.0
 # The statuses whose arrays come back, by the spec's ``arrays``.
 _KEEP = {"none": (), "failed": ("failed",), "not_ok": ("failed", "not_converged")}
 
@@ -150,6 +156,9 @@ def run_sweep(
             by ``drake-wmr``), after cancelling the queued runs and closing
             the cluster (its workers killed if they do not stop within a few
             seconds); every run that finished is in the store.
+        NoWorkersLeft: the cluster at ``scheduler`` had no worker for two
+            minutes (every run that finished is in the store). The sweep's
+            own LocalCluster has its workers replaced instead.
         ConfigError: another sweep (another process, or another call in
             this one) is writing into ``out``: it holds ``out/.lock``.
         OSError: the store could not be written; its ``filename`` is the
@@ -212,8 +221,12 @@ def _sweep(spec, tasks, store, source_text, say, report, options) -> pd.DataFram
             options["workers"] = process_count(
                 "--workers", options["workers"] or os.cpu_count() or 1, len(todo)
             )
+        # A worker restarted on a loaded machine can take a minute to come
+        # back; the LocalCluster would close it after 15 s without (dask's
+        # lost-worker-timeout) and never start it again.
+        patience = {"distributed.deploy.lost-worker-timeout": f"{_NO_WORKER_GRACE}s"}
         try:
-            with HeldInterrupts() as interrupts:
+            with HeldInterrupts() as interrupts, dask.config.set(patience):
                 finished = _execute(
                     spec, todo, len(tasks), store, interrupts, timing, say, options
                 )
@@ -260,7 +273,7 @@ def _execute(spec, todo, total, store, interrupts, timing, say, options) -> int 
     timing["cluster_start_s"] = time.perf_counter() - start
     run, stopped = None, False
     try:
-        run = _Execution(client, spec, todo, total, store, options, interrupts)
+        run = _Execution(client, spec, todo, total, store, options, interrupts, say)
         interrupts.check()  # Ctrl-C while the cluster started
         say(f"dask: {_describe(client)}")
         run.execute()
@@ -305,6 +318,31 @@ class SweepInterrupted(KeyboardInterrupt):
             "sweep again to resume"
         )
         self.stored, self.total, self.out = stored, total, out
+
+
+class NoWorkersLeft(RuntimeError):
+    """A sweep stopped because its ``--scheduler`` had no worker for a while.
+
+    Every finished run is in the store; running the same sweep again, once
+    the cluster has workers, resumes it. Its arguments are kept as
+    attributes of the same names.
+
+    Args:
+        scheduler: the scheduler's address.
+        stored: runs of the sweep (up to its ``limit``) now in the store.
+        total: runs of the sweep (up to its ``limit``).
+        out: the sweep's directory.
+        grace: how long the cluster had no worker [s].
+    """
+
+    def __init__(self, scheduler: str, stored: int, total: int, out: str, grace: float):
+        super().__init__(
+            f"the dask scheduler at {scheduler} has had no worker for {grace:g} s: "
+            f"stopped with {stored} of {total} runs stored in {out}; run the same "
+            "sweep again once it has workers"
+        )
+        self.scheduler, self.stored, self.total = scheduler, stored, total
+        self.out, self.grace = out, grace
 
 
 def sweep_table(stored: pd.DataFrame, tasks: list[RunTask]) -> pd.DataFrame:
@@ -509,10 +547,12 @@ class _Execution:
     looks at few futures.
     """
 
-    def __init__(self, client, spec, todo, total, store, options, interrupts):
+    def __init__(self, client, spec, todo, total, store, options, interrupts, say):
         self.client, self.spec, self.store = client, spec, store
         self.todo, self.total, self.bar = list(todo), total, options["bar"]
-        self.interrupts = interrupts
+        self.interrupts, self.say = interrupts, say
+        self.scheduler, self.workers = options["scheduler"], options["workers"]
+        self.no_worker_since = None  # the first poll that saw no worker alive
         keep = {
             "none": (),
             "failed": ("failed",),
@@ -566,6 +606,7 @@ class _Execution:
                     continue
                 last_check = now
                 processing = self.client.processing()  # every worker, its runs
+                self._check_workers(processing, now)
                 self.window = 2 * max(len(processing), 1) + 2  # it may grow
                 for worker, future, since in self._running(processing, now):
                     task = self.pending[future].task
@@ -674,6 +715,43 @@ class _Execution:
                 running[first] = self.running.get(first, now)
         self.running = running
         return [(w, by_key[key], since) for (w, key), since in running.items()]
+
+    def _check_workers(self, processing: dict, now: float) -> None:
+        """Never wait on a cluster without workers.
+
+        After :data:`_NO_WORKER_GRACE` with no worker alive (none with the
+        scheduler, and on the sweep's own LocalCluster none still starting),
+        the LocalCluster's workers are replaced (their nannies closed, as
+        many new ones started), or on a ``--scheduler`` the sweep stops
+        (:class:`NoWorkersLeft`).
+
+        Args:
+            processing: :meth:`Client.processing` (worker -> its keys).
+            now: the time of this poll [s].
+        """
+        cluster = getattr(self.client, "own_cluster", None)
+        starting = cluster is not None and any(
+            process.is_alive() for process in _worker_processes(cluster)
+        )
+        if processing or starting:
+            self.no_worker_since = None
+            return
+        if self.no_worker_since is None:
+            self.no_worker_since = now
+        if now - self.no_worker_since < _NO_WORKER_GRACE:
+            return
+        if cluster is None:
+            stored = self.total - len(self.todo) + self.finished
+            raise NoWorkersLeft(
+                self.scheduler, stored, self.total, self.store.out, _NO_WORKER_GRACE
+            )
+        self.say(
+            f"dask: no worker alive for {_NO_WORKER_GRACE:g} s; starting "
+            f"{self.workers} new"
+        )
+        cluster.scale(0)
+        cluster.scale(self.workers)
+        self.no_worker_since = now  # the new ones have as long to start
 
     def _restart(self, worker: str, future) -> None:
         """Stop the run of ``future`` on ``worker``: restart the worker.
@@ -808,6 +886,7 @@ def _tally(table: pd.DataFrame) -> str:
 __all__ = [
     "ROW_COLUMNS",
     "TIMING_COLUMNS",
+    "NoWorkersLeft",
     "SweepInterrupted",
     "execute_run",
     "local_cluster",

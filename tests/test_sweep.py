@@ -8,6 +8,7 @@ import os
 import signal
 import subprocess
 import sys
+import threading
 import time
 
 import numpy as np
@@ -55,6 +56,26 @@ def small_spec(**changes):
 
 def comparable(table):
     return table.drop(columns=[c for c in TIMING_COLUMNS if c in table])
+
+
+def in_thread(function, *args, **kwargs):
+    """``function(*args, **kwargs)`` in a thread: a hang fails the test
+    (after HANG_GUARD) instead of stopping the suite."""
+    box = {}
+
+    def call():
+        try:
+            box["value"] = function(*args, **kwargs)
+        except BaseException as error:  # noqa: BLE001 (raised again below)
+            box["error"] = error
+
+    thread = threading.Thread(target=call, daemon=True)
+    thread.start()
+    thread.join(HANG_GUARD)
+    assert not thread.is_alive(), f"{function.__name__} hung"
+    if "error" in box:
+        raise box["error"]
+    return box["value"]
 
 
 def test_a_small_sweep_gives_each_run_as_simulated_alone(tmp_path):
@@ -216,6 +237,91 @@ def test_a_run_waiting_behind_a_hung_run_is_not_blamed_for_its_restart(tmp_path)
     alone = simulate(base, "TSMC", raise_on_failure=False)
     assert (once.status, once.reason) == (alone.status, alone.reason)
     assert once.n_samples == len(alone.t)
+
+
+def test_a_local_cluster_that_lost_every_worker_gets_new_ones(tmp_path, monkeypatch):
+    # The one worker vanishes for good (its nanny closed, as dask closes the
+    # nanny of a worker slow to come back): with no worker alive for the
+    # grace period, the sweep starts a new one instead of waiting forever,
+    # and both runs (the fine one waited behind the vanished one) are rows
+    # as if run alone.
+    monkeypatch.setattr("drake_wmr.sweep._NO_WORKER_GRACE", 10.0)
+    marker = tmp_path / "vanished"
+    faults = [f"vanish_once:{marker}", "fine"]
+    spec = small_spec(
+        controllers=["TSMC"],
+        parts={
+            "faults": SweepPart(
+                grid=[GridAxis(path="description", values=faults, name="fault")]
+            )
+        },
+    )
+    lines = []
+    table = in_thread(
+        run_sweep,
+        spec,
+        str(tmp_path / "out"),
+        workers=1,
+        run_function=sweep_faults.faulty_run,
+        report=False,
+        progress=lines.append,
+    )
+    assert marker.exists()
+    assert "dask: no worker alive for 10 s; starting 1 new" in lines
+    alone = simulate(
+        load_scenario("field", [f"duration={DURATION}"]), "TSMC", raise_on_failure=False
+    )
+    assert list(table["fault"]) == faults
+    for row in table.itertuples():
+        assert (row.status, row.reason) == (alone.status, alone.reason)
+        assert row.n_samples == len(alone.t)
+
+
+def test_a_sweep_on_a_cluster_without_workers_stops_with_one_line(tmp_path):
+    # --scheduler: a cluster of the user's with no worker (none started, or
+    # all lost). The sweep does not wait forever: after the grace period it
+    # stops, in one line naming the scheduler and the runs stored (two, from
+    # a first sweep into the same --out), and exits 2.
+    from distributed import LocalCluster
+
+    spec_file = tmp_path / "spec.yaml"
+    spec_file.write_text(
+        "name: stalled\n"
+        "base: field\n"
+        f"set: [duration={DURATION}]\n"
+        "controllers: [TSMC]\n"
+        "parts:\n"
+        "  seeds:\n"
+        "    grid:\n"
+        "      - {path: random_seed, values: [0, 1, 2, 3]}\n"
+    )
+    out = tmp_path / "out"
+    run_sweep(str(spec_file), str(out), workers=1, limit=2, report=False)
+    # drake-wmr, with a grace period short enough for a test.
+    command = (
+        "import sys, drake_wmr.sweep, drake_wmr.cli; "
+        "drake_wmr.sweep._NO_WORKER_GRACE = 2.0; "
+        "sys.exit(drake_wmr.cli.main())"
+    )
+    with LocalCluster(n_workers=0, dashboard_address=None) as cluster:
+        address = cluster.scheduler_address
+        done = subprocess.run(
+            [sys.executable, "-c", command, "sweep", str(spec_file)]
+            + ["--out", str(out), "--scheduler", address, "--no-report"],
+            cwd=tmp_path,
+            capture_output=True,
+            text=True,
+            timeout=HANG_GUARD,
+            env={**os.environ, "MPLBACKEND": "Agg"},
+        )
+    assert done.returncode == 2, done.stderr
+    (line,) = done.stderr.strip().splitlines()
+    assert line == (
+        f"drake-wmr: error: the dask scheduler at {address} has had no worker for "
+        f"2 s: stopped with 2 of 4 runs stored in {out}; run the same sweep "
+        "again once it has workers"
+    )
+    assert len(ResultStore(str(out)).run_ids()) == 2
 
 
 def test_a_sweep_killed_midway_resumes_with_every_run_once(tmp_path, capsys):
