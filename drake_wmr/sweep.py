@@ -93,6 +93,10 @@ _POLL_PERIOD = 0.5
 # How long closing the client, then the cluster, may take before the
 # workers are killed [s].
 _CLOSE_TIMEOUT = 3.0
+# How long fetching a finished run's row may take [s] before the run is taken
+# as lost with its worker (see _outcome): a row, even with its arrays on a
+# loaded machine, comes in well under a second.
+_FETCH_TIMEOUT = 30.0
 # How long a sweep waits with no worker alive before it starts new ones (on
 # its own LocalCluster) or stops (NoWorkersLeft, on a --scheduler) [s]: as
 # long as dask waits for restarted workers (Client.restart_workers: 4x its 30 s
@@ -655,8 +659,10 @@ class _Execution:
         """
         died = {}  # worker -> [(key, _Submitted)] of the runs that died with it
         for future in done:
-            submitted = self.pending.pop(future)
             outcome = _outcome(future)
+            if outcome is _LOST:  # dask runs it again: wait for it again
+                continue
+            submitted = self.pending.pop(future)
             if isinstance(outcome, _WorkerDied):
                 died.setdefault(outcome.worker, []).append((future.key, submitted))
             else:
@@ -802,14 +808,24 @@ class _WorkerDied(NamedTuple):
     worker: str | None
 
 
-def _outcome(future) -> dict | _WorkerDied:
-    """The outcome of a finished future, or :class:`_WorkerDied`.
+# What _outcome gives for a run whose result was lost with its worker before
+# it was fetched: dask runs it again (its future is pending again).
+_LOST = object()
+
+
+def _outcome(future) -> dict | _WorkerDied | object:
+    """The outcome of a finished future, :class:`_WorkerDied` or :data:`_LOST`.
 
     Args:
         future: a finished future of :func:`execute_run`.
     """
     try:
-        return future.result()
+        # A result lost with its worker is computed again, and fetching it
+        # would wait for that, with no worker maybe, and nothing else looked
+        # after meanwhile (a hung run beside it, a cluster without workers).
+        return future.result(timeout=_FETCH_TIMEOUT)
+    except TimeoutError:
+        return _LOST
     except FutureCancelledError as error:
         message = f"the run was cancelled ({error})"
     except Exception as error:  # noqa: BLE001 (a worker that died, or any other)
