@@ -15,7 +15,13 @@ Each run is isolated:
 - a run still running after its wall-time limit is a ``failed`` row ("took
   longer than ...") and its worker is restarted (that stops it);
 - a run whose worker dies is run once more; if its worker dies again it is a
-  ``failed`` row ("its worker died twice ...").
+  ``failed`` row ("its worker died twice ...");
+- a run waiting behind another on its worker dies with it, but that death is
+  not counted against it (nor any when the sweep restarted the worker): it is
+  run again as it was;
+- a cluster with no worker alive for two minutes gets new workers (the
+  sweep's own LocalCluster) or stops the sweep (``scheduler``:
+  :class:`NoWorkersLeft`, every finished run stored).
 
 Every finished run is stored at once (:class:`~drake_wmr.sweep_store.ResultStore`),
 so a sweep that is killed, even by SIGKILL, resumes where it stopped when run
@@ -438,8 +444,10 @@ def local_cluster(workers: int) -> LocalCluster:
     """The LocalCluster a sweep starts: ``workers`` single-threaded processes.
 
     A worker's death reaches the sweep after one try (it retries the run once
-    itself), and each worker is given one task at a time: a task waiting on
-    a worker that dies would count as a try.
+    itself), and while many runs are in flight each worker is given one at a
+    time. With fewer (the end of a sweep) dask gives a worker more, which
+    wait behind its run; the sweep counts a worker's death against the run
+    it was running only.
 
     Args:
         workers: worker processes.
@@ -751,10 +759,8 @@ class _Execution:
             raise NoWorkersLeft(
                 self.scheduler, stored, self.total, self.store.out, _NO_WORKER_GRACE
             )
-        self.say(
-            f"dask: no worker alive for {_NO_WORKER_GRACE:g} s; starting "
-            f"{self.workers} new"
-        )
+        new = f"{self.workers} new worker" + ("s" if self.workers > 1 else "")
+        self.say(f"dask: no worker alive for {_NO_WORKER_GRACE:g} s; starting {new}")
         cluster.scale(0)
         cluster.scale(self.workers)
         self.no_worker_since = now  # the new ones have as long to start

@@ -267,7 +267,7 @@ def test_a_local_cluster_that_lost_every_worker_gets_new_ones(tmp_path, monkeypa
         progress=lines.append,
     )
     assert marker.exists()
-    assert "dask: no worker alive for 10 s; starting 1 new" in lines
+    assert "dask: no worker alive for 10 s; starting 1 new worker" in lines
     alone = simulate(
         load_scenario("field", [f"duration={DURATION}"]), "TSMC", raise_on_failure=False
     )
