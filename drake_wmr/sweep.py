@@ -563,7 +563,7 @@ class _Execution:
         self.client, self.spec, self.store = client, spec, store
         self.todo, self.total, self.bar = list(todo), total, options["bar"]
         self.interrupts, self.say = interrupts, say
-        self.scheduler, self.workers = options["scheduler"], options["workers"]
+        self.scheduler = options["scheduler"]
         self.no_worker_since = None  # the first poll that saw no worker alive
         keep = {
             "none": (),
@@ -759,10 +759,11 @@ class _Execution:
             raise NoWorkersLeft(
                 self.scheduler, stored, self.total, self.store.out, _NO_WORKER_GRACE
             )
-        new = f"{self.workers} new worker" + ("s" if self.workers > 1 else "")
+        workers = max(len(cluster.worker_spec), 1)  # as many as it started with
+        new = f"{workers} new worker" + ("s" if workers > 1 else "")
         self.say(f"dask: no worker alive for {_NO_WORKER_GRACE:g} s; starting {new}")
         cluster.scale(0)
-        cluster.scale(self.workers)
+        cluster.scale(workers)
         self.no_worker_since = now  # the new ones have as long to start
 
     def _restart(self, worker: str, future) -> None:
