@@ -15,7 +15,13 @@ Each run is isolated:
 - a run still running after its wall-time limit is a ``failed`` row ("took
   longer than ...") and its worker is restarted (that stops it);
 - a run whose worker dies is run once more; if its worker dies again it is a
-  ``failed`` row ("its worker died twice ...").
+  ``failed`` row ("its worker died twice ...");
+- a run waiting behind another on its worker dies with it, but that death is
+  not counted against it (nor any when the sweep restarted the worker): it is
+  run again as it was;
+- a cluster with no worker alive for two minutes gets new workers (the
+  sweep's own LocalCluster) or stops the sweep (``scheduler``:
+  :class:`NoWorkersLeft`, every finished run stored).
 
 Every finished run is stored at once (:class:`~drake_wmr.sweep_store.ResultStore`),
 so a sweep that is killed, even by SIGKILL, resumes where it stopped when run
@@ -39,6 +45,7 @@ import os
 import signal
 import time
 from collections.abc import Callable
+from typing import NamedTuple
 
 import dask
 import pandas as pd
@@ -92,6 +99,16 @@ _POLL_PERIOD = 0.5
 # How long closing the client, then the cluster, may take before the
 # workers are killed [s].
 _CLOSE_TIMEOUT = 3.0
+# How long fetching a finished run's row may take [s] before the run is taken
+# as lost with its worker (see _outcome): a row, even with its arrays on a
+# loaded machine, comes in well under a second.
+_FETCH_TIMEOUT = 30.0
+# How long a sweep waits with no worker alive before it starts new ones (on
+# its own LocalCluster) or stops (NoWorkersLeft, on a --scheduler) [s]: as
+# long as dask waits for restarted workers (Client.restart_workers: 4x its 30 s
+# connect timeout), twice the slowest restart seen (60 s, a worker importing
+# Drake beside 8 busy processes on 2 CPUs).
+_NO_WORKER_GRACE = 120.0
 # The statuses whose arrays come back, by the spec's ``arrays``.
 _KEEP = {"none": (), "failed": ("failed",), "not_ok": ("failed", "not_converged")}
 
@@ -154,6 +171,9 @@ def run_sweep(
             by ``drake-wmr``), after cancelling the queued runs and closing
             the cluster (its workers killed if they do not stop within a few
             seconds); every run that finished is in the store.
+        NoWorkersLeft: the cluster at ``scheduler`` had no worker for two
+            minutes (every run that finished is in the store). The sweep's
+            own LocalCluster has its workers replaced instead.
         ConfigError: another sweep (another process, or another call in
             this one) is writing into ``out``: it holds ``out/.lock``.
         OSError: the store could not be written; its ``filename`` is the
@@ -225,8 +245,12 @@ def _sweep(spec, tasks, store, source_text, say, report, options) -> pd.DataFram
             options["workers"] = process_count(
                 "--workers", options["workers"] or os.cpu_count() or 1, len(todo)
             )
+        # A worker restarted on a loaded machine can take a minute to come
+        # back; the LocalCluster would close it after 15 s without (dask's
+        # lost-worker-timeout) and never start it again.
+        patience = {"distributed.deploy.lost-worker-timeout": f"{_NO_WORKER_GRACE}s"}
         try:
-            with HeldInterrupts() as interrupts:
+            with HeldInterrupts() as interrupts, dask.config.set(patience):
                 finished = _execute(
                     spec, todo, len(tasks), store, interrupts, timing, say, options
                 )
@@ -277,7 +301,7 @@ def _execute(spec, todo, total, store, interrupts, timing, say, options) -> int 
     timing["cluster_start_s"] = time.perf_counter() - start
     run, stopped = None, False
     try:
-        run = _Execution(client, spec, todo, total, store, options, interrupts)
+        run = _Execution(client, spec, todo, total, store, options, interrupts, say)
         interrupts.check()  # Ctrl-C while the cluster started
         if kept is None:
             say(f"dask: {_describe(client)}")
@@ -327,6 +351,31 @@ class SweepInterrupted(KeyboardInterrupt):
             "sweep again to resume"
         )
         self.stored, self.total, self.out = stored, total, out
+
+
+class NoWorkersLeft(RuntimeError):
+    """A sweep stopped because its ``--scheduler`` had no worker for a while.
+
+    Every finished run is in the store; running the same sweep again, once
+    the cluster has workers, resumes it. Its arguments are kept as
+    attributes of the same names.
+
+    Args:
+        scheduler: the scheduler's address.
+        stored: runs of the sweep (up to its ``limit``) now in the store.
+        total: runs of the sweep (up to its ``limit``).
+        out: the sweep's directory.
+        grace: how long the cluster had no worker [s].
+    """
+
+    def __init__(self, scheduler: str, stored: int, total: int, out: str, grace: float):
+        super().__init__(
+            f"the dask scheduler at {scheduler} has had no worker for {grace:g} s: "
+            f"stopped with {stored} of {total} runs stored in {out}; run the same "
+            "sweep again once it has workers"
+        )
+        self.scheduler, self.stored, self.total = scheduler, stored, total
+        self.out, self.grace = out, grace
 
 
 def sweep_table(stored: pd.DataFrame, tasks: list[RunTask]) -> pd.DataFrame:
@@ -480,8 +529,10 @@ def local_cluster(workers: int) -> LocalCluster:
     """The LocalCluster a sweep starts: ``workers`` single-threaded processes.
 
     A worker's death reaches the sweep after one try (it retries the run once
-    itself), and each worker is given one task at a time: a task waiting on
-    a worker that dies would count as a try.
+    itself), and while many runs are in flight each worker is given one at a
+    time. With fewer (the end of a sweep) dask gives a worker more, which
+    wait behind its run; the sweep counts a worker's death against the run
+    it was running only.
 
     Args:
         workers: worker processes.
@@ -593,10 +644,12 @@ class _Execution:
     looks at few futures.
     """
 
-    def __init__(self, client, spec, todo, total, store, options, interrupts):
+    def __init__(self, client, spec, todo, total, store, options, interrupts, say):
         self.client, self.spec, self.store = client, spec, store
         self.todo, self.total, self.bar = list(todo), total, options["bar"]
-        self.interrupts = interrupts
+        self.interrupts, self.say = interrupts, say
+        self.scheduler = options["scheduler"]
+        self.no_worker_since = None  # the first poll that saw no worker alive
         keep = {
             "none": (),
             "failed": ("failed",),
@@ -610,7 +663,11 @@ class _Execution:
         self.versions = {
             f"version_{k.replace('-', '_')}": v for k, v in versions().items()
         }
-        self.pending = {}  # future -> (task, attempt)
+        self.pending: dict = {}  # future -> _Submitted
+        self.submitted = 0  # submissions so far
+        self.restarted: set[str] = set()  # workers the sweep restarted
+        self.held: dict = {}  # (worker, key) -> first poll that saw it there
+        self.running: dict = {}  # (worker, key) -> first poll that saw it run
         self.finished = 0  # runs stored by this execution
         self.runs_s = 0.0  # first submission to last stored run [s]
         workers = len(client.scheduler_info().get("workers", {})) or 1
@@ -618,7 +675,6 @@ class _Execution:
 
     def execute(self) -> None:
         queue = iter(self.todo)
-        started: dict[str, float] = {}
         start = time.perf_counter()
         self._fill(queue)
         last_check = start
@@ -640,30 +696,20 @@ class _Execution:
                     )
                 except TimeoutError:  # none finished: look at the running ones
                     done = []
-                for future in done:
-                    task, attempt = self.pending.pop(future)
-                    outcome = _outcome(future, attempt)
-                    if outcome is None:  # its worker died: once more
-                        self._submit(task, attempt + 1)
-                    else:
-                        self._finish(task, outcome, meter, start)
+                self._collect(done, meter, start)
                 self._fill(queue)
                 now = time.perf_counter()
                 if now - last_check < _POLL_PERIOD:
                     continue
                 last_check = now
                 processing = self.client.processing()  # every worker, its runs
+                self._check_workers(processing, now)
                 self.window = 2 * max(len(processing), 1) + 2  # it may grow
-                for worker, key, future in self._running(processing):
-                    started.setdefault(key, now)
-                    task, _ = self.pending[future]
+                for worker, future, since in self._running(processing, now):
+                    task = self.pending[future].task
                     limit = run_wall_time_limit(self.spec, task.scenario)
-                    if now - started[key] > limit:
-                        self.pending.pop(future)
-                        future.cancel()
-                        # Not raising if it comes back late (a loaded machine):
-                        # its runs wait for it, or go to the other workers.
-                        self.client.restart_workers([worker], raise_for_error=False)
+                    if now - since > limit:
+                        self._restart(worker, future)
                         self._finish(task, _timed_out(limit), meter, start)
                         self._fill(queue)
         self.runs_s = time.perf_counter() - start
@@ -682,25 +728,143 @@ class _Execution:
                 return
             self._submit(task, 0)
 
-    def _submit(self, task, attempt) -> None:
+    def _submit(self, task, attempt, spared=0) -> None:
         payload = {
             "scenario": task.scenario,
             "controller": task.controller,
             "keep": "all" if task.keep_arrays else self.keep,
             "run_function": self.run_function,
         }
-        future = self.client.submit(
-            execute_run, payload, key=f"run-{task.run_id}-{attempt}", pure=False
-        )
-        self.pending[future] = (task, attempt)
+        # A key of its own for each submission: dask may still hold the last.
+        key = f"run-{task.run_id}-{attempt}" + (f"-spared{spared}" if spared else "")
+        future = self.client.submit(execute_run, payload, key=key, pure=False)
+        self.submitted += 1
+        self.pending[future] = _Submitted(task, attempt, spared, self.submitted)
 
-    def _running(self, processing: dict):
-        """(worker, key, future) of each submitted run a worker is running."""
-        by_key = {f.key: f for f in self.pending}
-        for worker, keys in processing.items():
-            for key in keys:
-                if key in by_key:
-                    yield worker, key, by_key[key]
+    def _collect(self, done, meter, start) -> None:
+        """Store the runs of the finished futures ``done``, or submit them again.
+
+        A worker that dies takes every run it holds with it: the one it was
+        running and any waiting behind it. Its death counts against one of
+        them only, the one it was running (:meth:`_first`), and against none
+        if the sweep restarted it (to stop a run past its wall-time limit,
+        already a row). The others are spared: submitted again as they were.
+        """
+        died = {}  # worker -> [(key, _Submitted)] of the runs that died with it
+        for future in done:
+            outcome = _outcome(future)
+            if outcome is _LOST:  # dask runs it again: wait for it again
+                continue
+            submitted = self.pending.pop(future)
+            if isinstance(outcome, _WorkerDied):
+                died.setdefault(outcome.worker, []).append((future.key, submitted))
+            else:
+                self._finish(submitted.task, outcome, meter, start)
+        for worker, runs in died.items():
+            blamed = None if worker in self.restarted else self._first(worker, runs)
+            for key, (task, attempt, spared, _) in runs:
+                if key != blamed:
+                    self._submit(task, attempt, spared + 1)
+                elif attempt == 0:  # once more
+                    self._submit(task, attempt + 1)
+                else:
+                    self._finish(task, _died_twice(), meter, start)
+
+    def _first(self, worker: str, runs: list) -> str:
+        """The key of the run ``worker`` runs first of ``runs`` (key, _Submitted).
+
+        A worker runs one run at a time, and dask may give it more, which
+        wait behind it. The one it runs is the one it has held longest (by
+        the polls that saw it there), and of those it took at once the
+        first submitted: a worker runs its tasks in the order they were
+        submitted.
+        """
+        never = math.inf  # not seen there: it came after the ones seen
+        key, _ = min(
+            runs,
+            key=lambda run: (self.held.get((worker, run[0]), never), run[1].number),
+        )
+        return key
+
+    def _running(self, processing: dict, now: float) -> list:
+        """(worker, future, since) of the run each worker is running.
+
+        The run a worker is running is the one it runs first of ours
+        (:meth:`_first`); ``since`` is the first poll that saw it so. The
+        wall time of the runs waiting behind it has not started.
+
+        Args:
+            processing: :meth:`Client.processing` (worker -> its keys).
+            now: the time of this poll [s].
+        """
+        by_key = {future.key: future for future in self.pending}
+        ours = {
+            worker: [(key, self.pending[by_key[key]]) for key in keys if key in by_key]
+            for worker, keys in processing.items()
+        }
+        self.held = {
+            (worker, key): self.held.get((worker, key), now)
+            for worker, runs in ours.items()
+            for key, _ in runs
+        }
+        running = {}
+        for worker, runs in ours.items():
+            if runs:
+                first = (worker, self._first(worker, runs))
+                running[first] = self.running.get(first, now)
+        self.running = running
+        return [(w, by_key[key], since) for (w, key), since in running.items()]
+
+    def _check_workers(self, processing: dict, now: float) -> None:
+        """Never wait on a cluster without workers.
+
+        After :data:`_NO_WORKER_GRACE` with no worker alive (none with the
+        scheduler, and on the sweep's own LocalCluster none still starting),
+        the LocalCluster's workers are replaced (their nannies closed, as
+        many new ones started), or on a ``--scheduler`` the sweep stops
+        (:class:`NoWorkersLeft`).
+
+        Args:
+            processing: :meth:`Client.processing` (worker -> its keys).
+            now: the time of this poll [s].
+        """
+        cluster = getattr(self.client, "own_cluster", None)
+        starting = cluster is not None and any(
+            process.is_alive() for process in _worker_processes(cluster)
+        )
+        if processing or starting:
+            self.no_worker_since = None
+            return
+        if self.no_worker_since is None:
+            self.no_worker_since = now
+        if now - self.no_worker_since < _NO_WORKER_GRACE:
+            return
+        if cluster is None:
+            stored = self.total - len(self.todo) + self.finished
+            raise NoWorkersLeft(
+                self.scheduler, stored, self.total, self.store.out, _NO_WORKER_GRACE
+            )
+        workers = max(len(cluster.worker_spec), 1)  # as many as it started with
+        new = f"{workers} new worker" + ("s" if workers > 1 else "")
+        self.say(f"dask: no worker alive for {_NO_WORKER_GRACE:g} s; starting {new}")
+        cluster.scale(0)
+        cluster.scale(workers)
+        self.no_worker_since = now  # the new ones have as long to start
+
+    def _restart(self, worker: str, future) -> None:
+        """Stop the run of ``future`` on ``worker``: restart the worker.
+
+        The runs waiting behind it on that worker die with it, spared
+        (:meth:`_collect`: the worker is in ``restarted``).
+        """
+        self.pending.pop(future)
+        future.cancel()
+        self.restarted.add(worker)
+        # Not raising if it comes back late (a loaded machine): its runs wait
+        # for it, or go to the other workers. A worker gone since the poll
+        # (dask then raises KeyError) has stopped the run already.
+        with contextlib.suppress(KeyError):
+            self.client.restart_workers([worker], raise_for_error=False)
 
     def _finish(self, task, outcome, meter, start) -> None:
         result = outcome.pop("result", None)
@@ -716,23 +880,63 @@ class _Execution:
         meter.update(1)
 
 
-def _outcome(future, attempt: int) -> dict | None:
-    """The outcome of a finished future; None if its worker died the first time."""
+class _Submitted(NamedTuple):
+    """A run submitted to the cluster, as :class:`_Execution` keeps it."""
+
+    task: RunTask
+    # Deaths of its worker counted against the run so far (0 or 1).
+    attempt: int
+    # Times it was spared: submitted again because its worker died for
+    # another run's sake (see _Execution._collect).
+    spared: int
+    # Submissions of the execution up to this one: their order.
+    number: int
+
+
+class _WorkerDied(NamedTuple):
+    """What :func:`_outcome` gives for a run whose worker died."""
+
+    # The worker's address (None if dask did not say).
+    worker: str | None
+
+
+# What _outcome gives for a run whose result was lost with its worker before
+# it was fetched: dask runs it again (its future is pending again).
+_LOST = object()
+
+
+def _outcome(future) -> dict | _WorkerDied | object:
+    """The outcome of a finished future, :class:`_WorkerDied` or :data:`_LOST`.
+
+    Args:
+        future: a finished future of :func:`execute_run`.
+    """
     try:
-        return future.result()
+        # A result lost with its worker is computed again, and fetching it
+        # would wait for that, with no worker maybe, and nothing else looked
+        # after meanwhile (a hung run beside it, a cluster without workers).
+        return future.result(timeout=_FETCH_TIMEOUT)
+    except TimeoutError:
+        return _LOST
     except FutureCancelledError as error:
         message = f"the run was cancelled ({error})"
     except Exception as error:  # noqa: BLE001 (a worker that died, or any other)
         if type(error).__name__ == "KilledWorker":
-            if attempt == 0:
-                return None
-            message = (
-                "its worker died twice (the run kills the process it runs in, "
-                "e.g. a crash in native code or running out of memory)"
-            )
-        else:
-            detail = " ".join(str(error).split())
-            message = f"the run raised {type(error).__name__}: {detail}"
+            worker = getattr(error, "last_worker", None)
+            return _WorkerDied(getattr(worker, "address", None))
+        detail = " ".join(str(error).split())
+        message = f"the run raised {type(error).__name__}: {detail}"
+    return _failed(message)
+
+
+def _died_twice() -> dict:
+    return _failed(
+        "its worker died twice (the run kills the process it runs in, e.g. a "
+        "crash in native code or running out of memory)"
+    )
+
+
+def _failed(message: str) -> dict:
     return {
         "status": "failed",
         "reason": message,
@@ -748,14 +952,7 @@ def _timed_out(limit: float) -> dict:
         f"took longer than the wall-time limit of {limit:g} s (stopped; its "
         "worker was restarted)"
     )
-    return {
-        "status": "failed",
-        "reason": message,
-        "failure": message,
-        "failure_time_s": None,
-        "wall_time_s": limit,
-        "metrics": {},
-    }
+    return {**_failed(message), "wall_time_s": limit}
 
 
 def _row(spec: SweepSpec, task: RunTask, outcome: dict, version_columns: dict) -> dict:
@@ -797,6 +994,7 @@ def _tally(table: pd.DataFrame) -> str:
 __all__ = [
     "ROW_COLUMNS",
     "TIMING_COLUMNS",
+    "NoWorkersLeft",
     "SweepCluster",
     "SweepInterrupted",
     "execute_run",
