@@ -77,7 +77,10 @@ CASES = {
     "mass_1.3": ("true mass 1.3x nominal", on_field("robot.mass_scale=1.3")),
     "figure_eight": ("figure eight (size 2 m, 12 s)", on_path(FigureEightTrajectory())),
     "waypoints": ("closed waypoint loop at 1.5 m/s", on_path(LOOP)),
-    "field_sensed": ("sensor noise and a 2 ms delay", on_field(base="field_sensed")),
+    "field_sensed": (
+        "pose noise, 4096-count encoders and a biased gyro (Kalman), a 2 ms delay",
+        on_field(base="field_sensed"),
+    ),
     "encoders": ("V from 16384-count wheel encoders", on_field(ENCODERS)),
     # Issue 21: what a real robot senses, and floors it is not told.
     "encoders_4096": ("4096-count encoders, Kalman filter", on_field(ENCODERS_4096)),
@@ -85,9 +88,19 @@ CASES = {
         "4096-count encoders, Kalman filter with a gyro",
         on_field(ENCODERS_4096, "gyro.enabled=true"),
     ),
-    "sensed_encoders": (
-        "field_sensed with 4096-count encoders for its V noise (Kalman)",
-        on_field(ENCODERS_4096, "sensor_noise.V=[0.0, 0.0]", base="field_sensed"),
+    "sensed_no_gyro": (
+        "field_sensed without its gyro (encoders alone, Kalman)",
+        on_field("gyro.enabled=false", base="field_sensed"),
+    ),
+    "sensed_gaussian": (
+        "field_sensed as it was before the estimator: Gaussian V noise of the "
+        "encoders' size, no encoders, no gyro, no filter",
+        on_field(
+            "encoders.counts_per_revolution=0",
+            "gyro.enabled=false",
+            "sensor_noise.V=[0.016, 0.063]",
+            base="field_sensed",
+        ),
     ),
     "told_1_on_06": (
         "told mu = 1.0 on a 0.6 floor, traction control",

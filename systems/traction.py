@@ -84,7 +84,8 @@ class TractionControlConfig:
     # they did; needs a torque limit (it lowers it).
     enabled: bool = False
     # |rim speed − ground speed| above which a wheel slips [m/s]; above the
-    # noise of the chassis speed read (field_sensed: 0.022 m/s per wheel).
+    # noise of the chassis speed read (a 4096-count encoder differenced at
+    # 1 kHz: 0.022 m/s per wheel).
     slip_speed: float = 0.1
     # A rim accelerating faster than this times μ̂ g slips [-].
     acceleration_margin: float = 1.0

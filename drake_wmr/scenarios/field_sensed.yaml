@@ -4,27 +4,31 @@
 #
 # - Pose q: 1 mm in x and y and 2 mrad in theta (about 0.1 deg), what wheel
 #   odometry fused with an IMU heading holds over a few seconds.
-# - Velocity V from wheel encoders of 4096 counts per revolution, differenced
-#   at the 1 kHz control rate: one count is 2 pi r / 4096 = 0.077 mm of rim
-#   travel, so a wheel's speed is quantised to 0.077 m/s per sample, a
-#   uniform error of standard deviation 0.077 / sqrt(12) = 0.022 m/s per
-#   wheel. Combined, v = r (w_R + w_L) / 2 gets 0.022 / sqrt(2) = 0.016 m/s
-#   and w = r (w_R - w_L) / (2 R) gets 0.022 / (sqrt(2) 0.25) = 0.063 rad/s.
-#   (Modelled as Gaussian noise of those standard deviations, independent
-#   per sample.)
+# - Wheel encoders of 4096 counts per revolution (a 1024-line encoder
+#   decoded x4), read at the 1 kHz control rate: one count per sample is
+#   2 pi r / 4096 per ms = 0.077 m/s of rim speed, so differencing alone
+#   gives a wheel speed quantised to 0.077 m/s (v within 0.016 m/s RMS, w
+#   within 0.063 rad/s). The estimator (a Kalman filter per wheel, on by
+#   default with encoders) turns the counts into the V the controllers read.
+# - A MEMS yaw-rate gyro: 0.005 rad/s of noise per reading and an
+#   uncalibrated bias of 0.01 rad/s (about 0.6 deg/s), fused into w by the
+#   filter, which estimates the bias.
 # - A delay of 2 samples (2 ms): reading and filtering the sensors.
 #
 # Everything else is field's.
 name: field_sensed
 description: >-
-  field with what real sensors give the controllers: pose noise, the
-  velocity noise of wheel encoders differenced at the control rate
-  (modelled as Gaussian noise) and a measurement delay (the values and why:
-  see the file).
+  field with what real sensors give the controllers: pose noise, quantised
+  wheel encoders and a yaw-rate gyro with a bias, fused by the Kalman
+  filter, and a measurement delay (the values and why: see the file).
 sensor_noise:
   q: [0.001, 0.001, 0.002]
-  V: [0.016, 0.063]
 sensor_delay: 2
+encoders:
+  counts_per_revolution: 4096
+gyro:
+  enabled: true
+  bias: 0.01
 robot:
   mass_scale: 1.1
   inertia_scale: 1.1
