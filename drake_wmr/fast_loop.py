@@ -38,8 +38,14 @@ from drake_wmr.scenario import Scenario, controller_entry, validated
 from drake_wmr.signal_log import SignalLog
 from drake_wmr.systems.actuation import inverse_input_matrix
 from drake_wmr.systems.disturbances import NoDisturbance
-from drake_wmr.systems.fused_loop import LOGGED, ContactReadout, FusedTrackingStep
+from drake_wmr.systems.fused_loop import (
+    F_TRUE,
+    LOGGED,
+    ContactReadout,
+    FusedTrackingStep,
+)
 from drake_wmr.systems.ideal_plant import ideal_dynamics
+from drake_wmr.systems.kernels.plant import UncertaintyKernel
 from drake_wmr.systems.robot_state import state_indices, wheel_angle_indices
 from drake_wmr.systems.sensors import NoiseTable
 from drake_wmr.systems.sliding_mode import fit_switching
@@ -180,6 +186,7 @@ def add_fused_loop(
             estimator=scenario.estimator_design(),
             gyro=scenario.gyro_table(),
             traction=scenario.traction_kernel(),
+            uncertainty=_uncertainty(scenario, nominal),
         ),
     )
     hold = builder.AddNamedSystem(f"{name}_hold", ZeroOrderHold(h, step.size))
@@ -211,11 +218,25 @@ def add_fused_loop(
                 wrench.get_output_port(),
                 robot.plant.get_applied_generalized_force_input_port(),
             )
-    signals = {signal: ports[signal] for signal, _ in LOGGED}
+    signals = {signal: ports[signal] for signal, _ in _logged(step)}
     # The robot's outputs are the loop's signals, on either plant.
     for signal in robot.output_ports():
         setattr(robot, signal, signals[signal])
     return FusedLoop(robot, step, hold, scenario, signals, entry_name, entry)
+
+
+def _logged(step: FusedTrackingStep):
+    """The step's logged signals: :data:`LOGGED`, and ``f_true`` when asked."""
+    return (*LOGGED, *((F_TRUE,) if "f_true" in step.layout else ()))
+
+
+def _uncertainty(scenario, nominal):
+    """The true f's kernel when ``scenario.log.f_true``, else None."""
+    if not scenario.log.f_true:
+        return None
+    return UncertaintyKernel(
+        np.ravel(nominal.M0), np.ravel(nominal.B), scenario.control_period
+    )
 
 
 def _noise(scenario):
@@ -251,7 +272,7 @@ def build_fused_diagram(
     log = SignalLog.of_vector(
         builder,
         loop.step.get_step_output_port(),
-        {signal: layout[signal] for signal, _ in LOGGED},
+        {signal: layout[signal] for signal, _ in _logged(loop.step)},
         scenario.logged_period,
     )
     for signal, port in loop.signals.items():

@@ -40,7 +40,17 @@ from drake_wmr.systems.sliding_mode import terminal_convergence_time
 #: Keys :func:`compute_metrics` needs in its ``result_like`` mapping.
 REQUIRED_SIGNALS = ("t", "q", "q_r", "e", "s", "wheel_torque")
 #: Keys it uses when present (absent or ``None``: the metric is ``None``).
-OPTIONAL_SIGNALS = ("saturated", "wheel_slip", "mo", "ec")
+OPTIONAL_SIGNALS = ("saturated", "wheel_slip", "mo", "ec", "f_true")
+
+#: Keys of :func:`estimate_error`'s dict, as :func:`compute_metrics` names them.
+ESTIMATE_KEYS = (
+    "f_estimate_error",
+    "f_estimate_error_v",
+    "f_estimate_error_w",
+    "f_estimate_rms",
+    "f_true_rms",
+    "f_constant_error",
+)
 
 #: Keys of each channel's dict returned by :func:`finite_time_check`.
 FINITE_TIME_KEYS = (
@@ -82,7 +92,10 @@ def compute_metrics(
             [v, w]; ``wheel_torque`` (N, k) N·m [right, left]. Optional
             (absent or ``None``: metric ``None``): ``saturated`` (N,) or
             (N, k) flags; ``wheel_slip`` (N, k) m/s per wheel; ``mo`` and
-            ``ec`` (N, k) BEL model output and emotional cue (BEL-TSMC only).
+            ``ec`` (N, k) the controller's estimate of f (BEL's MO, an
+            observer's f̂) and the emotional cue EC of eq. (33);
+            ``f_true`` (N, k) the true lumped uncertainty f of eq. (26)
+            (logged when the scenario asks, ``log.f_true``).
         band: position-error band of the settling time, m (>= 0).
         steady_from: start of the steady part, s; ``None`` picks it (below).
         cutoff_hz: cut-off of the high-frequency power share, Hz (> 0).
@@ -129,9 +142,19 @@ def compute_metrics(
           :func:`time_in_saturation`); ``peak_side_slip_m_s``:
           :func:`peak_side_slip` of the chassis over the whole run;
           ``slip_threshold_m_s``.
-        - ``bel_rms_approx_error``: RMS of ||EC - MO|| (N and N·m combined,
-          as the paper's norm) over the steady part;
-          ``bel_rms_approx_error_full``: over the whole run.
+        - ``bel_rms_approx_error``: EC-based: RMS of ||EC - MO|| (N and N·m
+          combined, as the paper's norm) over the steady part;
+          ``bel_rms_approx_error_full``: over the whole run. EC is the
+          controller's own, measured f (one sample late, from differences of
+          the V it reads), not the true f.
+        - Against the true f (``f_true`` given, else ``None``), over the
+          steady part (:func:`estimate_error`): ``f_estimate_error``
+          RMS(||f - mo||) / RMS(||f||) (1 for an estimate that stays zero),
+          ``f_estimate_error_v``, ``f_estimate_error_w`` the same per
+          channel, ``f_estimate_rms`` RMS(||f - mo||) [N and N·m combined]
+          (these four also need ``mo``); ``f_true_rms`` RMS(||f||) and
+          ``f_constant_error`` RMS(||f - mean f||) / RMS(||f||), the error
+          of the best constant estimate (the mean of f over the window).
         - ``finite_time``: :func:`finite_time_check` per channel [v, w];
           ``finite_time_s_band``, ``finite_time_e_tol``.
 
@@ -191,6 +214,7 @@ def compute_metrics(
         "slip_threshold_m_s": slip_threshold,
         "bel_rms_approx_error": None,
         "bel_rms_approx_error_full": None,
+        **dict.fromkeys(ESTIMATE_KEYS),
         "finite_time": finite_time_check(
             t, signals["e"], signals["s"], l, alpha, beta, s_band, e_tol
         ),
@@ -214,6 +238,9 @@ def compute_metrics(
     if ec is not None and mo is not None:
         norm, metrics["bel_rms_approx_error_full"] = approximation_error(t, ec, mo)
         metrics["bel_rms_approx_error"] = rms_after(t, norm, steady)
+    f_true = signals.get("f_true")
+    if f_true is not None:
+        metrics.update(estimate_error(t, f_true, mo, steady))
     return metrics
 
 
@@ -423,6 +450,80 @@ def approximation_error(
         )
     norm = np.sqrt(np.sum((ec - mo) ** 2, axis=1))
     return norm, rms_after(t, norm, t0)
+
+
+def estimate_error(
+    t: Any, f_true: Any, f_hat: Any = None, t0: float | None = None
+) -> dict[str, Any]:
+    """A controller's estimate f̂ against the true lumped uncertainty f, over t >= t0.
+
+    Norms are over the channels [v, w] (N and N·m combined, as the paper's
+    ||f − MO|| of eq. 27); samples pair by index (f at the log instant t_k
+    with the estimate logged at t_k: see docs/systems.md, "The true lumped
+    uncertainty f", for what each is at t_k).
+
+    Args:
+        t: time base (N,), s.
+        f_true: the true f (N, k), ``f_true`` of a run [N, N·m].
+        f_hat: the estimate (N, k), the ``mo`` signal (BEL's MO, DOB-TSMC's
+            f̂), or None (only the two metrics of f itself).
+        t0: start of the window, s; ``None`` for ``t[0]``.
+
+    Returns:
+        The :data:`ESTIMATE_KEYS`: ``f_estimate_error`` RMS(||f − f̂||) /
+        RMS(||f||), ``f_estimate_error_v`` and ``f_estimate_error_w`` the
+        same per channel (of a two-channel f), ``f_estimate_rms``
+        RMS(||f − f̂||) (these four None without ``f_hat``), ``f_true_rms``
+        RMS(||f||), ``f_constant_error`` RMS(||f − f̄||) / RMS(||f||) with f̄
+        the mean of f over the window (the best constant estimate). nan for
+        an empty window or f = 0 there.
+    """
+    t = _time("t", t)
+    f_true, _ = _columns("f_true", f_true, t.size)
+    window = _window(t, t0)
+    f = f_true[window]
+    result: dict[str, Any] = dict.fromkeys(ESTIMATE_KEYS)
+    if f.shape[0] == 0:
+        result.update(f_true_rms=math.nan, f_constant_error=math.nan)
+    else:
+        size = _rms_norm(f)
+        result["f_true_rms"] = size
+        result["f_constant_error"] = _ratio(_rms_norm(f - f.mean(axis=0)), size)
+    if f_hat is None:
+        return result
+    f_hat, _ = _columns("f_hat", f_hat, t.size)
+    if f_hat.shape != f_true.shape:
+        raise ValueError(
+            f"f_hat must have the shape of f_true {f_true.shape}, "
+            f"got f_hat.shape={f_hat.shape}"
+        )
+    if f.shape[0] == 0:
+        result.update(
+            f_estimate_error=math.nan,
+            f_estimate_rms=math.nan,
+            f_estimate_error_v=math.nan,
+            f_estimate_error_w=math.nan,
+        )
+        return result
+    miss = f - f_hat[window]
+    result["f_estimate_rms"] = _rms_norm(miss)
+    result["f_estimate_error"] = _ratio(result["f_estimate_rms"], result["f_true_rms"])
+    if f.shape[1] == 2:
+        for j, channel in enumerate(("v", "w")):
+            result[f"f_estimate_error_{channel}"] = _ratio(
+                float(np.sqrt(np.mean(miss[:, j] ** 2))),
+                float(np.sqrt(np.mean(f[:, j] ** 2))),
+            )
+    return result
+
+
+def _rms_norm(x: np.ndarray) -> float:
+    """RMS over the rows of the row norms of ``x`` (N, k)."""
+    return float(np.sqrt(np.mean(np.sum(x**2, axis=1))))
+
+
+def _ratio(value: float, size: float) -> float:
+    return value / size if size > 0 else math.nan
 
 
 def total_variation_rate(

@@ -6,7 +6,7 @@ import os
 from drake_wmr.claims import CLAIM_RULE, CLAIM_TEXT
 from drake_wmr.feasibility import check_reference
 from drake_wmr.results import atomic_write
-from drake_wmr.runs import RunSummary, fmt, max_of, mean_of
+from drake_wmr.runs import RunSummary, ec_estimate_error, fmt, max_of, mean_of
 from drake_wmr.scenario import describe_scenario
 
 
@@ -239,35 +239,54 @@ def estimate_table(runs: list[RunSummary]) -> str:
     """The controllers that estimate f, against TSMC: what the estimate buys.
 
     One row per run that logs an estimate of the lumped uncertainty (a BEL's
-    MO, an observer's f̂): RMS(EC − estimate) / RMS(EC) over the steady part
-    (1 for an estimate that stays zero), and its chattering (TV) and RMS
-    tracking error relative to the group's first TSMC run. "" when the group
-    has no such run or no TSMC run.
+    MO, an observer's f̂): the EC-based RMS(EC − estimate) / RMS(EC) over
+    the steady part (1 for an estimate that stays zero), when the runs
+    logged the true f (``log.f_true``) also RMS(f − estimate) / RMS(f) and
+    the best constant's RMS(f − mean f) / RMS(f), and its chattering (TV)
+    and RMS tracking error relative to the group's first TSMC run. "" when
+    the group has no such run or no TSMC run.
 
     Args:
         runs: the runs of one (scenario, plant) group, ablations included.
     """
     tsmc = next((r for r in runs if r.paper_role == "tsmc" and r.status == "ok"), None)
-    estimating = [r for r in runs if r.metrics.get("f_estimate_error") is not None]
+    estimating = [r for r in runs if ec_estimate_error(r.metrics) is not None]
     if tsmc is None or not estimating:
         return ""
     tv0 = mean_of(tsmc.metrics.get("tv_rate_Nm_per_s"))
     err0 = tsmc.metrics.get("rms_error_m")
+    # Against the true f too when a run logged it (a record written before
+    # the EC-based error had its own name holds that as f_estimate_error).
+    true_f = any(
+        "f_estimate_error_ec" in r.metrics
+        and r.metrics.get("f_estimate_error") is not None
+        for r in estimating
+    )
+    extra = " | RMS(f − estimate) / RMS(f) | RMS(f − mean f) / RMS(f)" if true_f else ""
     lines = [
         f"Estimates of the lumped uncertainty f, against {tsmc.controller} "
-        "(steady part; EC, eq. 33, is the measured f):",
+        "(steady part; EC, eq. 33, is the controller's measured f"
+        + ("; f the true f, log.f_true" if true_f else "")
+        + "):",
         "",
-        "| run | status | RMS(EC − estimate) / RMS(EC) | TV / "
+        f"| run | status | RMS(EC − estimate) / RMS(EC){extra} | TV / "
         f"{tsmc.controller}'s | RMS err / {tsmc.controller}'s |",
-        "|---|---|---|---|---|",
+        "|---|---|---|---|---|" + ("---|---|" if true_f else ""),
     ]
     for run in estimating:
         m = run.metrics
         tv = mean_of(m.get("tv_rate_Nm_per_s"))
         err = m.get("rms_error_m")
+        cells = ""
+        if true_f:
+            cells = (
+                f"| {fmt(m.get('f_estimate_error'), '{:.3f}')} "
+                f"| {fmt(m.get('f_constant_error'), '{:.3f}')} "
+            )
         lines.append(
             f"| {run.controller} | {_status_cell(run)} "
-            f"| {fmt(m.get('f_estimate_error'), '{:.2f}')} "
+            f"| {fmt(ec_estimate_error(m), '{:.2f}')} "
+            f"{cells}"
             f"| {fmt(_ratio(tv, tv0), '{:.3g}')} "
             f"| {fmt(_ratio(err, err0), '{:.2f}')} |"
         )

@@ -51,8 +51,20 @@ SIGNALS: dict[str, tuple[int, str, str]] = {
     "chassis_tilt": (1, "rad", "angle between the chassis z axis and vertical"),
 }
 
+#: Signals logged only when the scenario asks (``log``): name -> (width,
+#: unit, meaning). A run that did not log one has no such key (not zeros).
+ASKED_SIGNALS: dict[str, tuple[int, str, str]] = {
+    "f_true": (
+        2,
+        "N, N m",
+        "true lumped uncertainty f = B̄ τ − M̄0 V̇ of eq. (26), the plant's true "
+        "V̇ (log.f_true)",
+    ),
+}
+
 #: Column names of each signal in the CSV and the DataFrame, one per column of
-#: :data:`SIGNALS` (weights channel-major: ``G_A_v0`` is channel v, input 0).
+#: :data:`SIGNALS` and :data:`ASKED_SIGNALS` (weights channel-major:
+#: ``G_A_v0`` is channel v, input 0).
 SIGNAL_COLUMNS: dict[str, tuple[str, ...]] = {
     "q": ("x", "y", "theta"),
     "q_r": ("x_r", "y_r", "theta_r"),
@@ -72,6 +84,7 @@ SIGNAL_COLUMNS: dict[str, tuple[str, ...]] = {
     "G_OC": ("G_OC_v0", "G_OC_v1", "G_OC_w0", "G_OC_w1"),
     "chassis_height": ("chassis_height",),
     "chassis_tilt": ("chassis_tilt",),
+    "f_true": ("f_true_v", "f_true_w"),
 }
 
 # How the temporary files of atomic_write end (".<name>.<random>.tmp").
@@ -229,7 +242,8 @@ class SimulationResult:
         if unknown:
             raise ValueError(
                 f"{self.label}: signals {unknown} are not in "
-                f"drake_wmr.results.SIGNALS; known: {list(SIGNALS)}"
+                f"drake_wmr.results.SIGNALS or ASKED_SIGNALS; known: "
+                f"{[*SIGNALS, *ASKED_SIGNALS]}"
             )
         columns, blocks = [], []
         for name, names in SIGNAL_COLUMNS.items():
@@ -386,6 +400,7 @@ def make_synthetic_result(
 
 
 __all__ = [
+    "ASKED_SIGNALS",
     "SIGNALS",
     "SIGNAL_COLUMNS",
     "SimulationResult",

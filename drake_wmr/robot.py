@@ -402,7 +402,9 @@ class IdealRobot(Robot):
 
     plant_name = "ideal"
 
-    def __init__(self, name, ports, nominal, geometry, model, ideal_plant):
+    def __init__(
+        self, name, ports, nominal, geometry, model, ideal_plant, disturbance=None
+    ):
         """Made by :func:`add_robot`, which adds the systems and wires the ports.
 
         Args:
@@ -415,9 +417,13 @@ class IdealRobot(Robot):
                 (before the model error of ``model``).
             model: the true robot (:class:`RobotModel`).
             ideal_plant: the robot's :class:`IdealWmrPlant` in the builder.
+            disturbance: the ``tau_d`` output port of its disturbance
+                source, or None (no disturbance).
         """
         super().__init__(name, ports, nominal, geometry, model)
         self.ideal_plant = ideal_plant
+        #: The disturbance τ̄_d's output port (None without a disturbance).
+        self.disturbance = disturbance
 
     def set_initial_state(self, root_context, q0, V0) -> None:
         """Set the plant's continuous state [q0, V0].
@@ -642,14 +648,14 @@ def _add_ideal_robot(builder, model, name, nominal, disturbance):
         plant.get_chassis_height_output_port(),
         plant.get_chassis_tilt_output_port(),
     )
+    tau_d = None
     if not isinstance(disturbance, NoDisturbance):
         source = builder.AddNamedSystem(
             f"{name}_disturbance", DisturbanceSource(disturbance)
         )
-        builder.Connect(
-            source.get_tau_d_output_port(), plant.get_disturbance_input_port()
-        )
-    return IdealRobot(name, ports, nominal, geometry, model, plant)
+        tau_d = source.get_tau_d_output_port()
+        builder.Connect(tau_d, plant.get_disturbance_input_port())
+    return IdealRobot(name, ports, nominal, geometry, model, plant, tau_d)
 
 
 __all__ = [

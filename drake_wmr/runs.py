@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from drake_wmr.metrics import compute_metrics, peak_abs
+from drake_wmr.metrics import ESTIMATE_KEYS, compute_metrics, peak_abs
 from drake_wmr.status import TrackingCriteria
 
 
@@ -74,9 +74,11 @@ def run_metrics(result, entry, criteria: TrackingCriteria) -> dict:
         metrics["slip_onset_s"] = None
         metrics["time_slipping_s"] = None
         metrics["peak_side_slip_m_s"] = None
-    if not result.metadata.get("learner"):  # no MO, EC: no BEL metrics
+    if not result.metadata.get("learner"):  # no MO, EC: no estimate metrics
         metrics["bel_rms_approx_error"] = None
         metrics["bel_rms_approx_error_full"] = None
+        for name in ESTIMATE_KEYS[:4]:  # the estimate's (f's own stay)
+            metrics[name] = None
     metrics["traction_limit_Nm"] = result.metadata.get("traction_limit_Nm")
     metrics["torque_limit_Nm"] = result.metadata.get("torque_limit")
     # Traction control's estimate of the floor (None when it is off).
@@ -88,13 +90,30 @@ def run_metrics(result, entry, criteria: TrackingCriteria) -> dict:
     metrics["bel_rms_ec"] = _rms_after(
         result.t, result.signals["ec"], metrics.get("steady_from_s")
     )
-    # How far the controller's estimate of f (BEL's MO, an observer's f̂) is
-    # from the measured f (EC), relative to f: 1 for an estimate that is zero.
+    # EC-based: how far the controller's estimate of f (BEL's MO, an
+    # observer's f̂) is from its measured f (EC, eq. 33), relative to EC: 1
+    # for an estimate that is zero. Against the true f: f_estimate_error
+    # (compute_metrics, when the run logged f_true).
     error, size = metrics.get("bel_rms_approx_error"), metrics["bel_rms_ec"]
-    metrics["f_estimate_error"] = (
+    metrics["f_estimate_error_ec"] = (
         None if error is None or not size else float(error) / float(size)
     )
     return metrics
+
+
+def ec_estimate_error(metrics: dict) -> float | None:
+    """The EC-based RMS(EC − estimate) / RMS(EC) of a run's metrics.
+
+    ``f_estimate_error_ec``; a record written before that name existed
+    (no such key) kept it as ``f_estimate_error``, which now means the
+    error against the true f.
+
+    Args:
+        metrics: a run's metrics (:func:`run_metrics`, or read back).
+    """
+    if "f_estimate_error_ec" in metrics:
+        return metrics["f_estimate_error_ec"]
+    return metrics.get("f_estimate_error")
 
 
 def _rms_after(t, values, t0) -> float | None:

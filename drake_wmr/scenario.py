@@ -197,6 +197,30 @@ class FailureLimits:
             require_positive(name, getattr(self, name))
 
 
+@dataclasses.dataclass
+class LogConfig:
+    """Signals logged only when asked (each adds columns to every sample).
+
+    In YAML ``log: {f_true: true}``; on the command line ``--set
+    log.f_true=true``.
+    """
+
+    # Log the true lumped uncertainty f = B̄ τ − M̄0 V̇ of eq. (26) as the
+    # signal f_true [N, N m] (and the f_estimate_error metrics against it):
+    # on the ideal plant from its own eq. (8), on the contact plant from its
+    # acceleration over each control period (docs/systems.md, "The true
+    # lumped uncertainty f").
+    f_true: bool = False
+
+    def __post_init__(self):
+        self.validate()
+
+    def validate(self):
+        require(
+            isinstance(self.f_true, bool), "f_true", self.f_true, "be true or false"
+        )
+
+
 def default_simulator_config() -> SimulatorConfig:
     """Drake's simulator settings: RK3 with error control, steps of at most 1 ms.
 
@@ -271,6 +295,9 @@ class Scenario:
     )
     # Run length [s].
     duration: float = 10.0
+    # Signals logged only when asked: log.f_true, the true lumped
+    # uncertainty f (default off).
+    log: LogConfig = field(default_factory=LogConfig)
     # Logging period [s]; None (the default): every control sample, or, for
     # a run whose log would pass drake_wmr.limits.LOG_BUDGET_BYTES, every
     # n-th with the smallest n that fits (logged_period says which).
@@ -1233,6 +1260,7 @@ __all__ = [
     "Controller",
     "FailureLimits",
     "InitialState",
+    "LogConfig",
     "Scenario",
     "apply_overrides",
     "default_controllers",

@@ -29,7 +29,7 @@ from pydrake.systems.framework import DiagramBuilder, EventStatus
 from drake_wmr.controllers import ControllerEntry, controller_metadata
 from drake_wmr.fast_loop import build_fused_diagram, fused_kernel
 from drake_wmr.feasibility import check_reference
-from drake_wmr.results import SIGNALS, SimulationResult
+from drake_wmr.results import ASKED_SIGNALS, SIGNALS, SimulationResult
 from drake_wmr.robot import Robot, add_robot, read_nominal_model
 from drake_wmr.scenario import (
     FailureLimits,
@@ -59,6 +59,7 @@ from drake_wmr.systems.sensors import (
 from drake_wmr.systems.sliding_mode import fit_switching
 from drake_wmr.systems.tracking import TrackingController
 from drake_wmr.systems.traction import RimSpeed, TractionControl
+from drake_wmr.systems.uncertainty import IdealPlantUncertainty, SteppedUncertainty
 from drake_wmr.systems.validation import fail, require_choice
 from drake_wmr.wmr_plant import WHEEL_JOINTS
 
@@ -255,9 +256,33 @@ def add_tracking_loop(
     for signal in SIGNALS:
         if signal in outputs:
             signals[signal] = tracking.GetOutputPort(signal)
+    if scenario.log.f_true:
+        signals["f_true"] = _add_true_uncertainty(builder, scenario, robot, tracking)
     return TrackingLoop(
         robot, tracking, scenario, signals, entry_name, entry, estimator, control
     )
+
+
+def _add_true_uncertainty(builder, scenario, robot, tracking):
+    """Add ``<name>_f_true``, the true lumped uncertainty f of the robot's
+    plant (:mod:`drake_wmr.systems.uncertainty`); its output port."""
+    torque = tracking.get_wheel_torque_output_port()  # what the plant holds
+    if robot.plant_name == "contact":
+        system = builder.AddNamedSystem(
+            f"{robot.name}_f_true",
+            SteppedUncertainty(robot.M0, robot.B, scenario.control_period),
+        )
+    else:
+        system = builder.AddNamedSystem(
+            f"{robot.name}_f_true",
+            IdealPlantUncertainty(robot.ideal_plant.dynamics, robot.M0, robot.B),
+        )
+        builder.Connect(robot.q, system.GetInputPort("q"))
+        if robot.disturbance is not None:
+            builder.Connect(robot.disturbance, system.GetInputPort("disturbance"))
+    builder.Connect(robot.V, system.GetInputPort("V"))
+    builder.Connect(torque, system.GetInputPort("wheel_torque"))
+    return system.get_f_true_output_port()
 
 
 def _add_estimator(builder, scenario, robot, design, noise, name):
@@ -843,6 +868,9 @@ def _collect(scenario, loop, log, context, failure):
         # broadcast zero (no memory), not an array the length of the run.
         data = logs[name] if name in logs else np.broadcast_to(0.0, (n, width))
         signals[name] = data[:, 0] if width == 1 else data
+    for name in ASKED_SIGNALS:  # only when logged (absent is honest, not zero)
+        if name in logs:
+            signals[name] = logs[name]
     # Never keep a non-finite sample; never keep samples past the failure.
     finite = np.ones(n, dtype=bool)
     for value in signals.values():

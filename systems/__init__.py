@@ -41,6 +41,7 @@ from drake_wmr.systems.trajectories import (
     TrajectoryShape,
     WaypointTrajectory,
 )
+from drake_wmr.systems.uncertainty import IdealPlantUncertainty, SteppedUncertainty
 
 __all__ = [
     "BelConfig",
@@ -55,6 +56,7 @@ __all__ = [
     "FigureEightTrajectory",
     "GovernedTrajectory",
     "IdealPlantParameters",
+    "IdealPlantUncertainty",
     "IdealWmrPlant",
     "KinematicGains",
     "KinematicLaw",
@@ -68,6 +70,7 @@ __all__ = [
     "SmcGains",
     "SplineCurve",
     "StepDisturbance",
+    "SteppedUncertainty",
     "TerminalSlidingModeController",
     "TorqueLimitConfig",
     "TrackingController",

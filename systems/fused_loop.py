@@ -50,9 +50,11 @@ estimator), ``estimator`` (the state estimator's state, 25, with it:
 :data:`~drake_wmr.systems.estimator.ESTIMATOR_STATE`; the raw per-wheel rim
 speeds at ``rim_speed_R``/``rim_speed_L``, the estimated [v, w] at
 ``v``/``w``, the gyro's last reading at ``gyro_yaw_rate``),
-``traction`` (traction control's state, with it on), ``controller`` (the
-kernel's state) and then one section per logged signal
-(:data:`LOGGED`).
+``traction`` (traction control's state, with it on), ``f_true_memory``
+(the contact plant's previous sample for the true f, 5, when f is logged),
+``controller`` (the kernel's state) and then one section per logged signal
+(:data:`LOGGED`), then ``f_true`` (2) when the true lumped uncertainty is
+logged (:data:`F_TRUE`).
 
 Steps 1-7 are the loop's kernels (:mod:`drake_wmr.systems.kernels`),
 composed by :class:`~drake_wmr.systems.kernels.loop.FusedStep`: the same
@@ -87,6 +89,7 @@ from drake_wmr.systems.kernels.actuation import TorqueMapKernel
 from drake_wmr.systems.kernels.controller import ControllerKernel, PythonKernel
 from drake_wmr.systems.kernels.kinematics import KinematicLawKernel
 from drake_wmr.systems.kernels.loop import FusedStep
+from drake_wmr.systems.kernels.plant import UNCERTAINTY_MEMORY, UncertaintyKernel
 from drake_wmr.systems.kernels.sensors import OdometryKernel
 from drake_wmr.systems.kernels.traction import rim_speeds
 from drake_wmr.systems.kinematics import KinematicGains
@@ -116,6 +119,10 @@ LOGGED = (
     ("chassis_height", 1),
     ("chassis_tilt", 1),
 )
+
+#: The logged signal of the true lumped uncertainty f (eq. 26), after
+#: :data:`LOGGED` when asked (``uncertainty``).
+F_TRUE = ("f_true", 2)
 
 
 class ContactReadout(NamedTuple):
@@ -190,6 +197,10 @@ class FusedTrackingStep(LeafSystem):
         traction: traction control's kernel
             (:class:`~drake_wmr.systems.kernels.traction.TractionControlKernel`,
             needs a ``torque_limit``), or None.
+        uncertainty: the
+            :class:`~drake_wmr.systems.kernels.plant.UncertaintyKernel` of
+            the nominal model, to log the true lumped uncertainty f as
+            ``f_true`` (:data:`F_TRUE`); None: not logged.
     """
 
     def __init__(
@@ -211,6 +222,7 @@ class FusedTrackingStep(LeafSystem):
         estimator: EstimatorDesign | None = None,
         gyro: GyroTable | None = None,
         traction=None,
+        uncertainty: UncertaintyKernel | None = None,
     ):
         super().__init__()
         require_positive("control_period", control_period)
@@ -246,8 +258,13 @@ class FusedTrackingStep(LeafSystem):
             ("encoder", 0 if encoder is None else ODOMETRY_SIZE),
             ("estimator", 0 if estimator is None else ESTIMATOR_SIZE),
             ("traction", 0 if traction is None else int(traction.size)),
+            (
+                "f_true_memory",
+                UNCERTAINTY_MEMORY if uncertainty is not None and self.contact else 0,
+            ),
             ("controller", int(kernel.size)),
             *LOGGED,
+            *(() if uncertainty is None else (F_TRUE,)),
         ]
         bounds = np.cumsum([0] + [n for _, n in sizes]).tolist()
         #: name -> slice of the step vector.
@@ -294,13 +311,14 @@ class FusedTrackingStep(LeafSystem):
             control_period,
             noise is not None,
             traction,
+            uncertainty,
         )  # fmt: skip
         fused = self.fused
         form, reason = kernels.implementation(
             fused, fused.controller, getattr(kernel, "tsmc", None), fused.reference,
             fused.disturbance, fused.law, fused.torques, fused.ideal, fused.odometry,
             fused.estimator,
-            fused.traction,
+            fused.traction, fused.uncertainty,
         )  # fmt: skip
         if python_kernel:
             form = "python"
@@ -391,4 +409,4 @@ def _make_calc(system, noise, gyro):
     return calc
 
 
-__all__ = ["LOGGED", "ContactReadout", "FusedTrackingStep"]
+__all__ = ["F_TRUE", "LOGGED", "ContactReadout", "FusedTrackingStep"]

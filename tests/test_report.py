@@ -35,17 +35,24 @@ def test_estimate_table_compares_each_estimate_with_tsmc():
     tsmc.metrics["rms_error_m"] = 0.0009
     learner = run("bel_tsmc", 1.9, 40.0)
     learner.controller = "BEL-TSMC-learns"
-    learner.metrics.update(rms_error_m=0.00099, f_estimate_error=0.19)
+    learner.metrics.update(rms_error_m=0.00099, f_estimate_error_ec=0.19)
     paper = run("bel_tsmc", 2.0, 0.02)
-    paper.metrics.update(rms_error_m=0.0009, f_estimate_error=1.0)
+    paper.metrics.update(rms_error_m=0.0009, f_estimate_error=1.0)  # an old record
     table = estimate_table([tsmc, learner, paper])
     rows = table.splitlines()
     assert "against TSMC" in rows[0]
-    # One row per estimating run: the estimate error, TV and error ratios.
+    assert "| RMS(EC − estimate) / RMS(EC) | TV / TSMC's |" in rows[2]
+    # One row per estimating run: the EC-based estimate error, TV and error
+    # ratios (an old record's f_estimate_error was the EC-based one).
     assert rows[-2] == "| BEL-TSMC-learns | ok | 0.19 | 0.25 | 1.10 |"
     assert rows[-1] == "| BEL-TSMC | ok | 1.00 | 0.000125 | 1.00 |"
     # Without a TSMC run there is nothing to compare with.
     assert estimate_table([learner, paper]) == ""
+    # Runs that logged the true f get its columns too.
+    learner.metrics.update(f_estimate_error=0.2241, f_constant_error=0.158)
+    rows = estimate_table([tsmc, learner]).splitlines()
+    assert "RMS(f − estimate) / RMS(f) | RMS(f − mean f) / RMS(f)" in rows[2]
+    assert rows[-1] == "| BEL-TSMC-learns | ok | 0.19 | 0.224 | 0.158 | 0.25 | 1.10 |"
 
 
 def test_each_section_opens_with_what_runs_on_its_plant(tmp_path):

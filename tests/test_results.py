@@ -9,6 +9,7 @@ import pandas as pd
 import pytest
 
 from drake_wmr.results import (
+    ASKED_SIGNALS,
     SIGNAL_COLUMNS,
     SIGNALS,
     SimulationResult,
@@ -49,8 +50,8 @@ def test_npz_round_trip(tmp_path):
 
 
 def test_every_signal_has_one_readable_name_per_column():
-    assert list(SIGNAL_COLUMNS) == list(SIGNALS)
-    for name, (width, _, _) in SIGNALS.items():
+    assert list(SIGNAL_COLUMNS) == [*SIGNALS, *ASKED_SIGNALS]
+    for name, (width, _, _) in {**SIGNALS, **ASKED_SIGNALS}.items():
         assert len(SIGNAL_COLUMNS[name]) == width, name
     names = [c for columns in SIGNAL_COLUMNS.values() for c in columns]
     assert len(set(names)) == len(names) and "t" not in names

@@ -21,7 +21,11 @@ and the sensor noise of the instant (drawn in Python before it), writing the
    (:class:`~.actuation.TorqueMapKernel`) under the limit factors held,
 5. the controller's sample (any :class:`~.controller.ControllerKernel`),
 6. the chassis wrench (contact plant) or one RK3 step of the ideal plant
-   (:class:`~drake_wmr.systems.kernels.plant.IdealDynamicsKernel`).
+   (:class:`~drake_wmr.systems.kernels.plant.IdealDynamicsKernel`),
+7. when asked, the true lumped uncertainty f of eq. (26)
+   (:class:`~drake_wmr.systems.kernels.plant.UncertaintyKernel`): on the
+   ideal plant at the instant, with the torque held up to it; on the
+   contact plant over the last period, from the memory in ``held``.
 
 The layout of ``held`` and ``out`` (offsets of their sections) is the
 :class:`~drake_wmr.systems.fused_loop.FusedTrackingStep`'s.
@@ -62,11 +66,14 @@ class FusedStep:
         h: the sample period [s].
         noisy: whether ``noise`` is added to what the controller reads.
         traction: the traction control's kernel, or None (the limit alone).
+        uncertainty: the true f's kernel, or None (f not logged); with it
+            the layout has ``f_true`` (the logged f) and, on the contact
+            plant, ``f_true_memory`` (the previous sample).
     """
 
     def __init__(self, controller, reference, disturbance, law, torques, layout,
                  readout, ideal, odometry, estimator, drag, h, noisy,
-                 traction=None):  # fmt: skip
+                 traction=None, uncertainty=None):  # fmt: skip
         self.controller = controller
         self.reference = reference
         self.disturbance = disturbance
@@ -96,6 +103,10 @@ class FusedStep:
         self.c0 = layout["controller"].start
         self.c1 = layout["controller"].stop
         self.log_at = layout["q"].start
+        self.uncertainty = uncertainty
+        self.has_uncertainty = uncertainty is not None
+        self.f_at = layout["f_true"].start if self.has_uncertainty else 0
+        self.f_memory_at = layout["f_true_memory"].start if self.has_uncertainty else 0
 
     def step(self, t, held, plant, out, n0, n1, n2, n3, n4, g):
         """One sample (module docstring) from ``held`` into ``out``.
@@ -225,6 +236,16 @@ class FusedStep:
         # mo, ec, G_A, G_OC (12) at at + 26
         out[at + 38] = height
         out[at + 39] = tilt
+        if self.has_uncertainty:
+            if self.contact:  # over the period that ends now; then remember
+                f_true = self.uncertainty.stepped(held, self.f_memory_at, v, w)
+                self.uncertainty.remember(out, self.f_memory_at, v, w, t0, t1)
+            else:  # the torque held up to now (t0, t1) on the state now
+                f_true = self.uncertainty.instant(
+                    self.ideal, theta, v, w, t0, t1, F_d, M_d
+                )
+            out[self.f_at] = f_true[0]
+            out[self.f_at + 1] = f_true[1]
         if self.contact:
             out[0] = t0
             out[1] = t1

@@ -1,13 +1,15 @@
 # cython: infer_types=True
 """The robot side of the loop: the contact plant's readout, the chassis wrench,
-and the ideal plant's dynamics (eq. 8-9) and its fixed RK3 step.
+the ideal plant's dynamics (eq. 8-9) and its fixed RK3 step, and the true
+lumped uncertainty f of eq. (26) on either plant.
 
-:mod:`drake_wmr.systems.robot_state`, :mod:`drake_wmr.systems.disturbances`
-and :mod:`drake_wmr.systems.ideal_plant` document these; their LeafSystems
-and the fused loop call the functions here.
+:mod:`drake_wmr.systems.robot_state`, :mod:`drake_wmr.systems.disturbances`,
+:mod:`drake_wmr.systems.ideal_plant` and :mod:`drake_wmr.systems.uncertainty`
+document these; their LeafSystems and the fused loop call the functions here.
 """
 
 import cython
+from cython.cimports.drake_wmr.systems.kernels.bel import emotional_cue
 from cython.cimports.libc.math import acos, atan2, cos, remainder, sin
 
 COMPILED = cython.compiled
@@ -201,4 +203,120 @@ class IdealDynamicsKernel:
         out[out_at + 4] = x4 + sixth * (k1[4] + 4.0 * k2[4] + k3[4])
 
 
-__all__ = ["IdealDynamicsKernel", "chassis_wrench", "planar_state", "yaw"]
+#: Entries of :class:`UncertaintyKernel`'s memory (the contact plant's
+#: previous sample): ``[v, w, F, M, has_previous]``.
+UNCERTAINTY_MEMORY = 5
+
+
+class UncertaintyKernel:
+    """The true lumped uncertainty f of eq. (26), ``f = B̄ τ − M̄0 V̇``.
+
+    What the plant does minus what the controllers' nominal model predicts
+    for the same applied torque: the nominal model says ``M̄0 V̇ = B̄ τ``
+    (eq. 26 with f = 0), so f is ``B̄ τ`` (the applied wheel torques τ, the
+    commands after the limit, through the nominal B̄) minus ``M̄0`` times
+    the acceleration V̇ the plant really has. It is eq. (33)'s EC
+    (:func:`~drake_wmr.systems.kernels.bel.emotional_cue`) with the true V̇
+    and the torque of the same instant instead of a difference of measured
+    V and the last sample's torque.
+
+    - Ideal plant, :meth:`instant`: V̇ from eq. (8) itself
+      (:meth:`IdealDynamicsKernel.derivatives`) at the sample instant t_k,
+      with the true state at t_k, the disturbance at t_k and the torque the
+      plant held up to t_k (the logged ``wheel_torque``): f(t_k⁻).
+    - Contact plant, :meth:`stepped`: the discrete plant's acceleration
+      over the last control period, ``V̇ = (V_k − V_{k−1}) / h`` of the true
+      V read off the plant's state, with the torque the plant held over that
+      period (stored at t_{k−1}: :meth:`remember`). For a discrete plant this
+      is its acceleration, not an approximation of it (with a plant step
+      shorter than h, its mean over the period). 0 at the first sample.
+
+    Args:
+        M0: the nominal inertia M̄0, ``(m00, m01, m10, m11)`` row-major.
+        B: the nominal input matrix B̄, ``(b00, b01, b10, b11)`` row-major.
+        period: the control period h [s].
+    """
+
+    def __init__(self, M0, B, period):
+        self.m00, self.m01, self.m10, self.m11 = (float(v) for v in M0)
+        self.b00, self.b01, self.b10, self.b11 = (float(v) for v in B)
+        self.period = float(period)
+
+    def applied(self, tau_R, tau_L):
+        """``B̄ τ``: the generalized force [F, M] of wheel torques [N, N m].
+
+        Args:
+            tau_R: right wheel torque [N m].
+            tau_L: left wheel torque [N m].
+        """
+        return (
+            self.b00 * tau_R + self.b01 * tau_L,
+            self.b10 * tau_R + self.b11 * tau_L,
+        )
+
+    def instant(self, model, theta, v, w, tau_R, tau_L, F_d, M_d):
+        """f on the ideal plant at an instant, ``(f_v, f_w)`` [N, N m].
+
+        Args:
+            model: the plant's :class:`IdealDynamicsKernel` (the true robot).
+            theta: heading [rad].
+            v: forward speed [m/s].
+            w: yaw rate [rad/s].
+            tau_R: right wheel torque the plant holds [N m].
+            tau_L: left wheel torque the plant holds [N m].
+            F_d: disturbance force [N].
+            M_d: disturbance moment [N m].
+        """
+        d = model.derivatives(theta, v, w, tau_R, tau_L, F_d, M_d)
+        return emotional_cue(
+            self.applied(tau_R, tau_L),
+            (self.m00, self.m01, self.m10, self.m11),
+            (d[3], d[4]),
+        )
+
+    @cython.cdivision(True)  # period > 0 (validated where it is set)
+    def stepped(self, memory, at, v, w):
+        """f over the last period on the contact plant, ``(f_v, f_w)`` [N, N m].
+
+        Args:
+            memory: holds the previous sample, ``memory[at:at + 5]``
+                (:data:`UNCERTAINTY_MEMORY`; written by :meth:`remember`).
+            at: where it starts.
+            v: forward speed now [m/s].
+            w: yaw rate now [rad/s].
+        """
+        if memory[at + 4] <= 0.0:  # no period before the first sample
+            return (0.0, 0.0)
+        return emotional_cue(
+            (memory[at + 2], memory[at + 3]),
+            (self.m00, self.m01, self.m10, self.m11),
+            ((v - memory[at]) / self.period, (w - memory[at + 1]) / self.period),
+        )
+
+    def remember(self, out, at, v, w, tau_R, tau_L):
+        """Store this sample for the next :meth:`stepped`: V now, B̄ τ held next.
+
+        Args:
+            out: where the memory goes, ``out[at:at + 5]``.
+            at: where it starts.
+            v: forward speed now [m/s].
+            w: yaw rate now [rad/s].
+            tau_R: right wheel torque the plant holds over the next period [N m].
+            tau_L: left wheel torque the plant holds over the next period [N m].
+        """
+        force = self.applied(tau_R, tau_L)
+        out[at] = v
+        out[at + 1] = w
+        out[at + 2] = force[0]
+        out[at + 3] = force[1]
+        out[at + 4] = 1.0
+
+
+__all__ = [
+    "UNCERTAINTY_MEMORY",
+    "IdealDynamicsKernel",
+    "UncertaintyKernel",
+    "chassis_wrench",
+    "planar_state",
+    "yaw",
+]
