@@ -782,6 +782,15 @@ def _bel_figure(runs: list[_Run]) -> Figure | None:
                 alpha=0.4,
                 label=f"EC (eq. 33) {run.label}" if column == 0 else None,
             )
+            f_true = run.signal("f_true")  # logged when the scenario asks
+            if f_true is not None:
+                axes.plot(
+                    *envelope(t, f_true[:n, column]),
+                    color="0.2",
+                    lw=0.6,
+                    alpha=0.5,
+                    label=f"true f (eq. 26) {run.label}" if column == 0 else None,
+                )
             mo_label = f"MO (eq. 1) {run.label}" if column == 0 else False
             run.line(axes, t, mo, label=mo_label, lw=1.6)
         channel = "force channel v" if column == 0 else "moment channel w"

@@ -269,6 +269,23 @@ def evaluate(seed: int = 7) -> dict[str, np.ndarray]:
         ideal.rk3_step(state, 0, 0.0, 1e-3, *rng.normal(size=2), forces, result, 0)
         record("rk3", [*ideal.derivatives(*rng.normal(size=7)), *result])
 
+    # The true f: at an instant (ideal), over a period (contact), before and
+    # after the first sample's memory.
+    uncertainty = plant.UncertaintyKernel((10.5, 0.1, 0.2, 5.03), (20, 20, 5, -5), 1e-3)
+    for _ in range(N):
+        memory = np.ascontiguousarray(rng.normal(size=5))
+        memory[4] = float(rng.uniform() < 0.8)
+        remembered = np.zeros(5)
+        uncertainty.remember(remembered, 0, *rng.normal(size=4))
+        record(
+            "uncertainty",
+            [
+                *uncertainty.instant(ideal, *rng.normal(size=7)),
+                *uncertainty.stepped(memory, 0, *rng.normal(size=2)),
+                *remembered,
+            ],
+        )
+
     # The sensors: encoders (given or integrated angles) and the delay line.
     odometry = sensors.OdometryKernel(Odometry(4096, 1e-3, 0.08, 0.2))
     for _ in range(N):

@@ -98,6 +98,10 @@ def test_the_cases_reach_every_branch(both_forms):
     assert np.all(here["governor/circle"][:, 9] == 1.0)
     ratio = here["governor/demand/1.7"][:, 8]
     assert (ratio > 1.0).any() and (ratio < 1.0).any()
+    # The true f over a period: zero before the first stored sample only.
+    stepped = here["uncertainty"][:, 2:4]
+    first = np.all(stepped == 0.0, axis=1)
+    assert 0 < first.sum() < len(first)
     # The step and the sinusoid: off before their start, on after.
     for name in ("step", "sinusoid"):
         t, F = here[f"disturbance/{name}"][:, :2].T

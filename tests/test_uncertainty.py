@@ -245,3 +245,24 @@ def test_sweep_rows_carry_the_estimate_metrics():
         ):
             # A number for an estimating entry; NaN (absent) for TSMC.
             assert math.isfinite(row[column]) == estimating, (name, column)
+
+
+def test_bel_figure_draws_the_true_f_when_logged():
+    from drake_wmr import plots
+    from drake_wmr.results import make_synthetic_result
+
+    result = make_synthetic_result("BEL-TSMC")
+    assert result.metadata["learner"]
+    n = len(result.t)
+    figure = plots._bel_figure(plots._runs([result]))
+    labels = {line.get_label() for axes in figure.axes for line in axes.get_lines()}
+    assert not any(label.startswith("true f") for label in labels)
+    result.signals["f_true"] = np.column_stack([np.full(n, 3.0), np.full(n, -1.0)])
+    figure = plots._bel_figure(plots._runs([result]))
+    lines = [
+        line
+        for axes in figure.axes
+        for line in axes.get_lines()
+        if line.get_label() == "true f (eq. 26) BEL-TSMC"
+    ]
+    assert len(lines) == 1 and set(lines[0].get_ydata()) == {3.0}
