@@ -34,9 +34,13 @@ MAX_RUN_SAMPLES = 10**8
 #: the contact plant (a 9 ms log) peaks under 500 MB.
 LOG_BUDGET_BYTES = 128 * 2**20
 
-#: Columns of a run's log at most: the time and every column of
+#: Columns of a run's log: the time and every column of
 #: :data:`drake_wmr.results.SIGNALS` (a test holds the two equal).
 LOG_COLUMNS = 41
+
+#: Columns a signal logged only when asked adds (``log``; those of
+#: :data:`drake_wmr.results.ASKED_SIGNALS`, a test holds them equal).
+ASKED_LOG_COLUMNS = {"f_true": 2}
 
 #: Parallel processes (``--jobs``, ``--workers``) per CPU at most.
 PROCESSES_PER_CPU = 4
@@ -101,7 +105,12 @@ def read_input(path: str, field: str, source: str | None = None) -> str:
         fail(field, source, f"be a UTF-8 text file (byte {error.start} is not)")
 
 
-def check_log_size(duration: float, log_period: float, grid: float = 0.0) -> None:
+def check_log_size(
+    duration: float,
+    log_period: float,
+    grid: float = 0.0,
+    columns: int = LOG_COLUMNS,
+) -> None:
     """Refuse a run whose log would take more than :data:`LOG_BUDGET_BYTES`.
 
     Args:
@@ -109,34 +118,39 @@ def check_log_size(duration: float, log_period: float, grid: float = 0.0) -> Non
         log_period: the logging period [s].
         grid: the control period [s]: the log_period suggested is a whole
             number of them (0: any).
+        columns: the log's columns (:data:`LOG_COLUMNS` and those of the
+            signals asked for, :data:`ASKED_LOG_COLUMNS`).
     """
     rows = duration / log_period + 1
-    size = rows * LOG_COLUMNS * 8
+    size = rows * columns * 8
     if size <= LOG_BUDGET_BYTES:
         return
     # The smallest log_period and the longest duration that fit.
-    most_rows = LOG_BUDGET_BYTES // (LOG_COLUMNS * 8) - 1
+    most_rows = LOG_BUDGET_BYTES // (columns * 8) - 1
     fail(
         "log_period",
         log_period,
         f"keep the log of a run within {_size(LOG_BUDGET_BYTES)}: this run would "
         f"log {_size(size)} ({rows:.4g} samples of duration={duration:g} s x "
-        f"{LOG_COLUMNS} columns x 8 bytes); raise log_period to at least "
+        f"{columns} columns x 8 bytes); raise log_period to at least "
         f"{_smallest_period(duration / most_rows, grid):g} s or lower duration "
         "to at most "
         f"{_floor3(most_rows * log_period):g} s",
     )
 
 
-def auto_log_period(duration: float, control_period: float) -> float:
+def auto_log_period(
+    duration: float, control_period: float, columns: int = LOG_COLUMNS
+) -> float:
     """The log period of a run that sets none: every control sample, or every
     n-th with the smallest n whose log fits :data:`LOG_BUDGET_BYTES`.
 
     Args:
         duration: the run length [s].
         control_period: the control period [s].
+        columns: the log's columns (as for :func:`check_log_size`).
     """
-    most_rows = LOG_BUDGET_BYTES // (LOG_COLUMNS * 8)
+    most_rows = LOG_BUDGET_BYTES // (columns * 8)
     samples = duration / control_period
     if not math.isfinite(samples) or samples > MAX_RUN_SAMPLES:
         return control_period  # refused by check_samples, which says why
@@ -194,6 +208,7 @@ def _floor3(value: float) -> float:
 
 
 __all__ = [
+    "ASKED_LOG_COLUMNS",
     "LOG_BUDGET_BYTES",
     "LOG_COLUMNS",
     "MAX_INPUT_BYTES",

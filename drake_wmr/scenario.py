@@ -47,6 +47,8 @@ from drake_wmr import limits
 from drake_wmr.catalog import BUILT_IN, PAPER_STUDY
 from drake_wmr.controllers import ControllerEntry, controller_types
 from drake_wmr.limits import (
+    ASKED_LOG_COLUMNS,
+    LOG_COLUMNS,
     auto_log_period,
     check_log_size,
     check_samples,
@@ -438,7 +440,18 @@ class Scenario:
         (:func:`~drake_wmr.limits.auto_log_period`)."""
         if self.log_period is not None:
             return self.log_period
-        return auto_log_period(self.duration, self.control_period)
+        return auto_log_period(self.duration, self.control_period, self.log_columns)
+
+    @property
+    def log_columns(self) -> int:
+        """The columns of this run's log: the time, every signal, and the
+        signals ``log`` asks for."""
+        asked = sum(
+            width
+            for name, width in ASKED_LOG_COLUMNS.items()
+            if getattr(self.log, name)
+        )
+        return LOG_COLUMNS + asked
 
     def logging(self) -> str:
         """How the run logs, in words (``describe_scenario``, the metadata)."""
@@ -718,7 +731,12 @@ def check_run_length(name: str, duration, scenario: "Scenario") -> None:
             f"be at least the {period} ({value:g} s)",
         )
     if scenario.log_period is not None:
-        check_log_size(duration, scenario.log_period, scenario.control_period)
+        check_log_size(
+            duration,
+            scenario.log_period,
+            scenario.control_period,
+            scenario.log_columns,
+        )
     check_samples("control_period", scenario.control_period, duration, "samples")
     time_step = getattr(getattr(scenario.plant, "multibody", None), "time_step", 0)
     if time_step:  # a discrete contact plant

@@ -14,6 +14,7 @@ import pytest
 from drake_wmr import limits, sweep
 from drake_wmr.cli import main
 from drake_wmr.limits import (
+    ASKED_LOG_COLUMNS,
     LOG_BUDGET_BYTES,
     LOG_COLUMNS,
     MAX_INPUT_BYTES,
@@ -22,7 +23,7 @@ from drake_wmr.limits import (
     max_processes,
     process_count,
 )
-from drake_wmr.results import SIGNALS
+from drake_wmr.results import ASKED_SIGNALS, SIGNALS
 from drake_wmr.scenario import describe_scenario, load_scenario
 from drake_wmr.sweep_spec import load_sweep_spec
 from drake_wmr.systems.validation import ConfigError
@@ -59,6 +60,24 @@ def _run(path, tmp_path, *extra):
 
 def test_the_log_columns_are_the_time_and_every_signal():
     assert LOG_COLUMNS == 1 + sum(width for width, _, _ in SIGNALS.values())
+    assert ASKED_LOG_COLUMNS == {
+        name: width for name, (width, _, _) in ASKED_SIGNALS.items()
+    }
+
+
+def test_signals_asked_for_count_in_the_log_budget():
+    # 400 s at 1 ms: 400 001 rows. 41 columns fit 2**27 // (41 * 8) =
+    # 409 200 rows, so every sample is logged; with log.f_true the 43
+    # columns fit 2**27 // (43 * 8) = 390 167, so every 2nd sample is.
+    plain = load_scenario("field", ["duration=400"])
+    asked = load_scenario("field", ["duration=400", "log.f_true=true"])
+    assert (plain.log_columns, asked.log_columns) == (41, 43)
+    assert plain.logged_period == 1e-3
+    assert asked.logged_period == pytest.approx(2e-3, rel=1e-12)
+    # An explicit 1 ms log period fits without f_true and is refused with it.
+    load_scenario("field", ["duration=400", "log_period=0.001"])
+    with pytest.raises(ConfigError, match="43 columns x 8 bytes"):
+        load_scenario("field", ["duration=400", "log_period=0.001", "log.f_true=true"])
 
 
 @pytest.mark.parametrize(
