@@ -12,11 +12,26 @@ import importlib.metadata
 import platform
 
 #: The built-in scenarios, ``drake_wmr/scenarios/<name>.yaml``.
-BUILT_IN = ("paper", "field", "learning", "field_sensed")
+BUILT_IN = (
+    "paper",
+    "field",
+    "learning",
+    "field_sensed",
+    "arms",
+    "speed_steps",
+    "fast_disturbance",
+    "figure_eight_arms",
+)
 #: The paper's study: what `drake-wmr paper` runs by default.
 PAPER_STUDY = ("paper", "field")
 #: The built-in sweep specs, ``drake_wmr/sweeps/<name>.yaml``.
-BUILT_IN_SPECS = ("robustness",)
+BUILT_IN_SPECS = (
+    "robustness",
+    "arms",
+    "speed_steps",
+    "fast_disturbance",
+    "figure_eight_arms",
+)
 #: The built-in tuning specs, ``drake_wmr/tunings/<name>.yaml``.
 BUILT_IN_TUNINGS = ("field_robust",)
 #: The file formats of a sweep's results store.

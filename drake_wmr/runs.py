@@ -2,10 +2,12 @@
 tables share."""
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from drake_wmr.change_metrics import change_metrics, rms_error_from
 from drake_wmr.metrics import compute_metrics, peak_abs
 from drake_wmr.status import TrackingCriteria
 
@@ -44,7 +46,9 @@ class RunSummary:
     step: str = ""
 
 
-def run_metrics(result, entry, criteria: TrackingCriteria) -> dict:
+def run_metrics(
+    result, entry, criteria: TrackingCriteria, change_times: Sequence[float] = ()
+) -> dict:
     """Every metric of one run, as the study and the sweeps report them.
 
     :func:`drake_wmr.metrics.compute_metrics` with the entry's terminal
@@ -58,7 +62,10 @@ def run_metrics(result, entry, criteria: TrackingCriteria) -> dict:
     Args:
         result: the :class:`~drake_wmr.results.SimulationResult`.
         entry: the run's controller entry (its terminal surface, if any).
-        criteria: the scenario's tracking criteria (band, slip threshold).
+        criteria: the scenario's tracking criteria (band, slip threshold,
+            recovery band).
+        change_times: the scenario's change times [s]
+            (:meth:`~drake_wmr.scenario.Scenario.change_times`).
     """
     surface = entry.terminal_surface()
     metrics = compute_metrics(
@@ -93,6 +100,18 @@ def run_metrics(result, entry, criteria: TrackingCriteria) -> dict:
     error, size = metrics.get("bel_rms_approx_error"), metrics["bel_rms_ec"]
     metrics["f_estimate_error"] = (
         None if error is None or not size else float(error) / float(size)
+    )
+    metrics.update(
+        change_metrics(
+            result.t,
+            result.signals["q"],
+            result.signals["q_r"],
+            list(change_times),
+            criteria.recovery_band,
+        )
+    )
+    metrics["rms_error_compared_m"] = rms_error_from(
+        result.t, result.signals["q"], result.signals["q_r"], criteria.compare_from
     )
     return metrics
 

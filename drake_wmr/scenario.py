@@ -73,6 +73,7 @@ from drake_wmr.systems.estimator import (
 from drake_wmr.systems.governor import GovernedTrajectory, TrajectoryGovernor
 from drake_wmr.systems.kinematics import KinematicGains
 from drake_wmr.systems.sensors import EncoderConfig, Odometry, SensorNoiseConfig
+from drake_wmr.systems.speed_schedule import ScheduledTrajectory, SpeedSchedule
 from drake_wmr.systems.traction import TractionControlConfig
 from drake_wmr.systems.trajectories import CircleTrajectory, Trajectory
 from drake_wmr.systems.validation import (
@@ -237,6 +238,10 @@ class Scenario:
     # the torque limit and the friction circle (drake_wmr.systems.governor;
     # off by default).
     trajectory_governor: TrajectoryGovernor = field(default_factory=TrajectoryGovernor)
+    # A speed schedule of the reference: the trajectory's path run at a rate
+    # ṡ(t), piecewise linear through knots (drake_wmr.systems.speed_schedule;
+    # no knots, the default: the trajectory's own speed).
+    reference_speed: SpeedSchedule = field(default_factory=SpeedSchedule)
     # Robot state at t = 0.
     initial: InitialState = field(default_factory=InitialState)
     # Kinematic law, eq. (16) (every controller's): gains k1, k2, k3 and the
@@ -547,15 +552,30 @@ class Scenario:
     def reference(self):
         """The reference the loops run: ``trajectory``, through the governor
         (a :class:`~drake_wmr.systems.governor.GovernedTrajectory`) when
-        ``trajectory_governor.enabled``."""
+        ``trajectory_governor.enabled``, on the ``reference_speed`` schedule
+        (a :class:`~drake_wmr.systems.speed_schedule.ScheduledTrajectory`)
+        when it has knots."""
+        shape = self.trajectory
+        if self.reference_speed.enabled:
+            shape = ScheduledTrajectory(shape, self.reference_speed)
         if not self.trajectory_governor.enabled:
-            return self.trajectory
+            return shape
         return GovernedTrajectory(
-            self.trajectory,
+            shape,
             self.trajectory_governor,
             self.nominal_demand(),
             self.control_period,
         )
+
+    def change_times(self) -> list[float]:
+        """The times the scenario changes something the controllers must
+        follow [s], sorted: each ramp of ``reference_speed`` and a step of the
+        disturbance (its ``change_times()``, where it has one) within the
+        run. The peak error and recovery time after each are metrics
+        (:mod:`drake_wmr.change_metrics`)."""
+        times = list(self.reference_speed.change_times())
+        times += getattr(self.disturbance, "change_times", list)()
+        return sorted({t for t in times if 0.0 < t < self.duration})
 
     def switching_limit(self) -> float | None:
         """The wheel torque the switching term may ask for:
@@ -928,6 +948,7 @@ def describe_scenario(scenario: Scenario) -> str:
         _kinematic_text(scenario.kinematic_gains()),
         f"Reference {_part(scenario.trajectory)} from q(0) = "
         f"{_value(scenario.initial.q)}, V(0) = {_value(scenario.initial.V)}"
+        + _schedule_text(scenario.reference_speed)
         + _governor_text(scenario.trajectory_governor)
         + ".",
         "No disturbance."
@@ -939,6 +960,15 @@ def describe_scenario(scenario: Scenario) -> str:
         f"{scenario.duration:g} s per run, {scenario.logging()}.",
     ]
     return " ".join(sentences)
+
+
+def _schedule_text(schedule: SpeedSchedule) -> str:
+    if not schedule.enabled:
+        return ""
+    knots = ", ".join(
+        f"{r:g} at {t:g} s" for t, r in zip(schedule.times, schedule.rates, strict=True)
+    )
+    return f", run at a scheduled speed (rate ṡ through {knots})"
 
 
 def _governor_text(governor: TrajectoryGovernor) -> str:

@@ -25,7 +25,11 @@ import dataclasses
 import numpy as np
 
 from drake_wmr.metrics import position_error, settling_time
-from drake_wmr.systems.validation import require_in_open_interval, require_positive
+from drake_wmr.systems.validation import (
+    require_in_open_interval,
+    require_nonnegative,
+    require_positive,
+)
 
 STATUSES = ("ok", "not_converged", "failed")
 
@@ -45,6 +49,16 @@ class TrackingCriteria:
     # |wheel slip| above this at any sample of the run, transient included,
     # is not tracking whatever the steady state [m/s].
     transient_slip_threshold: float = 0.5
+    # After each of the scenario's changes (a speed step, a payload change,
+    # a disturbance step) the run has recovered once its position error stays
+    # within this band until the next change [m] (drake_wmr.change_metrics).
+    recovery_band: float = 0.001
+    # Where the runs of a comparison are compared from [s]: the metric
+    # rms_error_compared_m is the RMS position error over t >= this, the same
+    # window for every controller (the steady part starts at each run's own
+    # settling time, so its RMS weighs each run's settling tail differently);
+    # None: no such metric.
+    compare_from: float | None = None
 
     def __post_init__(self):
         self.validate()
@@ -55,6 +69,9 @@ class TrackingCriteria:
         require_positive("slip_threshold", self.slip_threshold)
         require_in_open_interval("max_slipping_share", self.max_slipping_share, 0, 1)
         require_positive("transient_slip_threshold", self.transient_slip_threshold)
+        require_positive("recovery_band", self.recovery_band)
+        if self.compare_from is not None:
+            require_nonnegative("compare_from", self.compare_from)
 
 
 def tracking_status(

@@ -667,7 +667,7 @@ def _run_record(run: RunSummary) -> dict:
 
 def _summarize(result: SimulationResult, files: dict, entry, variant: bool, scenario):
     """Compute one result's metrics; return its RunSummary (``files``: its paths)."""
-    metrics = run_metrics(result, entry, scenario.tracking)
+    metrics = run_metrics(result, entry, scenario.tracking, scenario.change_times())
     return RunSummary(
         scenario=result.scenario,
         plant=result.plant,

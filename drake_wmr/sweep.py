@@ -425,7 +425,7 @@ def execute_run(task: dict) -> dict:
             "result": None,
         }
     entry = scenario.all_controllers()[result.controller]
-    metrics = run_metrics(result, entry, scenario.tracking)
+    metrics = run_metrics(result, entry, scenario.tracking, scenario.change_times())
     keep = task["keep"] == "all" or result.status in task["keep"]
     return {
         "status": result.status,

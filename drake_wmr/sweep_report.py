@@ -169,12 +169,182 @@ def write_sweep_report(
             path = os.path.join(figures, f"{name}_distributions.png")
             save_figure(distribution_figure(rows, colors), path)
             lines += [f"![distributions]({os.path.relpath(path, out)})", ""]
+        if spec.metrics:
+            lines += _declared_metrics_text(rows, spec)
     text = "\n".join(lines)
     return atomic_write(
         os.path.join(out, "report.md"),
         lambda handle: handle.write(text),
         binary=False,
     )
+
+
+def _declared_metrics_text(rows: pd.DataFrame, spec: SweepSpec) -> list[str]:
+    """The report's section on the spec's declared metrics (one part's rows)."""
+    lines = [
+        "### Declared metrics",
+        "",
+        "Each controller's median over its runs that did not fail, with the "
+        "distribution-free 95 % interval of the median (order statistics; "
+        "`–` below 6 runs); n: the runs with a finite value.",
+        "",
+        _markdown(metric_medians(rows, spec.metrics)),
+        "",
+    ]
+    missing = [m for m in spec.metrics if m not in rows.columns]
+    if missing:
+        lines += [f"Not columns of the table (no such metric): {missing}.", ""]
+    reference = _controller_named(rows, spec.reference_controller)
+    if reference is not None:
+        lines += [
+            f"Paired against `{reference}` (the same sample, so the same "
+            "initial offset and disturbance phase): the median of each run's "
+            "difference (controller − reference) with its 95 % interval, and "
+            "in how many pairs the controller's value was lower.",
+            "",
+            _markdown(paired_differences(rows, spec.metrics, reference)),
+            "",
+        ]
+    return lines
+
+
+def _controller_named(rows: pd.DataFrame, name: str) -> str | None:
+    """The table's name of controller ``name`` (matched ignoring case), or None."""
+    if not name or not len(rows):
+        return None
+    for controller in rows["controller"].unique():
+        if str(controller).lower() == name.lower():
+            return str(controller)
+    return None
+
+
+def median_interval(values, level: float = 0.95) -> tuple[float, float, float]:
+    """``(median, low, high)``: the median and its distribution-free interval.
+
+    The interval is ``[x_(j), x_(n+1-j)]`` of the sorted values (1-based),
+    with j the largest integer such that P(B <= j - 1) <= (1 - level) / 2
+    for B ~ Binomial(n, 1/2): it holds the true median with probability at
+    least ``level`` whatever the distribution (n = 20: j = 6, x_(6) to x_(15),
+    95.9 %). NaN values are left out; too few values for any such j (n < 6
+    at 95 %) give a NaN interval.
+
+    Args:
+        values: the sample.
+        level: the interval's coverage, in (0, 1).
+    """
+    x = np.sort(np.asarray([v for v in values if not _is_nan(v)], dtype=float))
+    n = len(x)
+    if not n:
+        return math.nan, math.nan, math.nan
+    median = float(np.median(x))
+    tail = (1.0 - level) / 2.0
+    cumulative, j = 0.0, 0
+    for k in range(n + 1):
+        cumulative += math.comb(n, k) / 2.0**n
+        if cumulative > tail:
+            break
+        j = k + 1
+    if j < 1:
+        return median, math.nan, math.nan
+    return median, float(x[j - 1]), float(x[n - j])
+
+
+def metric_medians(table: pd.DataFrame, metrics: list[str]) -> pd.DataFrame:
+    """Per controller and metric: n, the median and its 95 % interval.
+
+    Over the controller's runs that did not fail (``status`` not
+    ``failed``) and have a finite value; :func:`median_interval`.
+
+    Args:
+        table: rows of one part.
+        metrics: the metric columns (those not in the table are left out).
+    """
+    rows = []
+    kept = table[table["status"] != "failed"] if len(table) else table
+    for controller, group in kept.groupby("controller", sort=False):
+        for metric in metrics:
+            if metric not in group.columns:
+                continue
+            values = pd.to_numeric(group[metric], errors="coerce")
+            values = values[np.isfinite(values)]
+            median, low, high = median_interval(values)
+            rows.append(
+                {
+                    "controller": controller,
+                    "metric": metric,
+                    "n": len(values),
+                    "median": median,
+                    "ci95_low": low,
+                    "ci95_high": high,
+                }
+            )
+    return pd.DataFrame(
+        rows, columns=["controller", "metric", "n", "median", "ci95_low", "ci95_high"]
+    )
+
+
+def paired_differences(
+    table: pd.DataFrame, metrics: list[str], reference: str
+) -> pd.DataFrame:
+    """Per controller and metric: the paired difference to ``reference``.
+
+    Runs are paired by ``scenario_hash`` (the scenario a sample's
+    controllers share); a pair counts when neither run failed and both
+    values are finite. Gives the pairs, the median difference (controller −
+    reference) with its 95 % interval (:func:`median_interval`) and how many
+    differences are negative (the controller lower).
+
+    Args:
+        table: rows of one part.
+        metrics: the metric columns.
+        reference: the controller compared with (its name in the table).
+    """
+    rows = []
+    kept = table[table["status"] != "failed"] if len(table) else table
+    base = kept[kept["controller"] == reference].set_index("scenario_hash")
+    for controller, group in kept.groupby("controller", sort=False):
+        if controller == reference:
+            continue
+        other = group.set_index("scenario_hash")
+        common = other.index.intersection(base.index)
+        for metric in metrics:
+            if metric not in kept.columns:
+                continue
+            mine = pd.to_numeric(other.loc[common, metric], errors="coerce")
+            theirs = pd.to_numeric(base.loc[common, metric], errors="coerce")
+            difference = (mine - theirs).to_numpy(dtype=float)
+            difference = difference[np.isfinite(difference)]
+            median, low, high = median_interval(difference)
+            rows.append(
+                {
+                    "controller": controller,
+                    "metric": metric,
+                    "pairs": len(difference),
+                    "median_difference": median,
+                    "ci95_low": low,
+                    "ci95_high": high,
+                    "lower_in": int((difference < 0).sum()),
+                }
+            )
+    return pd.DataFrame(
+        rows,
+        columns=[
+            "controller",
+            "metric",
+            "pairs",
+            "median_difference",
+            "ci95_low",
+            "ci95_high",
+            "lower_in",
+        ],
+    )
+
+
+def _is_nan(value) -> bool:
+    try:
+        return math.isnan(float(value))
+    except (TypeError, ValueError):
+        return True
 
 
 def status_counts(table: pd.DataFrame) -> pd.DataFrame:
@@ -598,6 +768,9 @@ __all__ = [
     "success_map",
     "success_rates",
     "varied_axes",
+    "median_interval",
+    "metric_medians",
+    "paired_differences",
     "wilson_interval",
     "write_sweep_report",
 ]

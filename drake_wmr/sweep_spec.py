@@ -334,12 +334,41 @@ class SweepSpec:
     # reported failed [s]; default: the scenario's own wall-time limit
     # (failure.wall_time_grace + failure.max_wall_time_rate x duration) + 30 s.
     wall_time_limit: float | None = None
+    # The metrics declared before running (table columns, e.g. rms_error_m,
+    # tv_rate_Nm_per_s_R): the report gives each controller's median of each
+    # with its 95 % interval, per part (drake_wmr.sweep_report.metric_medians).
+    metrics: list[str] = field(default_factory=list)
+    # A controller of `controllers` the others are compared with run by run
+    # (the same sample: a paired difference, its median and 95 % interval);
+    # "" for none.
+    reference_controller: str = ""
 
     def __post_init__(self):
         self.validate()
 
     def validate(self):
         require_word("name", self.name)
+        for i, metric in enumerate(self.metrics):
+            require(
+                isinstance(metric, str) and metric.isidentifier(),
+                f"metrics[{i}]",
+                metric,
+                "be the name of a metric column (letters, digits, '_')",
+            )
+        require(
+            isinstance(self.reference_controller, str),
+            "reference_controller",
+            self.reference_controller,
+            "be a controller's name or empty",
+        )
+        if self.reference_controller and self.controllers:
+            require(
+                self.reference_controller.lower()
+                in [c.lower() for c in self.controllers],
+                "reference_controller",
+                self.reference_controller,
+                f"be one of controllers {self.controllers}",
+            )
         require(
             isinstance(self.base, str) and bool(self.base), "base", self.base, "be set"
         )

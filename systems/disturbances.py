@@ -9,8 +9,8 @@ eq. (26):
 - :class:`NoDisturbance`: τ̄_d = 0 (the default).
 - :class:`ConstantDisturbance`: τ̄_d = magnitude.
 - :class:`StepDisturbance`: τ̄_d = magnitude from ``start_time`` on.
-- :class:`SinusoidDisturbance`: τ̄_d = magnitude · sin(2π frequency t) from
-  ``start_time`` on.
+- :class:`SinusoidDisturbance`: τ̄_d = magnitude · sin(2π frequency t +
+  phase) from ``start_time`` on.
 
 Each profile's law is a kernel
 (:mod:`drake_wmr.systems.kernels.disturbance`, compiled where built), which
@@ -47,6 +47,7 @@ from drake_wmr.systems.kernels.disturbance import (
 from drake_wmr.systems.registry import Registry
 from drake_wmr.systems.validation import (
     fail,
+    require_finite,
     require_nonnegative,
     require_vector,
     validate_tree,
@@ -137,11 +138,15 @@ class StepDisturbance(_Profile):
         """The step's kernel."""
         return StepForce(self.magnitude, self.start_time)
 
+    def change_times(self) -> list[float]:
+        """When τ̄_d changes [s]: the step (none for a step at t = 0)."""
+        return [float(self.start_time)] if self.start_time > 0.0 else []
+
 
 @DISTURBANCES.register
 @dataclasses.dataclass
 class SinusoidDisturbance(_Profile):
-    """A sinusoid: τ̄_d = magnitude · sin(2π frequency t) for t ≥ start_time.
+    """A sinusoid: τ̄_d = magnitude · sin(2π frequency t + phase) for t ≥ start_time.
 
     The phase is that of t, not of t − start_time: the sinusoid is switched on
     at ``start_time``, not restarted there. Zero before ``start_time``.
@@ -150,11 +155,13 @@ class SinusoidDisturbance(_Profile):
         magnitude: amplitude [F_d in N, M_d in N m].
         frequency: frequency [Hz] (>= 0).
         start_time: onset [s] (>= 0).
+        phase: phase at t = 0 [rad] (finite; a sweep draws it per seed).
     """
 
     magnitude: list[float] = field(default_factory=lambda: [0.0, 0.0])
     frequency: float = 0.5
     start_time: float = 0.0
+    phase: float = 0.0
 
     def __post_init__(self):
         self.validate()
@@ -164,10 +171,13 @@ class SinusoidDisturbance(_Profile):
         require_vector("magnitude", self.magnitude, 2)
         require_nonnegative("frequency", self.frequency)
         require_nonnegative("start_time", self.start_time)
+        require_finite("phase", self.phase)
 
     def build_kernel(self) -> SinusoidForce:
         """The sinusoid's kernel."""
-        return SinusoidForce(self.magnitude, self.frequency, self.start_time)
+        return SinusoidForce(
+            self.magnitude, self.frequency, self.start_time, self.phase
+        )
 
 
 #: The disturbance profiles, in the order of :data:`Disturbance`.

@@ -22,13 +22,33 @@ plant) and the same stored sample. The controller is the TSMC of eq. (18)-(21)
 with f̂ added to τ̄ (feedforward compensation), as BEL-TSMC adds MO:
 ``τ̄ = τ̄_TSMC + f̂_k``. The step and the sample are written once, in
 :mod:`drake_wmr.systems.kernels.observer`, and re-exported here.
+
+A constant estimate instead (``estimate: mean``, a control arm: "does an
+estimate that changes help, or only its mean?"): the running mean of the same
+EC, from the ``K0 = round(start_time / h)``-th EC sample on (f̂ = 0 before),
+
+    f̂_k = f̂_(k−1) + (EC_k − f̂_(k−1)) / min(n_k, N),   n_k = 1, 2, ...,
+    N = max(1, round(window / h)),
+
+which is exactly the mean of every EC since ``start_time`` while n_k ≤ N
+(the best constant in the least-squares sense for what it has seen), and an
+exponential moving average of time constant ``window`` after (bandwidth
+1/window, so it forgets the transient it started in). ``bandwidth`` is not
+used then.
 """
 
 import dataclasses
 
 from drake_wmr.systems.kernels import observer as _kernel
 from drake_wmr.systems.sliding_mode import _require_positive_pair
-from drake_wmr.systems.validation import require
+from drake_wmr.systems.validation import (
+    require,
+    require_nonnegative,
+    require_positive,
+)
+
+#: What ObserverConfig.estimate may be.
+ESTIMATES = ("low_pass", "mean")
 
 
 @dataclasses.dataclass
@@ -42,12 +62,28 @@ class ObserverConfig:
     # contact plant (the force read one sample earlier), 0 for a continuous
     # plant (see BelSignals, Timing).
     force_delay: int = 1
+    # What f̂ is: "low_pass" (the observer above, bandwidth L) or "mean" (the
+    # running mean of EC over the last `window` seconds, from `start_time`).
+    estimate: str = "low_pass"
+    # The mean's window [s]: the mean of every EC since start_time until that
+    # long, then an exponential average of this time constant (mean only).
+    window: float = 5.0
+    # The mean leaves out EC before this time [s] (f̂ = 0 until then; mean only).
+    start_time: float = 0.0
 
     def __post_init__(self):
         self.validate()
 
     def validate(self):
         _require_positive_pair("bandwidth", self.bandwidth)
+        require(
+            self.estimate in ESTIMATES,
+            "estimate",
+            self.estimate,
+            f"be one of {ESTIMATES}",
+        )
+        require_positive("window", self.window)
+        require_nonnegative("start_time", self.start_time)
         require(
             self.force_delay in (0, 1) and not isinstance(self.force_delay, bool),
             "force_delay",
@@ -60,9 +96,19 @@ class ObserverConfig:
 #: ``observer_update(f_hat, ec, bandwidth, h)`` (the kernel's law).
 observer_update = _kernel.observer_update
 
-#: TSMC plus the observer's f̂, as one kernel: state ``[τ̄, e, ė, s, f̂, stored]``
+#: One step of the running mean, ``f̂ + (EC − f̂) / min(n, N)``, on pairs:
+#: ``mean_update(f_hat, ec, n, window)`` (the kernel's law with ``estimate: mean``).
+mean_update = _kernel.mean_update
+
+#: TSMC plus the observer's f̂, as one kernel: state ``[τ̄, e, ė, s, f̂, stored, k]``
 #: (:class:`drake_wmr.systems.kernels.observer.DobTsmcKernel`).
 DobTsmcKernel = _kernel.DobTsmcKernel
 
 
-__all__ = ["DobTsmcKernel", "ObserverConfig", "observer_update"]
+__all__ = [
+    "ESTIMATES",
+    "DobTsmcKernel",
+    "ObserverConfig",
+    "mean_update",
+    "observer_update",
+]

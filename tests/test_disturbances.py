@@ -51,6 +51,18 @@ I_BAR = 5.0 + 2 * 6.25e-4 * 0.25**2 / 0.05**2  # its yaw inertia, wheels [kg m²
             2.4,
             (0.0, 0.0),
         ),
+        # With a phase: sin(2π · 0.25 · 1 + π/2) = cos(π/2) = 0; at t = 0,
+        # sin(π/6) = 1/2.
+        (
+            SinusoidDisturbance(magnitude=[2, 4], frequency=0.25, phase=math.pi / 2),
+            1.0,
+            (0.0, 0.0),
+        ),
+        (
+            SinusoidDisturbance(magnitude=[2, 4], frequency=0.25, phase=math.pi / 6),
+            0.0,
+            (1.0, 2.0),
+        ),
     ],
 )
 def test_force_hand_values(disturbance, t, expected):
@@ -110,6 +122,15 @@ class Holder:
     """A scenario's disturbance field, as the scenario layer declares it."""
 
     disturbance: Disturbance = field(default_factory=NoDisturbance)
+
+
+def test_a_step_is_a_change_time_and_a_bad_phase_is_named():
+    assert StepDisturbance(magnitude=[1, 0], start_time=2.0).change_times() == [2.0]
+    assert StepDisturbance(magnitude=[1, 0]).change_times() == []
+    with pytest.raises(
+        ConfigError, match="phase must be a finite number, got phase=inf"
+    ):
+        SinusoidDisturbance(phase=math.inf)
 
 
 def test_disturbance_union_is_the_types_with_none_first():

@@ -6,7 +6,7 @@ cdef class StepForce(DisturbanceKernel):
     cdef double gain(self, double t) noexcept
 
 cdef class SinusoidForce(StepForce):
-    cdef public double frequency
+    cdef public double frequency, phase
 
 cdef class PythonDisturbance(DisturbanceKernel):
     cdef public object disturbance

@@ -64,25 +64,27 @@ class StepForce(DisturbanceKernel):
 
 
 class SinusoidForce(StepForce):
-    """τ̄_d = magnitude · sin(2π frequency t) for t ≥ ``start_time``, 0 before.
+    """τ̄_d = magnitude · sin(2π frequency t + phase) for t ≥ ``start_time``, 0 before.
 
     Args:
         magnitude: amplitude [F_d N, M_d N m].
         frequency: frequency [Hz].
         start_time: onset [s] (the phase is that of t).
+        phase: phase at t = 0 [rad].
     """
 
-    def __init__(self, magnitude, frequency, start_time):
+    def __init__(self, magnitude, frequency, start_time, phase=0.0):
         super().__init__(magnitude, start_time)
         self.frequency = float(frequency)
+        self.phase = float(phase)
 
     def gain(self, t):
-        """sin(2π frequency t), the phase of t.
+        """sin(2π frequency t + phase), the phase of t.
 
         Args:
             t: time [s] (≥ ``start_time``).
         """
-        return sin(TWO_PI * self.frequency * t)
+        return sin(TWO_PI * self.frequency * t + self.phase)
 
 
 class PythonDisturbance(DisturbanceKernel):

@@ -27,5 +27,11 @@ cdef class SplineReference(ReferenceKernel):
     cdef void straight(self, double x, double y, double dx, double dy, double theta,
                        double distance, double* out) except *
 
+cdef class ScheduledReference(ReferenceKernel):
+    cdef public ReferenceKernel base
+    cdef double[::1] times, rates, taus
+    cdef public Py_ssize_t knots
+    cpdef (double, double, double) timing(self, double t)
+
 cdef class PythonReference(ReferenceKernel):
     cdef public object shape

@@ -436,6 +436,84 @@ class SplineReference(ReferenceKernel):
         )
 
 
+class ScheduledReference(ReferenceKernel):
+    """A reference kernel run on a scheduled time τ(t): a speed schedule.
+
+    The rate ṡ = dτ/dt is piecewise linear in t through the knots
+    ``(times[i], rates[i])`` (``rates[0]`` before the first knot, the last
+    rate after the last), τ(0) = 0, and
+
+        q_r(t) = q(τ),   V_r(t) = ṡ V(τ),   V̇_r(t) = ṡ² V'(τ) + s̈ V(τ)
+
+    (V' the base's V̇ at τ), exact between the knots: on a ramp s̈ is its
+    slope, elsewhere 0. The path is the base's; only how fast it is run
+    changes.
+
+    Args:
+        base: the reference kernel run on τ.
+        times: the knots' times [s], strictly increasing.
+        rates: ṡ at each knot [-], positive.
+    """
+
+    def __init__(self, base, times, rates):
+        self.base = base
+        self.times = array.array("d", (float(x) for x in times))
+        self.rates = array.array("d", (float(x) for x in rates))
+        self.knots = len(self.times)
+        # τ at each knot: the rate's integral, a trapezoid per ramp.
+        taus = [self.rates[0] * self.times[0]] if self.knots else []
+        for i in range(1, self.knots):
+            span = self.times[i] - self.times[i - 1]
+            taus.append(taus[-1] + 0.5 * (self.rates[i - 1] + self.rates[i]) * span)
+        self.taus = array.array("d", taus)
+
+    def timing(self, t):
+        """``(τ, ṡ, s̈)`` at ``t``.
+
+        Args:
+            t: time [s].
+        """
+        i: cython.Py_ssize_t
+        n: cython.Py_ssize_t = self.knots
+        if n == 0:
+            return t, 1.0, 0.0
+        if t <= self.times[0]:
+            return self.rates[0] * t, self.rates[0], 0.0
+        for i in range(1, n):
+            if t < self.times[i]:
+                dt = t - self.times[i - 1]
+                slope = (self.rates[i] - self.rates[i - 1]) / (
+                    self.times[i] - self.times[i - 1]
+                )
+                rate = self.rates[i - 1] + slope * dt
+                return (
+                    self.taus[i - 1] + self.rates[i - 1] * dt + 0.5 * slope * dt * dt,
+                    rate,
+                    slope,
+                )
+        return (
+            self.taus[n - 1] + self.rates[n - 1] * (t - self.times[n - 1]),
+            self.rates[n - 1],
+            0.0,
+        )
+
+    def sample(self, t, out):
+        """The reference at ``t`` into ``out`` (module docstring).
+
+        Args:
+            t: time [s].
+            out: 7 doubles.
+        """
+        tau, rate, accel = self.timing(t)
+        self.base.sample(tau, out)
+        v = out[3]
+        w = out[4]
+        out[3] = rate * v
+        out[4] = rate * w
+        out[5] = rate * rate * out[5] + accel * v
+        out[6] = rate * rate * out[6] + accel * w
+
+
 class PythonReference(ReferenceKernel):
     """A shape written in Python (any ``evaluate(t)``), as a kernel.
 
@@ -471,6 +549,7 @@ __all__ = [
     "LineReference",
     "PythonReference",
     "ReferenceKernel",
+    "ScheduledReference",
     "SplineReference",
     "velocity_along_curve",
     "write_sample",
