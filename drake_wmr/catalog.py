@@ -21,6 +21,7 @@ BUILT_IN = (
     "speed_steps",
     "fast_disturbance",
     "figure_eight_arms",
+    "payload",
 )
 #: The paper's study: what `drake-wmr paper` runs by default.
 PAPER_STUDY = ("paper", "field")
@@ -31,6 +32,7 @@ BUILT_IN_SPECS = (
     "speed_steps",
     "fast_disturbance",
     "figure_eight_arms",
+    "payload",
 )
 #: The built-in tuning specs, ``drake_wmr/tunings/<name>.yaml``.
 BUILT_IN_TUNINGS = ("field_robust",)

@@ -138,7 +138,7 @@ def add_fused_loop(
     drag = tuple(float(b) for b in scenario.robot.viscous_friction)
     if isinstance(scenario.plant, IdealPlant):
         robot = ideal_robot_description(scenario.robot, nominal, name)
-        plant = ideal_dynamics(ideal_plant_parameters(scenario.robot))
+        plant = ideal_dynamics(ideal_plant_parameters(scenario.robot, scenario.plant))
         drag = (0.0, 0.0)  # inside the ideal dynamics
     else:
         robot = add_robot(

@@ -18,7 +18,7 @@ height and tilt out) and the same nominal model, whichever plant it is.
 
 import dataclasses
 import functools
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import ClassVar, NamedTuple
 
 import numpy as np
@@ -37,6 +37,7 @@ from drake_wmr.systems.ideal_plant import (
     IdealPlantParameters,
     IdealWmrPlant,
     ModelMismatch,
+    PayloadChange,
 )
 from drake_wmr.systems.registry import Registry
 from drake_wmr.systems.robot_state import RobotStateReader
@@ -129,14 +130,24 @@ class NominalModelConfig:
 class IdealPlant:
     """The paper's reduced model, eq. (8)-(9): rolling enforced, any torque available.
 
-    It has no settings of its own: its parameters are the true robot's
-    (:class:`RobotModel`), read off the same URDF.
+    Its parameters are the true robot's (:class:`RobotModel`), read off the
+    same URDF; its one setting of its own is a payload loaded during the run
+    (:class:`~drake_wmr.systems.ideal_plant.PayloadChange`, default none),
+    which the contact plant does not have (its chassis' mass is fixed when
+    the plant is built).
     """
 
     name: ClassVar[str] = "ideal"
+    # A payload loaded during the run: m̄ grows by mass_fraction x m̄ over
+    # duration seconds from start_time (default: none).
+    payload: PayloadChange = field(default_factory=PayloadChange)
 
     def validate(self):
-        pass
+        self.payload.validate()
+
+    def change_times(self) -> list[float]:
+        """When the payload starts to be added [s] (none without one)."""
+        return self.payload.change_times()
 
 
 #: The plants a scenario may choose (YAML tags ``!ContactPlant``, ``!IdealPlant``;
@@ -481,7 +492,7 @@ def add_robot(
     if isinstance(plant, IdealPlant):
         if multibody_plant is not None:
             fail("multibody_plant", multibody_plant, "be None for the ideal plant")
-        return _add_ideal_robot(builder, model, name, nominal, disturbance)
+        return _add_ideal_robot(builder, model, name, nominal, disturbance, plant)
     return _add_contact_robot(
         builder,
         plant,
@@ -597,11 +608,14 @@ def _motor_gain(builder, name, model: RobotModel, actuation):
     return gain.get_input_port()
 
 
-def ideal_plant_parameters(model: RobotModel) -> IdealPlantParameters:
+def ideal_plant_parameters(
+    model: RobotModel, plant: IdealPlant | None = None
+) -> IdealPlantParameters:
     """The ideal plant's true parameters: ``model``'s URDF robot with its error.
 
     Args:
         model: the true robot.
+        plant: the ideal plant's settings (its payload); None: no payload.
     """
     geometry = _read_nominal(model.urdf)[2]
     return IdealPlantParameters(
@@ -610,6 +624,7 @@ def ideal_plant_parameters(model: RobotModel) -> IdealPlantParameters:
         half_axle=geometry.half_axle,
         wheel_radius=geometry.wheel_radius,
         wheel_spin_inertia=geometry.wheel_spin_inertia,
+        payload=dataclasses.replace(plant.payload) if plant else PayloadChange(),
         **dataclasses.asdict(model.mismatch()),
     )
 
@@ -630,9 +645,9 @@ def ideal_robot_description(
     return IdealRobot(name, (None,) * 6, nominal, geometry, model, None)
 
 
-def _add_ideal_robot(builder, model, name, nominal, disturbance):
+def _add_ideal_robot(builder, model, name, nominal, disturbance, plant_config):
     geometry = _read_nominal(model.urdf)[2]
-    parameters = ideal_plant_parameters(model)
+    parameters = ideal_plant_parameters(model, plant_config)
     plant = builder.AddNamedSystem(name, IdealWmrPlant(parameters))
     ports = (
         plant.get_wheel_torque_input_port(),

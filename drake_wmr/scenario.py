@@ -569,12 +569,13 @@ class Scenario:
 
     def change_times(self) -> list[float]:
         """The times the scenario changes something the controllers must
-        follow [s], sorted: each ramp of ``reference_speed`` and a step of the
-        disturbance (its ``change_times()``, where it has one) within the
-        run. The peak error and recovery time after each are metrics
+        follow [s], sorted: each ramp of ``reference_speed``, a step of the
+        disturbance and the ideal plant's payload (their ``change_times()``)
+        within the run. The peak error and recovery time after each are metrics
         (:mod:`drake_wmr.change_metrics`)."""
         times = list(self.reference_speed.change_times())
         times += getattr(self.disturbance, "change_times", list)()
+        times += getattr(self.plant, "change_times", list)()
         return sorted({t for t in times if 0.0 < t < self.duration})
 
     def switching_limit(self) -> float | None:
@@ -984,10 +985,17 @@ def _governor_text(governor: TrajectoryGovernor) -> str:
 def _plant_text(scenario: Scenario) -> str:
     traction = scenario.true_traction()
     if traction is None:
+        payload = getattr(scenario.plant, "payload", None)
+        loaded = ""
+        if payload is not None and payload.mass_fraction > 0.0:
+            loaded = (
+                f" A payload of {payload.mass_fraction * 100:g} % of the mass is "
+                f"loaded from {payload.start_time:g} s over {payload.duration:g} s."
+            )
         return (
             f"On the {scenario.plant_name} plant (the paper's eq. 8-9): rolling "
             "without slip is enforced, so every torque reaches the floor (no "
-            "traction limit)."
+            "traction limit)." + loaded
         )
     return (
         f"On the {scenario.plant_name} plant, wheel-floor μ = "

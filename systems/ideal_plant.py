@@ -13,6 +13,7 @@ from pydrake.systems.framework import BasicVector, LeafSystem
 
 from drake_wmr.systems.kernels import plant as _plant
 from drake_wmr.systems.validation import (
+    require,
     require_finite,
     require_nonnegative,
     require_positive,
@@ -71,6 +72,48 @@ class ModelMismatch:
 
 
 @dataclass
+class PayloadChange:
+    """A payload loaded during the run, on the ideal plant only.
+
+    The mass seen by v grows from the true m̄ by ``mass_fraction × m̄``,
+    linearly over ``duration`` seconds from ``start_time`` (a step for a
+    duration of 0), and stays:
+
+        m̄(t) = m̄ (1 + mass_fraction · clamp((t − start_time) / duration, 0, 1)).
+
+    The payload sits at the axle, so neither m d (the centre-of-mass terms)
+    nor Ī changes; the controllers keep their nominal M̄0. The default (0) is
+    no payload. ``start_time`` is the change time of the change metrics
+    (:mod:`drake_wmr.change_metrics`).
+    """
+
+    # The mass added, a share of the true m̄ [-] (0.5: +50 %), in [0, 10].
+    mass_fraction: float = 0.0
+    # When the payload starts to be added [s].
+    start_time: float = 0.0
+    # Over how long it is added, linearly [s] (0: at once).
+    duration: float = 0.0
+
+    def __post_init__(self):
+        self.validate()
+
+    def validate(self):
+        require_nonnegative("mass_fraction", self.mass_fraction)
+        require(
+            self.mass_fraction <= 10.0,
+            "mass_fraction",
+            self.mass_fraction,
+            "be at most 10 (ten times the robot's mass)",
+        )
+        require_nonnegative("start_time", self.start_time)
+        require_nonnegative("duration", self.duration)
+
+    def change_times(self) -> list[float]:
+        """When the payload starts to be added [s] (none without a payload)."""
+        return [float(self.start_time)] if self.mass_fraction > 0.0 else []
+
+
+@dataclass
 class IdealPlantParameters(ModelMismatch):
     """True parameters of the reduced model (defaults: the URDF robot).
 
@@ -85,8 +128,9 @@ class IdealPlantParameters(ModelMismatch):
     with m̄ = s_m (m + 2 I_w/r²), Ī = s_I (I + 2 I_w R²/r²) (I about the axle
     midpoint, wheels included), F = (g_R τ_R + g_L τ_L)/r,
     M = R (g_R τ_R − g_L τ_L)/r with the motor gains g (1 by default). The
-    fields: the robot's geometry below and the :class:`ModelMismatch` ones.
-    The defaults equal the URDF robot's nominal model, so with no scaling,
+    fields: the robot's geometry below, the :class:`ModelMismatch` ones and a
+    ``payload`` (:class:`PayloadChange`: m̄ grows during the run). The
+    defaults equal the URDF robot's nominal model, so with no scaling,
     offset, friction or disturbance the plant is exactly the nominal model.
     """
 
@@ -100,8 +144,11 @@ class IdealPlantParameters(ModelMismatch):
     wheel_radius: float = 0.05
     # Spin inertia of one wheel about its axle I_w [kg m²].
     wheel_spin_inertia: float = 6.25e-4
+    # A payload loaded during the run (default none).
+    payload: PayloadChange = field(default_factory=PayloadChange)
 
     def validate(self):
+        self.payload.validate()
         require_positive("mass", self.mass)
         require_positive("yaw_inertia", self.yaw_inertia)
         require_positive("half_axle", self.half_axle)
@@ -234,8 +281,9 @@ class IdealWmrPlant(LeafSystem):
 #: The constants of eq. (8)-(9) as doubles: ``m``, ``I`` (the true mass and
 #: yaw inertia seen by v and w, :meth:`IdealPlantParameters.inertia`), ``md``
 #: (mass times the centre-of-mass offset), ``bv``, ``bw`` (viscous drag), ``r``,
-#: ``R`` (wheel radius, half axle), ``g_R``, ``g_L`` (motor gains). It is the
-#: plant kernel itself (its ``derivatives`` and ``rk3_step``), the one object
+#: ``R`` (wheel radius, half axle), ``g_R``, ``g_L`` (motor gains), and the
+#: payload's mass, start and duration (``mass_at(t)``). It is the
+#: plant kernel itself (its ``derivatives_at`` and ``rk3_step``), the one object
 #: the IdealWmrPlant and the fused loop step.
 IdealDynamics = _plant.IdealDynamicsKernel
 
@@ -260,6 +308,9 @@ def ideal_dynamics(parameters: IdealPlantParameters) -> IdealDynamics:
         float(parameters.half_axle),
         g_R,
         g_L,
+        float(parameters.payload.mass_fraction * m),
+        float(parameters.payload.start_time),
+        float(parameters.payload.duration),
     )
 
 
@@ -292,7 +343,7 @@ def rk3_step(x, t, h, tau, force, model: IdealDynamics) -> list[float]:
 
 def _make_derivatives(plant: IdealWmrPlant):
     """Eq. (8)-(9) on floats, a closure over the plant's constants and ports."""
-    dynamics = plant.dynamics.derivatives
+    dynamics = plant.dynamics.derivatives_at
     eval_tau = plant.wheel_torque_input.Eval
     has_disturbance = plant.disturbance_input.HasValue
     eval_disturbance = plant.disturbance_input.Eval
@@ -308,7 +359,7 @@ def _make_derivatives(plant: IdealWmrPlant):
         else:
             F_d = M_d = 0.0
         output.get_mutable_vector().SetFromVector(
-            array(dynamics(theta, v, w, tau_R, tau_L, F_d, M_d))
+            array(dynamics(context.get_time(), theta, v, w, tau_R, tau_L, F_d, M_d))
         )
 
     return derivatives

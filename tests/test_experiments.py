@@ -17,7 +17,7 @@ from drake_wmr.sweep_report import median_interval, metric_medians, paired_diffe
 from drake_wmr.sweep_spec import SweepSpec, expand, load_sweep_spec
 from drake_wmr.systems.validation import ConfigError
 
-SCENARIOS = ("arms", "speed_steps", "fast_disturbance", "figure_eight_arms")
+SCENARIOS = ("arms", "speed_steps", "fast_disturbance", "figure_eight_arms", "payload")
 ARMS = ["SMC", "TSMC-rho2", "TSMC-mean", "DOB-TSMC", "DOB-matched", "BEL-TSMC-learns"]
 
 

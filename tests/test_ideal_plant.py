@@ -5,12 +5,20 @@ import math
 import numpy as np
 import pytest
 
+from drake_wmr.results import SIGNALS
+from drake_wmr.scenario import load_scenario
+from drake_wmr.simulation import simulate
 from drake_wmr.systems.disturbances import (
     NoDisturbance,
     SinusoidDisturbance,
     StepDisturbance,
 )
-from drake_wmr.systems.ideal_plant import IdealPlantParameters, IdealWmrPlant
+from drake_wmr.systems.ideal_plant import (
+    IdealPlantParameters,
+    IdealWmrPlant,
+    PayloadChange,
+    ideal_dynamics,
+)
 from drake_wmr.systems.validation import ConfigError
 
 R, r = 0.25, 0.05
@@ -108,3 +116,60 @@ def test_disturbance_profiles(config, t, expected):
 def test_bad_parameters(kwargs, words):
     with pytest.raises(ConfigError, match=words):
         IdealPlantParameters(**kwargs)
+
+
+@pytest.mark.parametrize(
+    "t, added",
+    # 50 % of m̄ over 10 s from 3 s: none before, a fifth at 5 s, all after 13 s.
+    [(2.0, 0.0), (3.0, 0.0), (5.0, 0.1), (13.0, 0.5), (20.0, 0.5)],
+)
+def test_a_payload_grows_the_mass_seen_by_v(t, added):
+    payload = PayloadChange(mass_fraction=0.5, start_time=3.0, duration=10.0)
+    state = [0.0, 0.0, 0.0, 0.8, -0.5]
+    tau = [0.6, 0.2]
+    F, M = 0.8 / r, R * 0.4 / r
+    result = derivatives(IdealPlantParameters(payload=payload), state, tau, t=t)
+    # v̇ = F / (m̄ (1 + added)); ẇ unchanged (the payload is at the axle).
+    assert result[3] == pytest.approx(F / (M_BAR * (1.0 + added)), rel=1e-14)
+    assert result[4] == pytest.approx(M / I_BAR, rel=1e-14)
+    assert ideal_dynamics(IdealPlantParameters(payload=payload)).mass_at(
+        t
+    ) == pytest.approx(M_BAR * (1.0 + added), rel=1e-14)
+
+
+def test_a_payload_of_no_duration_is_a_step_and_none_changes_nothing():
+    step = ideal_dynamics(
+        IdealPlantParameters(payload=PayloadChange(mass_fraction=1.0, start_time=2.0))
+    )
+    assert step.mass_at(1.999) == M_BAR and step.mass_at(2.0) == 2.0 * M_BAR
+    plain = ideal_dynamics(IdealPlantParameters())
+    assert plain.mass_at(5.0) == plain.m
+    assert plain.derivatives_at(5.0, 0.3, 0.8, -0.5, 0.6, 0.2, 0.0, 0.0) == (
+        plain.derivatives(0.3, 0.8, -0.5, 0.6, 0.2, 0.0, 0.0)
+    )
+
+
+def test_a_bad_payload_is_named():
+    with pytest.raises(ConfigError, match="mass_fraction must be at most 10"):
+        PayloadChange(mass_fraction=11.0)
+    with pytest.raises(ConfigError, match="duration must be"):
+        PayloadChange(mass_fraction=0.5, duration=-1.0)
+
+
+def test_the_payload_scenario_runs_alike_in_both_loops():
+    scenario = load_scenario("payload", ["duration=4.0"])
+    assert scenario.change_times() == [3.0]
+    fused = simulate(scenario, "DOB-TSMC")
+    modular = simulate(scenario, "DOB-TSMC", structure="modular")
+    for name in SIGNALS:
+        a, b = np.asarray(modular.signals[name]), np.asarray(fused.signals[name])
+        scale = 1.0 + float(np.max(np.abs(a))) if a.size else 1.0
+        assert np.max(np.abs(a - b), initial=0.0) <= 1e-6 * scale, name
+    # Without the payload the runs part after 3 s, not before.
+    plain = simulate(
+        load_scenario("payload", ["duration=4.0", "plant.payload.mass_fraction=0.0"]),
+        "DOB-TSMC",
+    )
+    before = fused.t < 3.0
+    assert np.array_equal(plain.signals["q"][before], fused.signals["q"][before])
+    assert not np.array_equal(plain.signals["q"][~before], fused.signals["q"][~before])

@@ -8,8 +8,14 @@ cpdef (double, double, double) chassis_wrench(double F_d, double M_d, double the
 
 cdef class IdealDynamicsKernel:
     cdef public double m, I, md, bv, bw, r, R, g_R, g_L
+    cdef public double payload, payload_start, payload_duration
+    cpdef double mass_at(self, double t) noexcept
+    cpdef (double, double, double, double, double) derivatives_at(self, double t, double theta, double v, double w,
+                                double tau_R, double tau_L, double F_d, double M_d)
     cpdef (double, double, double, double, double) derivatives(self, double theta, double v, double w, double tau_R,
                                 double tau_L, double F_d, double M_d)
+    cpdef (double, double, double, double, double) dynamics(self, double m, double theta, double v, double w,
+                                double tau_R, double tau_L, double F_d, double M_d)
     cpdef void rk3_step(self, const double[::1] state, Py_ssize_t at, double t,
                         double h, double tau_R, double tau_L, (double, double, double, double, double, double) forces,
                         double[::1] out, Py_ssize_t out_at)

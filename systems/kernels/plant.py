@@ -113,9 +113,13 @@ class IdealDynamicsKernel:
         R: half the wheel separation [m].
         g_R: right motor gain [-].
         g_L: left motor gain [-].
+        payload: mass added during the run, at the axle [kg] (0: none).
+        payload_start: when it starts to be added [s].
+        payload_duration: over how long, linearly [s] (0: at once).
     """
 
-    def __init__(self, m, I, md, bv, bw, r, R, g_R=1.0, g_L=1.0):  # noqa: E741
+    def __init__(self, m, I, md, bv, bw, r, R, g_R=1.0, g_L=1.0,  # noqa: E741
+                 payload=0.0, payload_start=0.0, payload_duration=0.0):  # fmt: skip
         self.m = m
         self.I = I
         self.md = md
@@ -125,19 +129,50 @@ class IdealDynamicsKernel:
         self.R = R
         self.g_R = g_R
         self.g_L = g_L
+        self.payload = payload
+        self.payload_start = payload_start
+        self.payload_duration = payload_duration
 
     def __repr__(self):
-        names = ("m", "I", "md", "bv", "bw", "r", "R", "g_R", "g_L")
+        names = ("m", "I", "md", "bv", "bw", "r", "R", "g_R", "g_L", "payload",
+                 "payload_start", "payload_duration")  # fmt: skip
         values = (self.m, self.I, self.md, self.bv, self.bw, self.r, self.R,
-                  self.g_R, self.g_L)  # fmt: skip
+                  self.g_R, self.g_L, self.payload, self.payload_start,
+                  self.payload_duration)  # fmt: skip
         return (
             "IdealDynamics("
             + ", ".join(f"{n}={v!r}" for n, v in zip(names, values, strict=True))
             + ")"
         )
 
+    def mass_at(self, t):
+        """The mass seen by v at time t: m̄ plus the payload added by then [kg].
+
+        ``m̄ + payload · clamp((t − payload_start) / payload_duration, 0, 1)``
+        (a step at ``payload_start`` for a duration of 0); exactly m̄ without a
+        payload. At the axle, the payload changes neither m d nor Ī.
+
+        Args:
+            t: time [s].
+        """
+        if self.payload == 0.0 or t < self.payload_start:
+            return self.m
+        end = self.payload_start + self.payload_duration
+        if self.payload_duration <= 0.0 or t >= end:
+            return self.m + self.payload
+        return self.m + self.payload * (t - self.payload_start) / self.payload_duration
+
+    def derivatives_at(self, t, theta, v, w, tau_R, tau_L, F_d, M_d):
+        """:meth:`derivatives` with the mass at time t (:meth:`mass_at`).
+
+        Args:
+            t: time [s].
+            theta, v, w, tau_R, tau_L, F_d, M_d: as :meth:`derivatives`.
+        """
+        return self.dynamics(self.mass_at(t), theta, v, w, tau_R, tau_L, F_d, M_d)
+
     def derivatives(self, theta, v, w, tau_R, tau_L, F_d, M_d):
-        """``(ẋ, ẏ, θ̇, v̇, ẇ)`` for wheel torques and a disturbance.
+        """``(ẋ, ẏ, θ̇, v̇, ẇ)`` for wheel torques and a disturbance (mass m̄).
 
         Args:
             theta: heading [rad].
@@ -151,11 +186,20 @@ class IdealDynamicsKernel:
         Returns:
             ``(ẋ, ẏ, θ̇, v̇, ẇ)`` [m/s, m/s, rad/s, m/s², rad/s²].
         """
+        return self.dynamics(self.m, theta, v, w, tau_R, tau_L, F_d, M_d)
+
+    def dynamics(self, m, theta, v, w, tau_R, tau_L, F_d, M_d):
+        """Eq. (8)-(9) with the mass m seen by v: ``(ẋ, ẏ, θ̇, v̇, ẇ)``.
+
+        Args:
+            m: the mass seen by v [kg].
+            theta, v, w, tau_R, tau_L, F_d, M_d: as :meth:`derivatives`.
+        """
         tau_R = self.g_R * tau_R  # what the motors give
         tau_L = self.g_L * tau_L
         F = (tau_R + tau_L) / self.r
         M = self.R * (tau_R - tau_L) / self.r
-        v_dot = (F + self.md * w * w - self.bv * v - F_d) / self.m
+        v_dot = (F + self.md * w * w - self.bv * v - F_d) / m
         w_dot = (M - self.md * v * w - self.bw * w - M_d) / self.I
         return v * cos(theta), v * sin(theta), w, v_dot, w_dot
 
@@ -169,7 +213,8 @@ class IdealDynamicsKernel:
         Args:
             state: holds [x, y, θ, v, w] at t in ``state[at:at + 5]``.
             at: where that state starts in ``state``.
-            t: the step's start [s] (unused: ``forces`` holds the disturbance).
+            t: the step's start [s] (the stages' masses are at t, t + h/2,
+                t + h; ``forces`` holds the disturbance).
             h: the step [s].
             tau_R: right wheel torque, held over the step [N m].
             tau_L: left wheel torque, held over the step [N m].
@@ -183,16 +228,18 @@ class IdealDynamicsKernel:
         x3: cython.double = state[at + 3]
         x4: cython.double = state[at + 4]
         half = 0.5 * h
-        k1 = self.derivatives(x2, x3, x4, tau_R, tau_L, forces[0], forces[1])
+        k1 = self.derivatives_at(t, x2, x3, x4, tau_R, tau_L, forces[0], forces[1])
         # The stages need only θ, v, w (the dynamics do not depend on x, y).
         a2 = x2 + half * k1[2]
         a3 = x3 + half * k1[3]
         a4 = x4 + half * k1[4]
-        k2 = self.derivatives(a2, a3, a4, tau_R, tau_L, forces[2], forces[3])
+        k2 = self.derivatives_at(
+            t + half, a2, a3, a4, tau_R, tau_L, forces[2], forces[3]
+        )
         b2 = x2 + h * (2.0 * k2[2] - k1[2])
         b3 = x3 + h * (2.0 * k2[3] - k1[3])
         b4 = x4 + h * (2.0 * k2[4] - k1[4])
-        k3 = self.derivatives(b2, b3, b4, tau_R, tau_L, forces[4], forces[5])
+        k3 = self.derivatives_at(t + h, b2, b3, b4, tau_R, tau_L, forces[4], forces[5])
         sixth = h / 6.0
         out[out_at] = x0 + sixth * (k1[0] + 4.0 * k2[0] + k3[0])
         out[out_at + 1] = x1 + sixth * (k1[1] + 4.0 * k2[1] + k3[1])
