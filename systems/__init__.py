@@ -21,7 +21,11 @@ from drake_wmr.systems.disturbances import (
     StepDisturbance,
 )
 from drake_wmr.systems.governor import GovernedTrajectory, TrajectoryGovernor
-from drake_wmr.systems.ideal_plant import IdealPlantParameters, IdealWmrPlant
+from drake_wmr.systems.ideal_plant import (
+    IdealPlantParameters,
+    IdealWmrPlant,
+    PayloadChange,
+)
 from drake_wmr.systems.kinematics import KinematicGains, KinematicLaw
 from drake_wmr.systems.robot_state import RobotStateReader
 from drake_wmr.systems.sliding_mode import (
@@ -30,6 +34,7 @@ from drake_wmr.systems.sliding_mode import (
     TerminalSlidingModeController,
     TsmcGains,
 )
+from drake_wmr.systems.speed_schedule import ScheduledTrajectory, SpeedSchedule
 from drake_wmr.systems.spline import SplineCurve
 from drake_wmr.systems.tracking import TrackingController
 from drake_wmr.systems.traction import RimSpeed, TractionControl, TractionControlConfig
@@ -60,12 +65,15 @@ __all__ = [
     "KinematicLaw",
     "LineTrajectory",
     "NoDisturbance",
+    "PayloadChange",
     "ReferenceTrajectory",
     "RimSpeed",
     "RobotStateReader",
+    "ScheduledTrajectory",
     "SinusoidDisturbance",
     "SlidingModeController",
     "SmcGains",
+    "SpeedSchedule",
     "SplineCurve",
     "StepDisturbance",
     "TerminalSlidingModeController",
