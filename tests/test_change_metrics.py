@@ -87,7 +87,7 @@ def test_a_run_of_the_arms_scenario_has_its_change_metrics():
     assert metrics["change_peak_error_m"] == pytest.approx(
         error[after].max(), rel=1e-12
     )
-    compared = result.t >= 3.0
+    compared = result.t >= 4.0
     assert metrics["rms_error_compared_m"] == pytest.approx(
         math.sqrt(np.mean(error[compared] ** 2)), rel=1e-12
     )

@@ -157,19 +157,19 @@ def test_a_bad_payload_is_named():
 
 
 def test_the_payload_scenario_runs_alike_in_both_loops():
-    scenario = load_scenario("payload", ["duration=4.0"])
-    assert scenario.change_times() == [3.0]
+    scenario = load_scenario("payload", ["duration=7.0"])
+    assert scenario.change_times() == [6.0]
     fused = simulate(scenario, "DOB-TSMC")
     modular = simulate(scenario, "DOB-TSMC", structure="modular")
     for name in SIGNALS:
         a, b = np.asarray(modular.signals[name]), np.asarray(fused.signals[name])
         scale = 1.0 + float(np.max(np.abs(a))) if a.size else 1.0
         assert np.max(np.abs(a - b), initial=0.0) <= 1e-6 * scale, name
-    # Without the payload the runs part after 3 s, not before.
+    # Without the payload the runs part after 6 s, not before.
     plain = simulate(
-        load_scenario("payload", ["duration=4.0", "plant.payload.mass_fraction=0.0"]),
+        load_scenario("payload", ["duration=7.0", "plant.payload.mass_fraction=0.0"]),
         "DOB-TSMC",
     )
-    before = fused.t < 3.0
+    before = fused.t < 6.0
     assert np.array_equal(plain.signals["q"][before], fused.signals["q"][before])
     assert not np.array_equal(plain.signals["q"][~before], fused.signals["q"][~before])

@@ -389,8 +389,9 @@ def test_a_tagged_part_of_another_type_replaces_the_base_one(tmp_path):
     [
         (
             "base: nope\n",
-            "base must be one of paper, field, learning, field_sensed "
-            "or an existing YAML file, got base='nope'",
+            "base must be one of paper, field, learning, field_sensed, arms, "
+            "speed_steps, fast_disturbance, figure_eight_arms, payload or an "
+            "existing YAML file, got base='nope'",
         ),
         ("base: loop.yaml\n", "base must not come back to a file of its own chain"),
         ("base: [field]\n", "base must name a built-in scenario or a YAML file"),

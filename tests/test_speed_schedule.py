@@ -96,6 +96,6 @@ def test_the_scenario_part_loads_and_names_its_path():
 
 def test_the_speed_steps_scenario_changes_at_its_steps():
     scenario = load_scenario("speed_steps")
-    assert scenario.change_times() == [3.0, 6.0, 9.0, 12.0]
-    _, V, _ = scenario.reference().evaluate(4.0)
+    assert scenario.change_times() == [5.0, 8.0, 11.0, 14.0]
+    _, V, _ = scenario.reference().evaluate(6.0)
     assert V == pytest.approx((2.2, 1.1), rel=1e-14)

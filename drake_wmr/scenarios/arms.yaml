@@ -14,11 +14,12 @@
 #   since the sample before (the contact plant's discrete step is 1).
 # - duration 15 s, the step disturbance at 5 s as in `learning`: one change
 #   (its time is the change time of the peak-error and recovery metrics).
-# - tracking.compare_from 3 s: every arm settles by 2.6 s (SMC) and 1.6 s
-#   (the others) here, and rms_error_m, from each run's own settling time,
-#   is mostly its settling tail (0.83 mm for every TSMC arm where the error
-#   after 5 s is 7 to 50 um); rms_error_compared_m is the RMS from 3 s on,
-#   one window for all.
+# - tracking.compare_from 4 s: every arm is within 1 cm by 2.6 s (SMC) or
+#   1.6 s (the others), but from the largest offsets the sweeps draw the
+#   error is still up to 0.1 mm at 3 s; rms_error_m, from each run's own
+#   settling time, is mostly that settling tail (0.83 mm for every TSMC arm
+#   where the error after 5 s is 2 to 50 um); rms_error_compared_m is the
+#   RMS from 4 s on, one window for all.
 # - tracking.recovery_band 20 um: after a change the ideal plant's errors are
 #   tens of micrometres, all inside the default 1 mm band, so a recovery time
 #   into 1 mm would be 0 for every arm.
@@ -92,6 +93,6 @@ controllers:
       ec_force_delay: 0
 ablation: {}
 tracking:
-  compare_from: 3.0
+  compare_from: 4.0
   recovery_band: 2.0e-5
 duration: 15.0

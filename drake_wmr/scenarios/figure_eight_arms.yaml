@@ -12,6 +12,9 @@
 # - disturbance: field's sinusoid (2 N and 0.5 N m at 0.5 Hz, slow enough to
 #   be followed), its phase drawn per seed by the sweep `figure_eight_arms`.
 # - duration 24 s: two laps.
+# - tracking.compare_from 6 s: on the figure eight the initial offset takes
+#   longer to die out (from the largest offsets the sweep draws the error is
+#   still 0.4 mm at 4 s and below 0.1 mm from 5 s).
 name: figure_eight_arms
 description: >-
   The control arms on the ideal plant along a figure eight, whose speed and
@@ -24,4 +27,5 @@ trajectory: !FigureEightTrajectory
 disturbance: !SinusoidDisturbance
   magnitude: [2.0, 0.5]
   frequency: 0.5
+tracking: {compare_from: 6.0}
 duration: 24.0

@@ -4,7 +4,7 @@
 # control arm) with:
 #
 # - plant: !IdealPlant with a payload: the mass seen by v grows by 50 % of
-#   the true m-bar, linearly over 10 s from 3 s (PayloadChange), placed at
+#   the true m-bar, linearly over 10 s from 6 s (PayloadChange), placed at
 #   the axle, so the centre-of-mass terms and the yaw inertia stay. The
 #   controllers keep their nominal model. The payload is a parameter of the
 #   ideal plant only: the contact plant's chassis mass is fixed when its
@@ -14,9 +14,11 @@
 #   along it: a mass error matters through m-bar v_dot, which is zero on
 #   the circle at constant speed, so on field's circle the payload would
 #   change f only through the transient.
-# - no disturbance: the payload is the one change (at 3 s, its change time:
+# - no disturbance: the payload is the one change (at 6 s, its change time:
 #   the peak error and recovery time after it are metrics).
-# - duration 18 s: the ramp from 3 to 13 s and 5 s at the full payload.
+# - tracking.compare_from 6 s, as figure_eight_arms: after the initial
+#   offset has died out.
+# - duration 21 s: the ramp from 6 to 16 s and 5 s at the full payload.
 name: payload
 description: >-
   The control arms on the ideal plant along a figure eight while a payload
@@ -24,9 +26,10 @@ description: >-
   an estimate must follow it; no disturbance.
 base: arms
 plant: !IdealPlant
-  payload: {mass_fraction: 0.5, start_time: 3.0, duration: 10.0}
+  payload: {mass_fraction: 0.5, start_time: 6.0, duration: 10.0}
 trajectory: !FigureEightTrajectory
   size: 2.0
   period: 12.0
 disturbance: !NoDisturbance {}
-duration: 18.0
+tracking: {compare_from: 6.0}
+duration: 21.0

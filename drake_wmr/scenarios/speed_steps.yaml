@@ -4,11 +4,12 @@
 # default bandwidth) right after each change? The `arms` scenario (ideal
 # plant, every control arm) with:
 #
-# - reference_speed: field's circle run at the rate 1 -> 1.1 at 3 s,
-#   1.1 -> 1 at 6 s, 1 -> 0.9 at 9 s and 0.9 -> 1 at 12 s, each step a 20 ms
+# - reference_speed: field's circle run at the rate 1 -> 1.1 at 5 s,
+#   1.1 -> 1 at 8 s, 1 -> 0.9 at 11 s and 0.9 -> 1 at 14 s, each step a 20 ms
 #   ramp (faster than the observer's 50 ms lag): v_r steps by 0.2 m/s and w_r
 #   by 0.1 rad/s, the path stays the circle. Each ramp's start is a change
-#   time: the peak error and the recovery time into 20 um (arms.yaml) after each are
+#   time: the peak error and the recovery time into 20 um
+#   (arms.yaml) after each are
 #   metrics (drake_wmr.change_metrics).
 # - no disturbance: what changes f at a step is the model error (20 % more
 #   mass and inertia than the controllers are told, times the step's
@@ -21,7 +22,9 @@
 #   would only saturate at each step and the steps would test saturation,
 #   not estimation. The ideal plant has no traction limit (rolling is
 #   enforced), so the higher motor limit is the only change of the robot.
-# - duration 15 s: 3 s of settling before the first step, 3 s between steps.
+# - duration 17 s: 5 s of settling before the first step (from the largest
+#   offsets the sweep draws the error is below 5 um only after 4 s), 3 s
+#   between steps, 3 s after the last.
 name: speed_steps
 description: >-
   The control arms on the ideal plant with the reference's speed stepped up
@@ -31,10 +34,10 @@ description: >-
   steps.
 base: arms
 reference_speed:
-  times: [3.0, 3.02, 6.0, 6.02, 9.0, 9.02, 12.0, 12.02]
+  times: [5.0, 5.02, 8.0, 8.02, 11.0, 11.02, 14.0, 14.02]
   rates: [1.0, 1.1, 1.1, 1.0, 1.0, 0.9, 0.9, 1.0]
 torque_limit:
   limit: 8.0
   traction_margin: null
 disturbance: !NoDisturbance {}
-duration: 15.0
+duration: 17.0

@@ -4,7 +4,7 @@
 # the initial offset per component around the arms' own. Paired by seed; the
 # report compares each arm with BEL-TSMC-learns run by run.
 #
-# Declared before running: RMS position error from 3 s on
+# Declared before running: RMS position error from tracking.compare_from on
 # (rms_error_compared_m) and over the steady part, torque total variation
 # (each wheel), time at the torque limit, the peak position error after the
 # step and the time to recover into 20 um, f_estimate_error where the arm has

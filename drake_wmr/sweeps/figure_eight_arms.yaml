@@ -5,7 +5,7 @@
 # disturbance's phase uniformly in [0, 2 pi). Paired by seed; the report
 # compares each arm with BEL-TSMC-learns run by run.
 #
-# Declared before running: RMS position error from 3 s on
+# Declared before running: RMS position error from tracking.compare_from on
 # (rms_error_compared_m) and over the steady part, torque total variation
 # (each wheel), time at the torque limit, f_estimate_error where the arm has
 # an estimate.

@@ -1,10 +1,10 @@
 # A slow payload change (the scenario `payload`: every control arm on the
 # ideal plant along a figure eight while m-bar grows by 50 % over 10 s from
-# 3 s) over 20 seeds: each seed draws the initial offset per component around
+# 6 s) over 20 seeds: each seed draws the initial offset per component around
 # the arms' own. Paired by seed; the report compares each arm with
 # BEL-TSMC-learns run by run.
 #
-# Declared before running: RMS position error from 3 s on
+# Declared before running: RMS position error from tracking.compare_from on
 # (rms_error_compared_m) and over the steady part, torque total variation
 # (each wheel), time at the torque limit, the peak position error after the
 # payload starts and the time to recover into 20 um, f_estimate_error where

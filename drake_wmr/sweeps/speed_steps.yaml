@@ -1,13 +1,13 @@
 # Speed steps of the reference (the scenario `speed_steps`: every control
 # arm on the ideal plant, field's circle with the rate stepped by 0.1 within
-# 20 ms at 3, 6, 9 and 12 s) over 20 seeds: each seed draws the initial
+# 20 ms at 5, 8, 11 and 14 s) over 20 seeds: each seed draws the initial
 # offset per component around the arms' own (x and y offsets 0.15 to
 # 0.35 m, the heading 0.65 to 0.79 rad against the reference's pi/4), so a
 # difference between arms is not one start's. The controllers of one seed
 # see the same draw (paired), and the report compares each arm with
 # BEL-TSMC-learns run by run.
 #
-# Declared before running: RMS position error from 3 s on
+# Declared before running: RMS position error from tracking.compare_from on
 # (rms_error_compared_m) and over the steady part, torque total variation
 # (each wheel), time at the torque limit, and after each speed step the peak
 # position error and the time to recover into 20 um (the worst of the four
