@@ -8,9 +8,8 @@
 #   1.1 -> 1 at 8 s, 1 -> 0.9 at 11 s and 0.9 -> 1 at 14 s, each step a 20 ms
 #   ramp (faster than the observer's 50 ms lag): v_r steps by 0.2 m/s and w_r
 #   by 0.1 rad/s, the path stays the circle. Each ramp's start is a change
-#   time: the peak error and the recovery time into 20 um
-#   (arms.yaml) after each are
-#   metrics (drake_wmr.change_metrics).
+#   time: the peak error and the recovery time into 20 um (arms.yaml) after
+#   each are metrics (drake_wmr.change_metrics).
 # - no disturbance: what changes f at a step is the model error (20 % more
 #   mass and inertia than the controllers are told, times the step's
 #   acceleration), the drag (0.5 N s/m times v) and the centre-of-mass
