@@ -10,9 +10,9 @@ import pandas as pd
 import pytest
 
 from drake_wmr.runs import run_metrics
-from drake_wmr.scenario import load_scenario
+from drake_wmr.scenario import apply_overrides, load_scenario
 from drake_wmr.simulation import simulate
-from drake_wmr.sweep import run_sweep
+from drake_wmr.sweep import execute_run, run_sweep
 from drake_wmr.sweep_report import median_interval, metric_medians, paired_differences
 from drake_wmr.sweep_spec import SweepSpec, expand, load_sweep_spec
 from drake_wmr.systems.validation import ConfigError
@@ -135,3 +135,23 @@ def test_a_short_sweep_reports_the_declared_metrics(tmp_path):
     medians = metric_medians(table, ["rms_error_m"])
     row = medians[medians["controller"] == "TSMC-rho2"].iloc[0]
     assert row["median"] == pytest.approx(np.median(mine), rel=1e-15)
+
+
+@pytest.mark.parametrize("name", SCENARIOS)
+def test_each_built_in_sweep_spec_runs_its_first_seed_briefly(name):
+    # The first seed of every arm as a worker runs it (execute_run), 0.2 s.
+    spec, _ = load_sweep_spec(name)
+    tasks = [t for t in expand(spec) if t.sample == 0]
+    assert [t.controller for t in tasks] == ARMS
+    for task in tasks:
+        outcome = execute_run(
+            {
+                "scenario": apply_overrides(task.scenario, ["duration=0.2"]),
+                "controller": task.controller,
+                "keep": (),
+                "run_function": None,
+            }
+        )
+        assert outcome["status"] != "failed", (task.controller, outcome["reason"])
+        assert math.isfinite(outcome["metrics"]["rms_error_m"])
+        assert set(spec.metrics) - {"f_estimate_error"} <= set(outcome["metrics"])
