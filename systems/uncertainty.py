@@ -82,7 +82,9 @@ class IdealPlantUncertainty(LeafSystem):
         if self.disturbance_input.HasValue(context):
             F_d, M_d = self.disturbance_input.Eval(context).tolist()
         output.SetFromVector(
-            self.kernel.instant(self.dynamics, theta, v, w, tau_R, tau_L, F_d, M_d)
+            self.kernel.instant(
+                self.dynamics, context.get_time(), theta, v, w, tau_R, tau_L, F_d, M_d
+            )
         )
 
 

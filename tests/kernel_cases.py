@@ -280,7 +280,7 @@ def evaluate(seed: int = 7) -> dict[str, np.ndarray]:
         record(
             "uncertainty",
             [
-                *uncertainty.instant(ideal, *rng.normal(size=7)),
+                *uncertainty.instant(ideal, *rng.normal(size=8)),
                 *uncertainty.stepped(memory, 0, *rng.normal(size=2)),
                 *remembered,
             ],

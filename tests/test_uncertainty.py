@@ -103,6 +103,40 @@ def test_ideal_f_true_is_what_the_plant_does():
     )
 
 
+def test_ideal_f_true_follows_a_payload_loaded_during_the_run():
+    # The payload scenario's mass grows by half over [0.1, 0.3] s here. f is
+    # judged against the plant's own acceleration as above; the payload's
+    # share of f is what M̄0 v̇ misses of it: while loading, f_v moves with
+    # (m(t) − m̄) v̇ beside the model error, so a kernel that kept m̄
+    # (derivatives, not derivatives_at) would be off by that much.
+    scenario = load_scenario(
+        "payload",
+        [
+            "log.f_true=true",
+            "duration=0.4",
+            "plant.payload.start_time=0.1",
+            "plant.payload.duration=0.2",
+        ],
+    )
+    result = simulate(scenario, "DOB-TSMC", structure="fused")
+    nominal = read_nominal_model(scenario.nominal.urdf)
+    h = scenario.control_period
+    V_dot = np.diff(result.V, axis=0) / h
+    over = result.wheel_torque[1:] @ nominal.B.T - V_dot @ nominal.M0.T
+    f = result.signals["f_true"][1:]
+    gap = np.abs(over - f).max(axis=0) / np.abs(f).max(axis=0)
+    assert np.all(gap < 2e-3), gap
+    # The same run's f with the payload's mass left out differs clearly
+    # where v̇ is large during the loading: the payload is in f.
+    m_bar = nominal.M0[0, 0]
+    loading = (result.t[1:] > 0.15) & (result.t[1:] < 0.3)
+    share = 0.5 * m_bar * np.clip((result.t[1:] - 0.1) / 0.2, 0, 1)
+    assert (
+        np.abs(share[loading] * V_dot[loading, 0]).max()
+        > 20 * np.abs((over - f)[loading, 0]).max()
+    )
+
+
 @pytest.mark.parametrize("plant", ["ideal", "contact"])
 def test_fused_and_modular_loops_log_the_same_f_true(plant):
     scenario = learning(plant, duration=0.2)

@@ -20,6 +20,9 @@
 #   settling time, is mostly that settling tail (0.83 mm for every TSMC arm
 #   where the error after 5 s is 2 to 50 um); rms_error_compared_m is the
 #   RMS from 4 s on, one window for all.
+# - log: {f_true: true}: the true f is logged, so f_estimate_error is the
+#   estimate's error against f itself (from the plant's eq. 8 at each
+#   sample, the payload's mass included), not against EC.
 # - tracking.recovery_band 20 um: after a change the ideal plant's errors are
 #   tens of micrometres, all inside the default 1 mm band, so a recovery time
 #   into 1 mm would be 0 for every arm.
@@ -92,6 +95,7 @@ controllers:
       leakage: 1.0e-4
       ec_force_delay: 0
 ablation: {}
+log: {f_true: true}
 tracking:
   compare_from: 4.0
   recovery_band: 2.0e-5

@@ -242,7 +242,7 @@ class FusedStep:
                 self.uncertainty.remember(out, self.f_memory_at, v, w, t0, t1)
             else:  # the torque held up to now (t0, t1) on the state now
                 f_true = self.uncertainty.instant(
-                    self.ideal, theta, v, w, t0, t1, F_d, M_d
+                    self.ideal, t, theta, v, w, t0, t1, F_d, M_d
                 )
             out[self.f_at] = f_true[0]
             out[self.f_at + 1] = f_true[1]

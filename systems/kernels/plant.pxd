@@ -23,7 +23,7 @@ cdef class IdealDynamicsKernel:
 cdef class UncertaintyKernel:
     cdef public double m00, m01, m10, m11, b00, b01, b10, b11, period
     cpdef (double, double) applied(self, double tau_R, double tau_L) noexcept
-    cpdef (double, double) instant(self, IdealDynamicsKernel model, double theta, double v,
+    cpdef (double, double) instant(self, IdealDynamicsKernel model, double t, double theta, double v,
                                    double w, double tau_R, double tau_L, double F_d,
                                    double M_d)
     cpdef (double, double) stepped(self, const double[::1] memory, Py_ssize_t at,

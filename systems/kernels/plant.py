@@ -301,11 +301,13 @@ class UncertaintyKernel:
             self.b10 * tau_R + self.b11 * tau_L,
         )
 
-    def instant(self, model, theta, v, w, tau_R, tau_L, F_d, M_d):
+    def instant(self, model, t, theta, v, w, tau_R, tau_L, F_d, M_d):
         """f on the ideal plant at an instant, ``(f_v, f_w)`` [N, N m].
 
         Args:
             model: the plant's :class:`IdealDynamicsKernel` (the true robot).
+            t: the instant [s] (the true mass then: a payload loaded during
+                the run, :meth:`IdealDynamicsKernel.mass_at`).
             theta: heading [rad].
             v: forward speed [m/s].
             w: yaw rate [rad/s].
@@ -314,7 +316,7 @@ class UncertaintyKernel:
             F_d: disturbance force [N].
             M_d: disturbance moment [N m].
         """
-        d = model.derivatives(theta, v, w, tau_R, tau_L, F_d, M_d)
+        d = model.derivatives_at(t, theta, v, w, tau_R, tau_L, F_d, M_d)
         return emotional_cue(
             self.applied(tau_R, tau_L),
             (self.m00, self.m01, self.m10, self.m11),
