@@ -45,12 +45,14 @@ class HeldInterrupts:
 
     def __exit__(self, kind, error, traceback) -> None:
         held = self._held
+        handler = self._previous.get(held)
         if self.release() and kind is None:
-            self._previous[held](held, None)
+            handler(held, None)
 
     def hold(self) -> "HeldInterrupts":
-        """Start holding (what ``with`` does on entry)."""
-        if threading.current_thread() is not threading.main_thread():
+        """Start holding (what ``with`` does on entry; again while holding:
+        nothing)."""
+        if self._previous or threading.current_thread() is not threading.main_thread():
             return self
         for signum in STOP_SIGNALS:
             handler = signal.getsignal(signum)
@@ -63,6 +65,7 @@ class HeldInterrupts:
         """Stop holding; whether a signal was held and not raised (it is dropped)."""
         for signum, handler in self._previous.items():
             signal.signal(signum, handler)
+        self._previous = {}
         held, self._held = self._held, None
         return held is not None and not self._raised
 

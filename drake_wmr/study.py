@@ -320,17 +320,21 @@ def _run_study(loaded, plants, out, replay, ablation, jobs, progress, bar):
             # Ctrl-C or SIGTERM: stop at once, keep what is finished.
             interrupted = True
         finally:
-            if pool is not None:
-                _stop_pool(pool)
-            # What a killed worker left: its temporary files, and the files
-            # of a run it wrote but could not report.
-            remove_temporary_files(out)
-            for index in set(range(len(tasks))) - set(done):
-                for path in _result_paths(tasks[index], out).values():
-                    if os.path.exists(path):
-                        os.unlink(path)
-            # One that came as the pool stopped after the last run.
-            interrupted = interrupts.release() or interrupted
+            try:
+                if pool is not None:
+                    _stop_pool(pool)
+                # What a killed worker left: its temporary files, and the
+                # files of a run it wrote but could not report.
+                remove_temporary_files(out)
+                for index in set(range(len(tasks))) - set(done):
+                    for path in _result_paths(tasks[index], out).values():
+                        if os.path.exists(path):
+                            os.unlink(path)
+            finally:
+                # The handlers are given back even when the clean-up fails;
+                # a signal that came as the pool stopped after the last run
+                # counts.
+                interrupted = interrupts.release() or interrupted
 
     runs, verdicts, ablations = [], {}, []
     for g, ((scenario, plant), indices) in enumerate(zip(groups, members, strict=True)):

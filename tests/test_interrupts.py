@@ -58,3 +58,13 @@ def test_outside_the_main_thread_nothing_is_held():
     thread.start()
     thread.join()
     assert seen == [signal.default_int_handler]
+
+
+def test_holding_twice_then_releasing_gives_the_first_handler_back():
+    # A second hold() while holding must not take the holder's own handler
+    # for the one to give back (which would leave SIGINT held for good).
+    original = signal.getsignal(signal.SIGINT)
+    held = HeldInterrupts().hold()
+    held.hold()
+    assert held.release() is False
+    assert signal.getsignal(signal.SIGINT) is original
