@@ -10,6 +10,16 @@ import pytest
 from drake_wmr.interrupts import HeldInterrupts
 
 
+@pytest.fixture(autouse=True)
+def _python_sigint_handler():
+    """Python's own SIGINT handler during each test, whatever pytest was
+    started with: a shell starts a background job with SIGINT ignored, and
+    Python then leaves it ignored (SIG_IGN, which is not held, by design)."""
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, previous)
+
+
 def test_a_signal_is_held_until_check_and_a_second_one_is_dropped():
     with HeldInterrupts() as held:
         os.kill(os.getpid(), signal.SIGINT)  # the handler runs before this returns
