@@ -188,20 +188,7 @@ def run_sweep(
         require(
             isinstance(limit, int) and limit >= 1, "--limit", limit, "be at least 1"
         )
-    if workers is not None:
-        require(
-            isinstance(workers, int) and workers >= 1,
-            "--workers",
-            workers,
-            "be at least 1",
-        )
-        process_count("--workers", workers, 1)  # refused above the maximum
-        require(
-            scheduler is None,
-            "--workers",
-            workers,
-            "not be given with --scheduler (the cluster has its own workers)",
-        )
+    _validate_workers(workers, scheduler)
     if cluster is not None:
         require(
             scheduler is None and workers is None,
@@ -472,20 +459,7 @@ class SweepCluster:
     """
 
     def __init__(self, scheduler: str | None = None, workers: int | None = None):
-        if workers is not None:
-            require(
-                isinstance(workers, int) and workers >= 1,
-                "--workers",
-                workers,
-                "be at least 1",
-            )
-            process_count("--workers", workers, 1)  # refused above the maximum
-            require(
-                scheduler is None,
-                "--workers",
-                workers,
-                "not be given with --scheduler (the cluster has its own workers)",
-            )
+        _validate_workers(workers, scheduler)
         start = time.perf_counter()
         with sigint_blocked():
             self.client = _client(scheduler, workers)
@@ -989,6 +963,22 @@ def _tally(table: pd.DataFrame) -> str:
         return "no runs"
     counts = table["status"].value_counts()
     return ", ".join(f"{int(counts.get(s, 0))} {s}" for s in STATUSES)
+
+
+def _validate_workers(workers: int | None, scheduler: str | None) -> None:
+    """Refuse a ``--workers`` below 1, above the maximum, or with a scheduler."""
+    if workers is None:
+        return
+    require(
+        isinstance(workers, int) and workers >= 1, "--workers", workers, "be at least 1"
+    )
+    process_count("--workers", workers, 1)  # refused above the maximum
+    require(
+        scheduler is None,
+        "--workers",
+        workers,
+        "not be given with --scheduler (the cluster has its own workers)",
+    )
 
 
 __all__ = [

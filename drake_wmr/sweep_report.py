@@ -735,24 +735,33 @@ def _share_table(rows: pd.DataFrame, axes: list) -> pd.DataFrame:
     return pd.DataFrame(table)
 
 
-def _markdown(frame: pd.DataFrame) -> str:
-    """A small table as markdown (numbers to 3 significant digits)."""
+def markdown_table(frame: pd.DataFrame, digits: int = 3) -> str:
+    """A small table as markdown: floats to ``digits`` significant digits,
+    None and NaN as "–", "(none)" for no rows (the sweep and tuning reports).
+
+    Args:
+        frame: the table.
+        digits: significant digits of a float.
+    """
     if not len(frame):
         return "(none)"
     header = "| " + " | ".join(str(c) for c in frame.columns) + " |"
     rule = "|" + "---|" * len(frame.columns)
     body = [
-        "| " + " | ".join(_text(v) for v in row) + " |"
+        "| " + " | ".join(_text(v, digits) for v in row) + " |"
         for row in frame.itertuples(index=False)
     ]
     return "\n".join([header, rule, *body])
 
 
-def _text(value) -> str:
+_markdown = markdown_table
+
+
+def _text(value, digits: int = 3) -> str:
     if value is None or (isinstance(value, float) and math.isnan(value)):
         return "–"
     if isinstance(value, float):
-        return f"{value:.3g}"
+        return f"{value:.{digits}g}"
     return str(value)
 
 
@@ -763,6 +772,7 @@ __all__ = [
     "distribution_figure",
     "MARGIN_COLUMNS",
     "margins",
+    "markdown_table",
     "status_counts",
     "success_shares",
     "success_map",

@@ -17,7 +17,7 @@ from matplotlib.figure import Figure
 
 from drake_wmr.plots import save_figure
 from drake_wmr.results import atomic_write
-from drake_wmr.sweep_report import wilson_interval
+from drake_wmr.sweep_report import markdown_table, wilson_interval
 from drake_wmr.tune_spec import candidate_cost
 
 
@@ -217,21 +217,7 @@ def _sensitivity_table(tuning, best) -> pd.DataFrame:
 
 
 def _markdown(frame: pd.DataFrame) -> str:
-    if not len(frame):
-        return "(none)"
-    header = "| " + " | ".join(str(c) for c in frame.columns) + " |"
-    rule = "|" + "---|" * len(frame.columns)
-    body = [
-        "| " + " | ".join(_cell(v) for v in row) + " |"
-        for row in frame.itertuples(index=False)
-    ]
-    return "\n".join([header, rule, *body])
-
-
-def _cell(value) -> str:
-    if isinstance(value, float):
-        return _g(value)
-    return str(value)
+    return markdown_table(frame, digits=4)
 
 
 def _g(value) -> str:
