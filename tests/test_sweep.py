@@ -358,7 +358,9 @@ def test_a_sweep_killed_midway_resumes_with_every_run_once(tmp_path, capsys):
     assert process.poll() is None, (tmp_path / "stderr.txt").read_text()
     # A second sweep into the same --out is refused while the first runs,
     # in one line naming the directory and the process holding it.
-    before = sorted(os.listdir(parts))
+    # (Its finished part files; a temporary one, ".name...", is the running
+    # sweep's own and is renamed by it.)
+    before = sorted(n for n in os.listdir(parts) if not n.startswith("."))
     assert cli_main(["sweep", str(spec_file), "--out", str(out)]) == 2
     (line,) = capsys.readouterr().err.strip().splitlines()
     assert line.startswith("drake-wmr: error: --out must not be in use by another")
