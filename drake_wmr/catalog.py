@@ -28,6 +28,7 @@ PAPER_STUDY = ("paper", "field")
 #: The built-in sweep specs, ``drake_wmr/sweeps/<name>.yaml``.
 BUILT_IN_SPECS = (
     "robustness",
+    "robustness_sensed",
     "arms",
     "speed_steps",
     "fast_disturbance",

@@ -140,6 +140,24 @@ def test_the_built_in_robustness_spec_loads():
     assert spec.controllers == ["SMC", "TSMC", "BEL-TSMC"]
 
 
+def test_the_sensed_robustness_spec_is_the_same_sweep_on_field_sensed_in_10_s():
+    plain, _ = load_sweep_spec("robustness")
+    sensed, path = load_sweep_spec("robustness_sensed")
+    assert path.endswith("robustness_sensed.yaml")
+    assert count_runs(sensed) == count_runs(plain) == 924
+    plain_tasks, sensed_tasks = expand(plain), expand(sensed)
+    # The same conditions in the same order: only the base differs.
+    assert [t.swept for t in sensed_tasks] == [t.swept for t in plain_tasks]
+    assert [t.controller for t in sensed_tasks] == [t.controller for t in plain_tasks]
+    first = sensed_tasks[0].scenario
+    assert first.duration == 10.0
+    assert first.encoders.counts_per_revolution == 4096
+    assert first.gyro.enabled and first.gyro.bias == 0.01
+    assert first.sensor_delay == 2
+    assert list(first.sensor_noise.q) == [0.001, 0.001, 0.002]
+    assert plain_tasks[0].scenario.encoders.counts_per_revolution == 0  # none
+
+
 @pytest.mark.parametrize(
     "change, message",
     [
