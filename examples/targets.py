@@ -127,7 +127,8 @@ CASES = {
         on_field(
             *MU_03,
             "trajectory_governor.enabled=true",
-            "torque_limit.switching_share=0.5",
+            "trajectory_governor.margin=0.5",
+            "torque_limit.switching_share=0.7",
         ),
     ),
 }
