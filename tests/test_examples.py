@@ -131,3 +131,70 @@ def test_instructions_inner_run_and_reader(tmp_path):
     (tmp_path / "other.txt").write_text("no counts here\n")
     with pytest.raises(ValueError, match="no summary line"):
         module.callgrind_total(tmp_path / "other.txt")
+
+
+FAIR_SPEC = """\
+name: fair_tiny
+base: field
+set: [duration=0.4, "plant=!IdealPlant {}"]
+controller: TSMC
+budget: 2
+population: 2
+parameters:
+  SMC:
+    - {path: K_r, min: 1.0, max: 30.0, scale: log}
+  TSMC:
+    - {path: rho, min: 1.0, max: 30.0, scale: log}
+training:
+  seed: 1
+  parts:
+    mc:
+      monte_carlo:
+        samples: 2
+        parameters:
+          robot.mass_scale: !Uniform {min: 0.8, max: 1.4}
+validation:
+  seed: 2
+  parts:
+    mc:
+      monte_carlo:
+        samples: 3
+        parameters:
+          robot.mass_scale: !Uniform {min: 0.8, max: 1.4}
+"""
+
+
+def test_fair_comparison_tunes_every_entry_and_ranks_them(tmp_path, capsys):
+    import pandas as pd
+
+    module = load("fair_comparison.py")
+    spec_path = tmp_path / "fair_tiny.yaml"
+    spec_path.write_text(FAIR_SPEC)
+    out = tmp_path / "fair"
+    argv = ["--spec", str(spec_path), "--out", str(out), "--budget", "2"]
+    assert module.main(argv + ["--workers", "1"]) == 0
+    printed = capsys.readouterr().out
+    table = pd.read_csv(out / "fair_comparison.csv")
+    # Every entry of the spec (its order), hand then tuned, each on 3 runs.
+    assert list(table["controller"]) == ["SMC", "SMC", "TSMC", "TSMC"]
+    assert list(table["gains"]) == ["hand", "tuned"] * 2
+    assert list(table["runs"]) == [3] * 4
+    # Each row's objective is the cost of that tuning's stored validation runs.
+    for row in table.itertuples():
+        runs = pd.read_parquet(out / row.controller / "runs" / "runs.parquet")
+        evaluations = pd.read_parquet(out / row.controller / "evaluations.parquet")
+        which = {"hand": "start", "tuned": "best"}[row.gains]
+        stored = evaluations[
+            (evaluations["kind"] == "validation") & (evaluations["probe"] == which)
+        ]
+        assert row.objective == pytest.approx(stored["objective"].item())
+        assert len(runs) > 0
+    hand = table[table["gains"] == "hand"].sort_values("objective")
+    expected = " < ".join(
+        f"{r.controller} ({r.objective:.3g})" for r in hand.itertuples()
+    )
+    assert f"- hand gains: {expected}" in printed
+    assert (out / "fair_comparison.md").read_text() in printed
+    # Run again: every tuning is read back, no run is made.
+    assert module.main(argv + ["--workers", "1"]) == 0
+    assert "0 runs made in this call" in capsys.readouterr().out
