@@ -10,7 +10,7 @@
     drake-wmr tune SPEC [--controller NAME] [--budget N] [--out DIR]
                    [--workers N] [--scheduler ADDRESS] [--seed S]
     drake-wmr bench [--duration S] [--repetitions N] [--plant contact|ideal|both]
-                    [--sweep [--runs N]]
+                    [--sweep [--runs N]] [--tune]
 
 ``paper``, ``run`` and ``show`` take ``--set PATH=VALUE`` (repeatable): a
 dotted path into the scenario and a YAML value, e.g.
@@ -406,6 +406,12 @@ def build_parser() -> argparse.ArgumentParser:
         help="measure sweep throughput instead: runs/min with 1 and 2 workers",
     )
     bench.add_argument(
+        "--tune",
+        action="store_true",
+        help="measure a small tuning's parent CPU per run instead, the "
+        "scenario-file cache on and off",
+    )
+    bench.add_argument(
         "--runs", type=_positive_int, default=8, help="runs per sweep (--sweep)"
     )
     bench.set_defaults(handler=_cmd_bench)
@@ -719,7 +725,11 @@ def _cmd_tune(args) -> int:
 
 
 def _cmd_bench(args) -> int:
-    if args.sweep:
+    if args.tune:
+        from drake_wmr.sweep_bench import run_tune_bench
+
+        run_tune_bench(repetitions=args.repetitions, out=print)
+    elif args.sweep:
         from drake_wmr.sweep_bench import run_sweep_bench
 
         run_sweep_bench(duration=args.duration, runs=args.runs, out=print)

@@ -885,6 +885,17 @@ def load_scenario(source: str, overrides=()) -> Scenario:
 MAX_BASE_DEPTH = 8
 
 
+#: Scenario files parsed in this process: (real path, chain) -> (the
+#: ((real path, text), ...) of the file and each base below it, the parsed
+#: scenario). Parsing and the strict checks cost tens of milliseconds per
+#: file in pure-Python YAML, and a sweep or a tuning loads its base once per
+#: batch of runs; a hit is returned only while every file of its chain still
+#: holds the same text (each is read again and compared), as a deep copy.
+_PARSED: dict = {}
+#: Files kept in :data:`_PARSED` (the oldest is dropped past it; 0: no cache).
+_PARSED_LIMIT = 32
+
+
 def _load_file(path: str, source: str, chain: tuple) -> Scenario:
     """The scenario of the YAML file ``path`` over its ``base:`` (or the defaults).
 
@@ -893,7 +904,31 @@ def _load_file(path: str, source: str, chain: tuple) -> Scenario:
         source: how the user named it (for messages).
         chain: the files already being loaded below this one (their bases).
     """
+    return _load_file_and_texts(path, source, chain)[0]
+
+
+def _load_file_and_texts(path: str, source: str, chain: tuple) -> tuple:
+    """(:func:`_load_file`'s scenario, the (real path, text) of each file read)."""
     text = read_input(path, "scenario", source)
+    key = (os.path.realpath(path), chain)
+    hit = _PARSED.get(key)
+    if hit is not None and hit[0][0][1] == text:
+        files, parsed = hit
+        if all(read_input(p, "scenario", p) == t for p, t in files[1:]):
+            return copy.deepcopy(parsed), files
+    scenario, files = _parse_file(path, source, chain, text)
+    if _PARSED_LIMIT <= 0:
+        return scenario, files
+    while len(_PARSED) >= _PARSED_LIMIT:
+        _PARSED.pop(next(iter(_PARSED)))
+    _PARSED[key] = (files, copy.deepcopy(scenario))
+    return scenario, files
+
+
+def _parse_file(path: str, source: str, chain: tuple, text: str) -> tuple:
+    """(the scenario of ``text``, the file ``path``, over its base; the files
+    read): :func:`_load_file` without the cache."""
+    files = ((os.path.realpath(path), text),)
     # pydrake's loader keeps the last of duplicate keys without a word.
     check_unique_keys(text, path)
     text, base = _split_base(text, path)
@@ -919,16 +954,20 @@ def _load_file(path: str, source: str, chain: tuple) -> Scenario:
                 written,
                 f"be one of {', '.join(BUILT_IN)} or an existing YAML file",
             )
-        defaults = _load_file(scenario_path(base), base, (*chain, real))
+        defaults, below = _load_file_and_texts(
+            scenario_path(base), base, (*chain, real)
+        )
+        files += below
     if empty:
-        return defaults
+        return defaults, files
     try:
-        return yaml_load_typed(
+        loaded = yaml_load_typed(
             schema=Scenario,
             data=text,
             defaults=defaults,
             retain_map_defaults=False,
         )
+        return loaded, files
     except ConfigError:
         raise
     except (RuntimeError, KeyError, TypeError, ValueError, AssertionError) as error:

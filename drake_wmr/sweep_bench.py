@@ -175,4 +175,91 @@ def run_sweep_bench(*, duration: float = 10.0, runs: int = 8, out=print) -> dict
     return figures
 
 
-__all__ = ["bench_spec", "run_sweep_bench", "sweep_throughput"]
+#: The tuning :func:`run_tune_bench` measures: TSMC's rho and K_p over a
+#: Monte Carlo of the true mass, 0.5 s runs on the ideal plant (so the runs
+#: are short and the parent's own work shows).
+TUNE_BENCH_SPEC = """\
+name: bench_tuning
+base: field
+set: [duration=0.5, "plant=!IdealPlant {{}}"]
+controller: TSMC
+budget: {budget}
+population: 3
+parameters:
+  TSMC:
+    - {{path: rho, min: 1.0, max: 30.0, scale: log, per_channel: false}}
+    - {{path: K_p, min: 0.5, max: 20.0, scale: log, per_channel: false}}
+training:
+  seed: 1
+  parts:
+    mc:
+      monte_carlo:
+        samples: {samples}
+        parameters:
+          robot.mass_scale: !Uniform {{min: 0.8, max: 1.4}}
+validation:
+  seed: 2
+  parts:
+    mc:
+      monte_carlo:
+        samples: {samples}
+        parameters:
+          robot.mass_scale: !Uniform {{min: 0.8, max: 1.4}}
+"""
+
+
+def run_tune_bench(
+    *, budget: int = 6, samples: int = 8, repetitions: int = 2, out=print
+) -> dict:
+    """A small tuning's parent CPU per run, with the scenario-file cache
+    (:data:`drake_wmr.scenario._PARSED`) on and off, interleaved.
+
+    Each repetition runs the same tuning (:data:`TUNE_BENCH_SPEC`, 2 workers)
+    into a fresh temporary directory once with the cache and once without
+    (the order alternating), and prints the CPU seconds of this process per
+    run made (``TuningResult.parent_cpu_per_run_s``: cluster start, the
+    search, expanding each batch, the store; not the workers').
+
+    Returns:
+        ``{"cache": [ms per run, ...], "no cache": [...]}``.
+    """
+    from drake_wmr import scenario as scenario_module
+    from drake_wmr.tune import run_tuning
+
+    figures = {"cache": [], "no cache": []}
+    out(
+        f"drake-wmr bench --tune: a tuning of TSMC (budget {budget}, {samples} "
+        "runs per candidate, 0.5 s on the ideal plant, 2 workers), the parent "
+        "process's CPU per run, the scenario-file cache on and off"
+    )
+    limit = scenario_module._PARSED_LIMIT
+    with tempfile.TemporaryDirectory(prefix="drake_wmr_tune_bench_") as tmp:
+        path = os.path.join(tmp, "bench_tuning.yaml")
+        with open(path, "w", encoding="utf-8") as handle:
+            handle.write(TUNE_BENCH_SPEC.format(budget=budget, samples=samples))
+        for repetition in range(repetitions):
+            order = ("cache", "no cache")
+            for mode in order if repetition % 2 == 0 else order[::-1]:
+                scenario_module._PARSED.clear()
+                scenario_module._PARSED_LIMIT = limit if mode == "cache" else 0
+                try:
+                    result = run_tuning(
+                        path, os.path.join(tmp, f"{mode}-{repetition}"), workers=2
+                    )
+                finally:
+                    scenario_module._PARSED_LIMIT = limit
+                ms = 1000 * result.parent_cpu_per_run_s
+                figures[mode].append(ms)
+                out(
+                    f"repetition {repetition + 1}  {mode:8s}  {result.runs} runs  "
+                    f"parent CPU {ms:6.1f} ms per run"
+                )
+    cached, uncached = (min(figures[m]) for m in ("cache", "no cache"))
+    out(
+        f"best of {repetitions}: {cached:.1f} ms per run with the cache, "
+        f"{uncached:.1f} without ({uncached / cached:.2f}x)"
+    )
+    return figures
+
+
+__all__ = ["bench_spec", "run_sweep_bench", "run_tune_bench", "sweep_throughput"]

@@ -38,3 +38,32 @@ def test_the_replayed_torques_are_the_loops_own():
         assert np.array_equal(replay.value(t + 0.4e-3).ravel(), torque[k])
     shifted = replayed_torques(result, shift=1)
     assert np.array_equal(shifted.value(result.t[3]).ravel(), torque[4])
+
+
+def test_the_tuning_bench_measures_the_parent_with_and_without_the_cache():
+    from drake_wmr import scenario as scenario_module
+    from drake_wmr.sweep_bench import run_tune_bench
+
+    limit = scenario_module._PARSED_LIMIT
+    lines = []
+    figures = run_tune_bench(budget=1, samples=1, repetitions=1, out=lines.append)
+    assert scenario_module._PARSED_LIMIT == limit  # given back
+    assert [len(figures[m]) for m in ("cache", "no cache")] == [1, 1]
+    assert all(ms > 0 for values in figures.values() for ms in values)
+    # One line per tuning (the order alternates per repetition), then the best.
+    import re
+
+    found = [
+        re.match(r"repetition (\d)  (cache|no cache) +(\d+) runs  parent CPU", line)
+        for line in lines[1:-1]
+    ]
+    assert [(m.group(1), m.group(2)) for m in found] == [
+        ("1", "cache"),
+        ("1", "no cache"),
+    ]
+    assert len({m.group(3) for m in found}) == 1  # the same runs each time
+    cached, uncached = min(figures["cache"]), min(figures["no cache"])
+    assert lines[-1] == (
+        f"best of 1: {cached:.1f} ms per run with the cache, "
+        f"{uncached:.1f} without ({uncached / cached:.2f}x)"
+    )

@@ -3,6 +3,7 @@ errors name the path."""
 
 import dataclasses
 import math
+import os
 import pickle
 import re
 
@@ -403,3 +404,43 @@ def test_a_bad_base_is_one_line_naming_it(tmp_path, text, message):
     with pytest.raises(ConfigError) as error:
         load_scenario(str(path))
     assert message in str(error.value) and "\n" not in str(error.value)
+
+
+def test_a_file_loaded_again_is_parsed_once_and_edits_are_seen(tmp_path, monkeypatch):
+    from drake_wmr import scenario as scenario_module
+
+    parsed = []
+    original = scenario_module._parse_file
+    monkeypatch.setattr(
+        scenario_module,
+        "_parse_file",
+        lambda path, *rest: (
+            parsed.append(os.path.basename(path)) or original(path, *rest)
+        ),
+    )
+    monkeypatch.setattr(scenario_module, "_PARSED", {})
+    base = tmp_path / "mine_base.yaml"
+    base.write_text("base: field\nduration: 3.0\n")
+    top = tmp_path / "mine.yaml"
+    top.write_text("base: mine_base.yaml\nrobot: {mass_scale: 1.2}\n")
+    first = load_scenario(str(top))
+    assert parsed == ["mine.yaml", "mine_base.yaml", "field.yaml"]
+    second = load_scenario(str(top))
+    assert parsed == ["mine.yaml", "mine_base.yaml", "field.yaml"]  # no new parse
+    assert dump_scenario(second) == dump_scenario(first)
+    # Each load is its own object: changing one changes neither the other
+    # nor what the next load gives.
+    first.robot.mass_scale = 9.0
+    assert load_scenario(str(top)).robot.mass_scale == 1.2
+    # An edit of a file anywhere in the chain is read, not the cached parse.
+    base.write_text("base: field\nduration: 5.0\n")
+    third = load_scenario(str(top))
+    assert third.duration == 5.0 and third.robot.mass_scale == 1.2
+    assert parsed[3:] == ["mine.yaml", "mine_base.yaml"]  # field.yaml still cached
+    top.write_text("base: mine_base.yaml\nrobot: {mass_scale: 1.3}\n")
+    assert load_scenario(str(top)).robot.mass_scale == 1.3
+    # And the cache gives what parsing gives, for every built-in scenario.
+    for name in BUILT_IN:
+        cached = dump_scenario(load_scenario(name))
+        monkeypatch.setattr(scenario_module, "_PARSED", {})
+        assert dump_scenario(load_scenario(name)) == cached
