@@ -220,6 +220,12 @@ def run_tune_bench(
     run made (``TuningResult.parent_cpu_per_run_s``: cluster start, the
     search, expanding each batch, the store; not the workers').
 
+    Args:
+        budget: candidates of each tuning.
+        samples: training (and validation) runs per candidate.
+        repetitions: pairs of tunings, with and without the cache.
+        out: called with each printed line.
+
     Returns:
         ``{"cache": [ms per run, ...], "no cache": [...]}``.
     """
