@@ -36,7 +36,7 @@ BUILT_IN_SPECS = (
     "payload",
 )
 #: The built-in tuning specs, ``drake_wmr/tunings/<name>.yaml``.
-BUILT_IN_TUNINGS = ("field_robust",)
+BUILT_IN_TUNINGS = ("field_robust", "speed_steps_arms")
 #: The file formats of a sweep's results store.
 FORMATS = ("parquet", "csv")
 

@@ -143,6 +143,31 @@ def test_field_robust_serves_every_entry_of_field_and_learning():
     assert load_scenario("field", spec.set).duration == 4.0
 
 
+def test_speed_steps_arms_starts_each_arm_at_the_experiments_hand_gains():
+    spec, _ = load_tuning_spec("speed_steps_arms")
+    experiment = load_scenario("speed_steps")
+    assert list(spec.parameters) == ["BEL-TSMC-learns", "DOB-matched", "TSMC-rho2"]
+    expected = {  # arms.yaml, which speed_steps inherits
+        "BEL-TSMC-learns": {"rho": 2.0, "K_p": 4.0, "bel.gamma": 0.05},
+        "DOB-matched": {"rho": 2.0, "observer.bandwidth": 47.0},
+        "TSMC-rho2": {"rho": 2.0, "l": 5.0},
+    }
+    for name, values in expected.items():
+        problem = resolve(spec, name)
+        starts = {d.label: d.start for d in problem.dimensions}
+        for label, value in values.items():
+            assert starts[label] == value
+        # The tuned scenario is the experiment itself, with only this entry.
+        start = problem.start
+        assert list(start.controllers) == [name]
+        assert start.duration == experiment.duration == 17.0
+        assert start.reference_speed.times == experiment.reference_speed.times
+    # The RMS error weighs: 20 µm costs 2, against the default's 0.0002.
+    assert spec.objective.rms_error == 1e5
+    assert spec.training.seed != spec.validation.seed
+    assert spec.validation.parts["seeds"].monte_carlo.samples == 20
+
+
 def test_the_objective_is_the_mean_of_each_runs_weighted_cost():
     table = pd.DataFrame(
         {
