@@ -47,7 +47,7 @@ from drake_wmr.sweep_store import directory_lock
 from drake_wmr.systems.validation import ConfigError, fail, require
 from drake_wmr.tune_report import write_tuning_report
 from drake_wmr.tune_spec import (
-    Objective,
+    WEIGHTS,
     Problem,
     TuningSpec,
     candidate_cost,
@@ -56,8 +56,8 @@ from drake_wmr.tune_spec import (
     validated_tuning_spec,
 )
 
-#: The objective's parts, in the order of :class:`Objective`'s fields.
-COST_PARTS = tuple(f.name for f in dataclasses.fields(Objective))
+#: The objective's parts: the weights of :class:`~drake_wmr.tune_spec.Objective`.
+COST_PARTS = WEIGHTS
 #: Kinds of evaluation rows.
 KINDS = ("start", "search", "sensitivity", "validation")
 

@@ -163,7 +163,7 @@ def validation_table(validation: dict, objective, resamples: int) -> pd.DataFram
         }
         for name, values in (
             ("settling_time_s", finished.get("settling_time_s")),
-            ("rms_error_m", finished.get("rms_error_m")),
+            (objective.rms_metric, finished.get(objective.rms_metric)),
             ("tv_rate_Nm_per_s", tv),
         ):
             values = (

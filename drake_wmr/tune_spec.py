@@ -201,7 +201,9 @@ class Objective:
              + torque_tv (TV_R + TV_L) / 2 + time_at_limit T_sat   otherwise,
 
     with T_s the settling time [s] (the run's duration when it never
-    settles), e_rms the RMS position error after settling [m], TV the
+    settles), e_rms the RMS position error after settling [m] (or, with
+    ``rms_metric: rms_error_compared_m``, from the scenario's
+    ``tracking.compare_from``), TV the
     torque's total-variation rate per wheel [N m/s] and T_sat the time held
     at the torque limit [s]. The defaults make a failed run cost most, a run
     that does not converge next, then the continuous terms (a 4 s run that
@@ -219,13 +221,37 @@ class Objective:
     torque_tv: float = 0.001
     # Per second held at the torque limit.
     time_at_limit: float = 0.5
+    # The run metric e_rms is: the RMS error after settling, or from the
+    # scenario's tracking.compare_from (what an experiment declares after a
+    # change of the reference, without the approach from the initial offset).
+    rms_metric: str = "rms_error_m"
 
     def __post_init__(self):
         self.validate()
 
     def validate(self):
         for f in dataclasses.fields(self):
-            require_nonnegative(f.name, getattr(self, f.name))
+            if f.name in WEIGHTS:
+                require_nonnegative(f.name, getattr(self, f.name))
+        require(
+            self.rms_metric in RMS_METRICS,
+            "objective.rms_metric",
+            self.rms_metric,
+            f"be one of {', '.join(RMS_METRICS)}",
+        )
+
+
+#: The weights of :class:`Objective` (its fields other than ``rms_metric``).
+WEIGHTS = (
+    "failed",
+    "not_converged",
+    "settling_time",
+    "rms_error",
+    "torque_tv",
+    "time_at_limit",
+)
+#: The run metrics ``Objective.rms_metric`` may name.
+RMS_METRICS = ("rms_error_m", "rms_error_compared_m")
 
 
 @dataclasses.dataclass
@@ -453,7 +479,7 @@ def candidate_cost(table: pd.DataFrame, objective: Objective) -> dict:
         "failed": failed * objective.failed,
         "not_converged": (status == "not_converged") * objective.not_converged,
         "settling_time": finished * np.nan_to_num(settle) * objective.settling_time,
-        "rms_error": finished * column("rms_error_m") * objective.rms_error,
+        "rms_error": finished * column(objective.rms_metric) * objective.rms_error,
         "torque_tv": finished * tv * objective.torque_tv,
         "time_at_limit": finished
         * column("time_saturated_s")

@@ -162,8 +162,10 @@ def test_speed_steps_arms_starts_each_arm_at_the_experiments_hand_gains():
         assert list(start.controllers) == [name]
         assert start.duration == experiment.duration == 17.0
         assert start.reference_speed.times == experiment.reference_speed.times
-    # The RMS error weighs: 20 µm costs 2, against the default's 0.0002.
+    # The RMS error from 4 s weighs: 20 µm costs 2, against the default's 0.0002.
     assert spec.objective.rms_error == 1e5
+    assert spec.objective.rms_metric == "rms_error_compared_m"
+    assert experiment.tracking.compare_from == 4.0
     assert spec.training.seed != spec.validation.seed
     assert spec.validation.parts["seeds"].monte_carlo.samples == 20
 
@@ -188,6 +190,16 @@ def test_the_objective_is_the_mean_of_each_runs_weighted_cost():
     assert cost["cost_failed"] == pytest.approx(100 / 3)
     assert cost["cost_settling_time"] == pytest.approx((1.5 + 4.0) / 3)
     assert (cost["n_ok"], cost["n_not_converged"], cost["n_failed"]) == (1, 1, 1)
+    # The RMS error from compare_from instead: 1e5 * (20e-6 + 40e-6) / 3 = 2.
+    table["rms_error_compared_m"] = [20e-6, 40e-6, 1.0]
+    compared = Objective(rms_error=1e5, rms_metric="rms_error_compared_m")
+    assert candidate_cost(table, compared)["cost_rms_error"] == pytest.approx(2.0)
+    with pytest.raises(ConfigError) as error:
+        Objective(rms_metric="rms_error")
+    assert str(error.value) == (
+        "objective.rms_metric must be one of rms_error_m, rms_error_compared_m, "
+        "got objective.rms_metric='rms_error'"
+    )
 
 
 def test_the_bootstrap_interval_holds_the_median_and_is_seeded():

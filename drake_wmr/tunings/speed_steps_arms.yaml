@@ -6,10 +6,11 @@
 # seeds of the experiment's random initial offsets (seed 1), compared on 20
 # other seeds (seed 2). 17 s runs on the ideal plant, four speed steps.
 #
-# The objective weighs the RMS error after settling 10^5 per metre (the
-# errors here are 10-60 µm, so 1-6 units, comparable with the settling
-# time's 1.6 s) instead of the default 10: with the default, the error after
-# the steps, which is what the experiment asks about, would weigh nothing.
+# The objective's RMS error is the experiment's declared one, from 4 s
+# (tracking.compare_from: the speed steps, without the approach from the
+# initial offset, whose 0.7 mm would swamp them), weighed 10^5 per metre
+# (the errors here are 10-60 µm, so 1-6 units, comparable with the settling
+# time's 0.9 s) instead of the default 10, with which it would weigh nothing.
 # The switching gain, the reaching gain K_p and each arm's estimator
 # parameters are tuned (BEL's learning rates gamma and upsilon, the
 # observer's bandwidth), in their logarithm within bounds that hold each
@@ -19,12 +20,14 @@ description: >-
   The speed-steps experiment's control arms (BEL-TSMC-learns, DOB-matched,
   TSMC-rho2) tuned with the same budget on 8 training seeds of its random
   initial offsets (seed 1), compared on 20 validation seeds (seed 2); the
-  RMS error after settling weighted 1e5 per metre; 17 s ideal-plant runs.
+  RMS error from 4 s (the steps) weighted 1e5 per metre; 17 s ideal-plant
+  runs.
 base: speed_steps
 controller: BEL-TSMC-learns
 budget: 24
 seed: 1
 objective:
+  rms_metric: rms_error_compared_m
   rms_error: 100000.0
 parameters:
   BEL-TSMC-learns:
