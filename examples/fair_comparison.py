@@ -14,10 +14,15 @@ gains, and writes both to ``OUT/fair_comparison.md`` and every row to
 
 Each tuning lives in ``OUT/<controller>/`` (its own ``report.md``,
 ``best.yaml`` and run store): run the same command again and every finished
-tuning and evaluation is read back, not re-run.
+tuning and evaluation is read back, not re-run. ``--spec`` compares the
+entries of another tuning spec the same way: the built-in
+``speed_steps_arms`` tunes the control arms of the speed-steps experiment
+(docs/study.md, "Speed steps with tuned gains"). Ctrl-C stops it with the
+stored count (exit status 130); a bad option is one line (exit status 2).
 
     python examples/fair_comparison.py --out /tmp/fair            # docs/study.md
     python examples/fair_comparison.py --out /tmp/fair --budget 4 --controller TSMC
+    python examples/fair_comparison.py --spec speed_steps_arms --out /tmp/ssarms
 """
 
 import argparse
@@ -28,7 +33,8 @@ import pandas as pd
 
 from drake_wmr.results import atomic_write
 from drake_wmr.sweep_report import markdown_table
-from drake_wmr.tune import run_tuning
+from drake_wmr.systems.validation import ConfigError
+from drake_wmr.tune import TuningInterrupted, run_tuning
 from drake_wmr.tune_report import validation_table
 from drake_wmr.tune_spec import load_tuning_spec
 
@@ -102,9 +108,16 @@ def main(argv=None) -> int:
         help="tune only this entry (repeatable; default: every entry of the spec)",
     )
     args = parser.parse_args(argv)
-    table, runs = compare(
-        args.out, args.controller, args.budget, args.workers, args.spec
-    )
+    try:
+        table, runs = compare(
+            args.out, args.controller, args.budget, args.workers, args.spec
+        )
+    except TuningInterrupted as stopped:
+        print(f"fair_comparison: {stopped}", file=sys.stderr)
+        return 130
+    except ConfigError as error:
+        print(f"fair_comparison: {error}", file=sys.stderr)
+        return 2
     text = "\n".join(
         [
             f"# Hand against tuned gains on validation ({args.spec}, budget "

@@ -198,3 +198,14 @@ def test_fair_comparison_tunes_every_entry_and_ranks_them(tmp_path, capsys):
     # Run again: every tuning is read back, no run is made.
     assert module.main(argv + ["--workers", "1"]) == 0
     assert "0 runs made in this call" in capsys.readouterr().out
+
+
+def test_fair_comparison_names_a_bad_entry_in_one_line(tmp_path, capsys):
+    module = load("fair_comparison.py")
+    argv = ["--out", str(tmp_path / "fair"), "--controller", "NOPE", "--budget", "2"]
+    assert module.main(argv) == 2
+    error = capsys.readouterr().err.strip().splitlines()
+    assert len(error) == 1
+    assert error[0].startswith("fair_comparison: --controller must be one of SMC")
+    assert "got --controller='NOPE'" in error[0]
+    assert not (tmp_path / "fair" / "fair_comparison.csv").exists()
