@@ -27,8 +27,10 @@ import time
 
 from distributed import Client
 
+from drake_wmr import scenario as scenario_module
 from drake_wmr.sweep import local_cluster, run_sweep
 from drake_wmr.sweep_spec import GridAxis, SweepPart, SweepSpec
+from drake_wmr.tune import run_tuning
 
 
 def bench_spec(plant: str, seeds: range, *, duration: float, scenario: str = "field"):
@@ -229,9 +231,6 @@ def run_tune_bench(
     Returns:
         ``{"cache": [ms per run, ...], "no cache": [...]}``.
     """
-    from drake_wmr import scenario as scenario_module
-    from drake_wmr.tune import run_tuning
-
     figures = {"cache": [], "no cache": []}
     out(
         f"drake-wmr bench --tune: a tuning of TSMC (budget {budget}, {samples} "

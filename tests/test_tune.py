@@ -1,6 +1,7 @@
 """Tuning: the spec, the objective, and a tiny tuning on the ideal plant
 (resumed after SIGKILL, its best.yaml run). Timeouts are hang guards only."""
 
+import io
 import json
 import math
 import os
@@ -237,16 +238,22 @@ def test_a_tuning_killed_midway_resumes_to_the_uninterrupted_result(tmp_path):
     evaluations = out / "evaluations.parquet"
     deadline = time.monotonic() + HANG_GUARD
     stored = 0
-    while time.monotonic() < deadline and process.poll() is None:
-        if evaluations.exists():
-            stored = len(pd.read_parquet(evaluations))
-            if stored >= 3:
-                break
-        time.sleep(0.02)
-    assert process.poll() is None, (tmp_path / "stderr.txt").read_text()
-    process.send_signal(signal.SIGKILL)
-    process.wait(timeout=HANG_GUARD)
-    errors.close()
+    try:
+        while time.monotonic() < deadline and process.poll() is None:
+            if evaluations.exists():
+                # One read of the whole file: the tuning replaces it by a
+                # rename, and pyarrow opening the path twice could get the
+                # old file's metadata and the new file's pages.
+                stored = len(pd.read_parquet(io.BytesIO(evaluations.read_bytes())))
+                if stored >= 3:
+                    break
+            time.sleep(0.02)
+        assert process.poll() is None, (tmp_path / "stderr.txt").read_text()
+    finally:
+        if process.poll() is None:
+            process.send_signal(signal.SIGKILL)
+        process.wait(timeout=HANG_GUARD)
+        errors.close()
     before = pd.read_parquet(evaluations)
     assert 3 <= len(before) < 7
     stored_runs = (
