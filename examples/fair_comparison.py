@@ -71,11 +71,12 @@ def compare(out, controllers, budget, workers, spec_source=SPEC, progress=print)
         table = validation_table(result.validation, spec.objective, spec.bootstrap)
         table["gains"] = table["gains"].map({"start": "hand", "best": "tuned"})
         table.insert(0, "controller", name)
-        tuned = ", ".join(f"{k}={v:.3g}" for k, v in result.best.items())
-        table["tuned values"] = [
-            ", ".join(f"{k}={v:.3g}" for k, v in result.start.items()),
-            tuned,
-        ]
+        # Each row's own values: the hand ones on the hand row.
+        values = {
+            gains: ", ".join(f"{k}={v:.3g}" for k, v in found.items())
+            for gains, found in (("hand", result.start), ("tuned", result.best))
+        }
+        table["values"] = table["gains"].map(values)
         frames.append(table)
     return pd.concat(frames, ignore_index=True), runs
 
